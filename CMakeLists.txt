@@ -1,0 +1,68 @@
+# One build for both targets: native (tests, benchmarks, CLI) and Emscripten (the app, the embind module and
+# the CLI for node). `scripts/build` drives it; dependency discovery lives in cmake/.
+cmake_minimum_required(VERSION 3.20)
+project(skylantern VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+option(SKY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SKY_BUILD_TESTS "Build the tests" ON)
+option(SKY_BUILD_BENCH "Build the benchmarks" ON)
+
+if(EMSCRIPTEN)
+  set(SKY_WEB ON)
+else()
+  set(SKY_WEB OFF)
+endif()
+
+if(SKY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(SKY_DEPS_DIR "${CMAKE_SOURCE_DIR}/deps" CACHE PATH "Unpacked source packages (scripts/bootstrap)")
+include(cmake/Dependencies.cmake)
+
+# ---- the core: pure C++17, no GL, no Emscripten, no files ----
+file(GLOB_RECURSE SKY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/core/*.cpp)
+add_library(skycore STATIC ${SKY_CORE_SOURCES})
+target_include_directories(skycore PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(skycore PUBLIC sky::eigen sky::openmesh sky::tinygltf sky::json sky::clipper)
+target_compile_definitions(skycore PUBLIC SKY_VERSION="${PROJECT_VERSION}")
+if(NOT SKY_WEB)
+  target_compile_options(skycore PRIVATE -Wall -Wextra -Wno-unused-parameter)
+endif()
+
+# ---- the command-line tool ----
+file(GLOB SKY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(skylantern ${SKY_CLI_SOURCES})
+target_link_libraries(skylantern PRIVATE skycore sky::cli11)
+if(SKY_WEB)
+  # The same CLI for node: real files through NODERAWFS; CLI11 reports bad arguments by exception, so this
+  # one target is built with catching enabled (the core never throws across its API: errors are values).
+  target_compile_options(skylantern PRIVATE -fexceptions)
+  target_link_options(skylantern PRIVATE -fexceptions -sNODERAWFS=1 -sENVIRONMENT=node -sALLOW_MEMORY_GROWTH=1
+    -sMAXIMUM_MEMORY=4GB -sEXIT_RUNTIME=1 -sSTACK_SIZE=5MB)
+  set_target_properties(skylantern PROPERTIES SUFFIX ".js")
+endif()
+
+if(SKY_WEB)
+  foreach(part wasm_bindings src/app web)
+    if(EXISTS ${CMAKE_SOURCE_DIR}/${part}/CMakeLists.txt)
+      add_subdirectory(${part})
+    endif()
+  endforeach()
+endif()
+
+if(SKY_BUILD_TESTS AND NOT SKY_WEB)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SKY_BUILD_BENCH AND NOT SKY_WEB AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
