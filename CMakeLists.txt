@@ -27,6 +27,7 @@ endif()
 
 set(SKY_DEPS_DIR "${CMAKE_SOURCE_DIR}/deps" CACHE PATH "Unpacked source packages (scripts/bootstrap)")
 include(cmake/Dependencies.cmake)
+include(cmake/Hpdf.cmake OPTIONAL)  # libharu (PDF) and zlib
 
 # ---- the core: pure C++17, no GL, no Emscripten, no files ----
 file(GLOB_RECURSE SKY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/core/*.cpp)
@@ -34,6 +35,9 @@ add_library(skycore STATIC ${SKY_CORE_SOURCES})
 target_include_directories(skycore PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(skycore PUBLIC sky::eigen sky::openmesh sky::tinygltf sky::json sky::clipper)
 target_compile_definitions(skycore PUBLIC SKY_VERSION="${PROJECT_VERSION}")
+if(TARGET sky::hpdf)
+  target_link_libraries(skycore PUBLIC sky::hpdf)
+endif()
 if(NOT SKY_WEB)
   target_compile_options(skycore PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
