@@ -1,0 +1,128 @@
+// The printable pattern: pieces with tabs, labels and fold lines, packed on sheets and cut into pages.
+// In: a PieceSet (metres at the final size) and LayoutParams. Out: a Pattern — sheets of placed pieces
+// (origin top-left, y down, like SVG) and the pages to print, direct (page = sheet) or tiled (each sheet cut
+// into a grid of overlapping pages with alignment marks). Method: tabs (tabs.h), then bottom-left packing on
+// an occupancy raster (pack.h), then labels and folds placed on each piece; papercraft practice (Pepakura,
+// rodrigorc/papercraft) for what a pattern shows.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/pieces.h"
+#include "core/result.h"
+#include "core/tabs.h"
+
+namespace sky {
+
+struct LayoutParams {
+  double sheetWidth = 0.5, sheetHeight = 0.75, sheetMargin = 0.01;  // the material, metres
+  std::string printMode = "auto";  // direct|tiled|auto: direct when the sheet fits the page
+  double pageWidth = 0.210, pageHeight = 0.297, pageMargin = 0.008;  // the printer's paper, metres
+  double tabWidth = 0.008;
+  double foldThresholdDegrees = 10;  // interior edges bent less than this get no fold line
+  double tileOverlap = 0.01;         // metres shared by neighbouring tiles (glued over each other)
+  std::string modelName;
+  double footerHeight = 0.012;       // metres kept free at the bottom of every page for its legend
+  double pieceSpacing = 0.003;       // metres between packed pieces (room for the scissors)
+  double cellSize = 0.001;           // packing raster resolution, metres
+};
+
+enum class FoldKind { Mountain, Valley, Tab };
+
+struct FoldLine {
+  Vec2 from = Vec2::Zero(), to = Vec2::Zero();  // sheet coordinates
+  FoldKind kind = FoldKind::Valley;
+  double angleDegrees = 0;  // dihedral bend; 180 for a tab (folded flat under its neighbour)
+};
+
+enum class LabelKind { Piece, Seam, Up, Page };
+
+// Text centred on `position`, its baseline along `direction` (a unit vector in the same y-down frame).
+struct Label {
+  std::string text;
+  Vec2 position = Vec2::Zero();
+  Vec2 direction = Vec2(1, 0);
+  double height = 0.004;  // metres, the font size (em); exporters use Helvetica-like metrics
+  LabelKind kind = LabelKind::Piece;
+  int seam = -1;          // for seam labels
+};
+
+struct PlacedTab {
+  int seam = -1;  // -1: a ring tab
+  Polygon2 polygon;  // sheet coordinates
+  Vec2 foldFrom = Vec2::Zero(), foldTo = Vec2::Zero();
+};
+
+// A piece on its sheet. sheetPoint = R(rotation) · (x, -y) + translation for a point (x, y) of the piece's
+// own frame: the mirror makes the printed side the lantern's outside (the piece's frame is y up).
+struct PatternPiece {
+  int piece = -1;  // index into the PieceSet
+  std::string id;
+  int sheet = -1;
+  double rotation = 0;
+  Vec2 translation = Vec2::Zero();
+  std::vector<Vec3> positions3d;
+  std::vector<Vec2> positions2d;  // sheet coordinates
+  std::vector<Triangle> triangles;
+  std::vector<int> outline;
+  std::vector<int> outlineSeam;
+  std::vector<PlacedTab> tabs;
+  std::vector<FoldLine> folds;  // interior folds and the tabs' fold lines
+  std::vector<Label> labels;    // the piece id, one seam number per seam chain, "UP"
+  std::vector<Polygon2> marks;  // open polylines: the up arrow
+  Polygon2 outlinePolygon() const;  // sheet coordinates
+  Vec2 toSheet(const Vec2& pieceFramePoint) const;
+};
+
+enum class MarkShape { Cross, Triangle };
+
+struct AlignmentMark {
+  Vec2 position = Vec2::Zero();  // sheet coordinates, inside the overlap of two neighbouring tiles
+  MarkShape shape = MarkShape::Cross;
+  double size = 0.008;
+};
+
+// One printed page. Direct: the page is the sheet. Tiled: the page shows the sheet's rectangle
+// [sheetOrigin, sheetOrigin + contentSize] at contentOrigin on the page: pagePoint = toPage(sheetPoint).
+struct Page {
+  int number = 1;  // 1-based, among the pattern pages
+  int sheet = 0;
+  int row = 0, column = 0;
+  std::string tileName;  // "B2": row letter, column number ("" when direct)
+  double width = 0, height = 0;  // metres, the page (landscape when that takes fewer pages)
+  Vec2 sheetOrigin = Vec2::Zero();
+  Vec2 contentOrigin = Vec2::Zero();
+  Vec2 contentSize = Vec2::Zero();
+  std::vector<AlignmentMark> marks;  // sheet coordinates (the same marks appear on both tiles that share them)
+  std::vector<Label> labels;         // page coordinates: number, model, sheet, tile, "print at 100%"
+  Vec2 scaleBarStart = Vec2::Zero(); // page coordinates; the bar is 50 mm long
+  double scaleBarLength = 0.05;
+  Vec2 toPage(const Vec2& sheetPoint) const { return sheetPoint - sheetOrigin + contentOrigin; }
+};
+
+struct Pattern {
+  std::string modelName;
+  double sheetWidth = 0, sheetHeight = 0, sheetMargin = 0;
+  int sheetCount = 0;
+  std::string printMode;  // "direct" or "tiled"
+  double pageWidth = 0, pageHeight = 0, pageMargin = 0;  // as printed (tiled pages may be landscape)
+  int tileRows = 1, tileColumns = 1;  // pages per sheet in tiled mode
+  std::vector<PatternPiece> pieces;
+  std::vector<Page> pages;
+  std::vector<std::string> buildOrder;  // piece ids, top first, each glued to one already built
+  // Measures.
+  int seamTabCount = 0, ringTabCount = 0, foldCount = 0;
+  int droppedTabEdges = 0;  // seam edges where no tab fits on the chosen side
+  double paperArea = 0;     // m², pieces and tabs
+  std::vector<double> sheetFill;
+};
+
+// Inputs: the pieces and the layout parameters. Output: the pattern, or an error (a piece larger than the
+// sheet, an unknown print mode, a sheet smaller than its margins). Method: see the top of this file.
+Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params = {});
+
+// Fold lines of one piece, in its own frame: interior edges whose dihedral angle exceeds the threshold,
+// mountain where the surface bends outward seen from the lantern's outside, valley where it bends inward.
+std::vector<FoldLine> pieceFolds(const Piece& piece, double thresholdDegrees);
+
+}  // namespace sky

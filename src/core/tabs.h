@@ -1,0 +1,69 @@
+// Glue tabs for a flattened paper model.
+// In: a PieceSet (each piece in its own 2D frame, outline counter-clockwise, a seam id per outline edge or -1
+// on the ring). Out: per piece, trapezoid tabs on one side of every seam and a row of ring tabs along the
+// opening (they fold around the bamboo ring). Method (papercraft practice, our construction): every outline
+// edge of a seam chain gets a trapezoid whose ends are mitred where the chain bends inward and slanted at the
+// chain's ends; Clipper (integer coordinates, 1e7 per metre) checks each tab against its own piece and the
+// piece's other tabs, and a tab that collides is slanted more, then narrowed, then dropped. The side of a seam
+// that keeps more tab area carries it; ties go to the piece with fewer tabs, so tabs alternate.
+#pragma once
+#include <vector>
+
+#include "core/pieces.h"
+#include "core/result.h"
+
+namespace sky {
+
+using Polygon2 = std::vector<Vec2>;
+
+struct TabParams {
+  double tabWidth = 0.008;        // metres, seam tabs
+  double ringTabWidth = 0.015;    // metres, enough to wrap a 3–5 mm bamboo ring and glue back on the paper
+  double ringTabLength = 0.03;    // metres: ring tabs are short so they follow the ring's curve
+  double ringTabGap = 0.003;      // metres between neighbouring ring tabs
+  double minimumTabWidth = 0.003; // narrower tabs are not worth gluing: the edge gets none
+};
+
+// One tab, in its piece's own 2D frame. `polygon` is counter-clockwise; its first two points are the fold
+// line (`foldFrom`, `foldTo`), which lies on the piece's outline.
+struct Tab {
+  int seam = -1;         // seam id, or -1 for a ring tab
+  int outlineEdge = -1;  // index into Piece::outline of the edge it hangs on
+  Polygon2 polygon;
+  Vec2 foldFrom = Vec2::Zero(), foldTo = Vec2::Zero();
+};
+
+struct TabsResult {
+  std::vector<std::vector<Tab>> tabsOfPiece;  // indexed like PieceSet::pieces
+  std::vector<int> seamIds;                   // every seam id found on the outlines, ascending
+  std::vector<int> tabPieceOfSeam;            // per entry of seamIds: the piece carrying its tabs (-1: none fit)
+  int seamTabCount = 0;
+  int ringTabCount = 0;
+  int narrowedTabCount = 0;     // tabs made narrower than asked so they fit
+  int droppedEdgeCount = 0;     // seam edges on the chosen side where no tab fits
+  double largestOverlapArea = 0;  // m², largest Clipper intersection of an accepted tab with anything (≈ 0)
+};
+
+// Tabs for every seam (on one side) and along the ring. Errors: a piece without an outline or with an
+// outlineSeam of the wrong length.
+Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params = {});
+
+// Geometry helpers shared by layout, packing and the tests.
+double signedArea(const Polygon2& polygon);  // counter-clockwise (y up) is positive
+// Area of (∪ first) ∩ (∪ second), computed by Clipper in integer coordinates (1e7 per metre).
+double intersectionArea(const std::vector<Polygon2>& first, const std::vector<Polygon2>& second);
+// Area of ∪ polygons minus the part inside the axis-aligned rectangle [low, high].
+double areaOutsideRectangle(const std::vector<Polygon2>& polygons, const Vec2& low, const Vec2& high);
+// The piece's outline as a polygon in its own frame.
+Polygon2 outlinePolygon(const Piece& piece);
+
+// A run of consecutive outline edges on one seam (or on the ring, seam -1). A seam that joins a piece to
+// itself shows up as two chains; where such a pair meets at a vertex (the apex of a cone cut along one
+// ruling) the run folds back on itself in 3D, and it is split there.
+struct OutlineChain {
+  int seam = -1;
+  std::vector<int> edges;  // outline edge indices, in outline order
+};
+std::vector<OutlineChain> outlineChains(const Piece& piece);
+
+}  // namespace sky
