@@ -1,0 +1,282 @@
+#include "core/fairing.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+
+#include "core/features.h"
+
+namespace sky {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Triplet = Eigen::Triplet<double>;
+using Positions = Eigen::MatrixX3d;
+
+Positions toMatrix(const std::vector<Vec3>& points) {
+  Positions matrix(points.size(), 3);
+  for (size_t i = 0; i < points.size(); ++i) matrix.row(i) = points[i].transpose();
+  return matrix;
+}
+
+// The cotangent stiffness matrix C (positive semidefinite: C x = 2H·n per unit area times the vertex area)
+// and the lumped (barycentric) vertex areas.
+void cotangentMatrices(const Mesh& mesh, SparseMatrix& stiffness, Eigen::VectorXd& mass) {
+  const int n = mesh.vertexCount();
+  std::vector<Triplet> entries;
+  entries.reserve(mesh.triangles.size() * 12);
+  mass = Eigen::VectorXd::Zero(n);
+  for (const Triangle& t : mesh.triangles) {
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    double doubleArea = (b - a).cross(c - a).norm();
+    for (int k = 0; k < 3; ++k) mass[t[k]] += doubleArea / 6;
+    double guard = std::max(doubleArea, 1e-300);
+    for (int k = 0; k < 3; ++k) {
+      int i = t[(k + 1) % 3], j = t[(k + 2) % 3];
+      const Vec3& apex = mesh.positions[t[k]];
+      Vec3 u = mesh.positions[i] - apex, v = mesh.positions[j] - apex;
+      // Clamped so that a near-degenerate triangle cannot dominate the system.
+      double cotangent = std::clamp(u.dot(v) / guard, -1e4, 1e4);
+      double weight = 0.5 * cotangent;
+      entries.emplace_back(i, j, -weight);
+      entries.emplace_back(j, i, -weight);
+      entries.emplace_back(i, i, weight);
+      entries.emplace_back(j, j, weight);
+    }
+  }
+  stiffness.resize(n, n);
+  stiffness.setFromTriplets(entries.begin(), entries.end());
+  double smallest = mass.maxCoeff() * 1e-9 + 1e-300;
+  for (int i = 0; i < n; ++i) mass[i] = std::max(mass[i], smallest);
+}
+
+// Splits a square system into the free block and the coupling to the fixed vertices.
+void splitSystem(const SparseMatrix& matrix, const std::vector<int>& freeIndex, int freeCount, int fixedCount,
+                 const std::vector<int>& fixedIndex, SparseMatrix& freeBlock, SparseMatrix& coupling) {
+  std::vector<Triplet> freeEntries, couplingEntries;
+  freeEntries.reserve(matrix.nonZeros());
+  for (int column = 0; column < matrix.outerSize(); ++column)
+    for (SparseMatrix::InnerIterator it(matrix, column); it; ++it) {
+      int row = static_cast<int>(it.row());
+      if (freeIndex[row] < 0) continue;
+      if (freeIndex[column] >= 0) freeEntries.emplace_back(freeIndex[row], freeIndex[column], it.value());
+      else couplingEntries.emplace_back(freeIndex[row], fixedIndex[column], it.value());
+    }
+  freeBlock.resize(freeCount, freeCount);
+  freeBlock.setFromTriplets(freeEntries.begin(), freeEntries.end());
+  coupling.resize(freeCount, fixedCount);
+  coupling.setFromTriplets(couplingEntries.begin(), couplingEntries.end());
+}
+
+Positions vertexNormals(const Mesh& mesh, const Positions& x) {
+  Positions normals = Positions::Zero(x.rows(), 3);
+  for (const Triangle& t : mesh.triangles) {
+    Eigen::RowVector3d a = x.row(t[0]), b = x.row(t[1]), c = x.row(t[2]);
+    Eigen::RowVector3d weighted = (b - a).cross(c - a);  // area-weighted
+    for (int k = 0; k < 3; ++k) normals.row(t[k]) += weighted;
+  }
+  for (int i = 0; i < normals.rows(); ++i) {
+    double length = normals.row(i).norm();
+    if (length > 0) normals.row(i) /= length;
+  }
+  return normals;
+}
+
+Mesh withPositions(const Mesh& mesh, const Positions& x) {
+  Mesh out;
+  out.triangles = mesh.triangles;
+  out.positions.resize(x.rows());
+  for (int i = 0; i < x.rows(); ++i) out.positions[i] = x.row(i).transpose();
+  return out;
+}
+
+}  // namespace
+
+Result<FairingResult> fairSurface(const Mesh& surface, const std::vector<int>& opening, const RingResult& ring,
+                                  const FairingParams& params) {
+  const int n = surface.vertexCount();
+  if (n == 0 || surface.triangles.empty()) return invalidInput("there is no surface to optimize");
+  if (ring.targets.size() != opening.size())
+    return invalidInput("the ring has " + std::to_string(ring.targets.size()) + " targets for an opening of " +
+                        std::to_string(opening.size()) + " vertices; fit the ring to this opening");
+  if (!(params.smoothing >= 0 && params.smoothing <= 1)) return badArgument("smoothing must be between 0 and 1");
+  if (!(params.smoothingScale > 0)) return badArgument("the smoothing scale must be positive");
+  if (!(params.maxDistance > 0)) return badArgument("the distance bound must be positive");
+
+  FairingResult result;
+  result.opening = opening;
+  EdgeTopology topology = edgeTopology(surface);
+  result.featureEdge = featureEdges(surface, topology, params.featureAngle);
+  std::vector<char> onFeature = featureVertices(surface, topology, result.featureEdge);
+  result.before = measureOpenSurface(surface, opening, ring.centre);
+
+  // Fixed vertices: the opening, on its targets. Everything else is solved for.
+  std::vector<int> freeIndex(n, 0), fixedIndex(n, -1);
+  const int fixedCount = static_cast<int>(opening.size());
+  Positions fixedTargets(fixedCount, 3);
+  for (int k = 0; k < fixedCount; ++k) {
+    int v = opening[k];
+    if (v < 0 || v >= n) return invalidInput("the opening names a vertex the surface does not have");
+    if (fixedIndex[v] >= 0) return invalidInput("the opening visits a vertex twice; it is not a simple loop");
+    fixedIndex[v] = k;
+    freeIndex[v] = -1;
+    fixedTargets.row(k) = ring.targets[k].transpose();
+  }
+  int freeCount = 0;
+  for (int v = 0; v < n; ++v)
+    if (freeIndex[v] >= 0) freeIndex[v] = freeCount++;
+  if (freeCount == 0) return cannotBuild("the surface has no vertex away from its opening; refine it first");
+
+  const Positions input = toMatrix(surface.positions);
+  auto assemble = [&](const Positions& freePart) {
+    Positions x(n, 3);
+    for (int v = 0; v < n; ++v) {
+      if (freeIndex[v] >= 0) x.row(v) = freePart.row(freeIndex[v]);
+      else x.row(v) = fixedTargets.row(fixedIndex[v]);
+    }
+    return x;
+  };
+
+  SparseMatrix stiffness;
+  Eigen::VectorXd mass;
+  cotangentMatrices(surface, stiffness, mass);
+
+  // ---- 1. Least-squares smoothing ----
+  // ALGORITHMS.md scales every Laplacian coordinate by w, which also scales the mean curvature of the whole
+  // shape: with w = 0.3 a sphere collapses towards the flat disk spanning its ring. Instead every vertex is
+  // also softly anchored where it was, with a weight 1/ℓ⁴ that balances the bi-Laplacian at wavelength ℓ:
+  //   E(x) = (Cx − W C x⁰)ᵀ M⁻¹ (Cx − W C x⁰) + Σᵢ λᵢ Mᵢ ‖xᵢ − xᵢ⁰‖².
+  // A mode with Laplacian eigenvalue k keeps (w k² + λ)/(k² + λ) of its amplitude: the shape (k² ≪ λ) stays,
+  // detail finer than ℓ (k² ≫ λ) is damped to w. Feature vertices and their one-ring keep w = 1, and feature
+  // vertices carry a much stronger anchor, so creases keep their angle.
+  const double detail = 1.0 - params.smoothing;
+  const double anchor = 1.0 / std::pow(params.smoothingScale, 4);
+  const double featureAnchor = 1e3 * anchor;
+  std::vector<char> keepDetail = onFeature;
+  for (int e = 0; e < static_cast<int>(topology.edges.size()); ++e) {
+    int a = topology.edges[e][0], b = topology.edges[e][1];
+    if (onFeature[a] || onFeature[b]) keepDetail[a] = keepDetail[b] = 1;
+  }
+  Eigen::VectorXd detailWeight(n), anchorWeight(n);
+  for (int v = 0; v < n; ++v) {
+    detailWeight[v] = keepDetail[v] ? 1.0 : detail;
+    anchorWeight[v] = (onFeature[v] ? featureAnchor : anchor) * mass[v];
+  }
+  Eigen::VectorXd inverseMass = mass.cwiseInverse();
+  SparseMatrix weightedStiffness = inverseMass.asDiagonal() * stiffness;  // M⁻¹ C
+  SparseMatrix normal = SparseMatrix(stiffness.transpose()) * weightedStiffness;  // Cᵀ M⁻¹ C
+  SparseMatrix anchorMatrix(n, n);
+  anchorMatrix.setIdentity();
+  anchorMatrix = anchorWeight.asDiagonal() * anchorMatrix;
+  SparseMatrix smoothingMatrix = normal + anchorMatrix;
+  Positions differential = detailWeight.asDiagonal() * (stiffness * input);  // W C x⁰
+  Positions smoothingRight = SparseMatrix(stiffness.transpose()) * (inverseMass.asDiagonal() * differential);
+  smoothingRight += anchorWeight.asDiagonal() * input;
+
+  SparseMatrix freeBlock, coupling;
+  splitSystem(smoothingMatrix, freeIndex, freeCount, fixedCount, fixedIndex, freeBlock, coupling);
+  Positions freeRight(freeCount, 3);
+  for (int v = 0; v < n; ++v)
+    if (freeIndex[v] >= 0) freeRight.row(freeIndex[v]) = smoothingRight.row(v);
+  freeRight -= coupling * fixedTargets;
+  Eigen::SimplicialLDLT<SparseMatrix> smoothingSolver(freeBlock);
+  if (smoothingSolver.info() != Eigen::Success)
+    return cannotBuild("the smoothing system could not be factored (degenerate triangles?); re-run intake");
+  Positions x = assemble(smoothingSolver.solve(freeRight));
+  if (!x.allFinite()) return cannotBuild("the smoothing solve failed (degenerate triangles?); re-run intake");
+
+  auto distances = [&](const Positions& positions) {
+    return Eigen::VectorXd((positions - input).rowwise().norm());
+  };
+  const Eigen::VectorXd smoothedDistance = distances(x);
+
+  // ---- 2. Volume-to-area flow ----
+  // Implicit mean-curvature flow with a pressure term p that keeps the volume: (M + τC) x₊ = M x + τ p M n.
+  // At constant volume the area falls, so V/A rises; its fixed point is a surface of constant mean curvature
+  // through the ring (a spherical cap). The stiffness matrix is frozen at the smoothed surface (conformalized
+  // MCF: no singularities, and one factorization for every step). Features are held by soft anchors.
+  result.flowSteps = 0;
+  result.flowStop = "off";
+  Mesh current = withPositions(surface, x);
+  SurfaceMeasures measures = measureOpenSurface(current, opening, ring.centre);
+  if (params.volumeToArea > 0 && params.maxFlowSteps > 0) {
+    SparseMatrix flowStiffness;
+    Eigen::VectorXd flowMass;
+    cotangentMatrices(current, flowStiffness, flowMass);
+    const double step = 1e-3 * params.volumeToArea;
+    const double flowAnchor = 1e4;  // per unit area and time: strong next to the curvature scale of the flow
+    Eigen::VectorXd flowAnchorWeight(n);
+    for (int v = 0; v < n; ++v) flowAnchorWeight[v] = onFeature[v] ? step * flowAnchor * flowMass[v] : 0;
+    SparseMatrix flowMatrix = step * flowStiffness;
+    Eigen::VectorXd diagonal = flowMass + flowAnchorWeight;
+    for (int v = 0; v < n; ++v) flowMatrix.coeffRef(v, v) += diagonal[v];
+    SparseMatrix flowFree, flowCoupling;
+    splitSystem(flowMatrix, freeIndex, freeCount, fixedCount, fixedIndex, flowFree, flowCoupling);
+    Eigen::SimplicialLDLT<SparseMatrix> flowSolver(flowFree);
+    if (flowSolver.info() != Eigen::Success)
+      return cannotBuild("the flow system could not be factored (degenerate triangles?); re-run intake");
+    Positions coupled = flowCoupling * fixedTargets;
+    Eigen::VectorXd allowed(n);
+    for (int v = 0; v < n; ++v) allowed[v] = std::max(params.maxDistance, smoothedDistance[v]);
+    result.flowStop = "steps";
+    for (int k = 0; k < params.maxFlowSteps; ++k) {
+      Positions normals = vertexNormals(surface, x);
+      Positions curvature = flowStiffness * x;  // 2H n Mᵢ
+      double pressure = 0, freeArea = 0;
+      for (int v = 0; v < n; ++v)
+        if (freeIndex[v] >= 0) {
+          pressure += curvature.row(v).dot(normals.row(v));
+          freeArea += flowMass[v];
+        }
+      pressure /= freeArea;
+      Positions right = flowMass.asDiagonal() * (x + step * pressure * normals);
+      right += flowAnchorWeight.asDiagonal() * input;
+      Positions freeRightFlow(freeCount, 3);
+      for (int v = 0; v < n; ++v)
+        if (freeIndex[v] >= 0) freeRightFlow.row(freeIndex[v]) = right.row(v);
+      freeRightFlow -= coupled;
+      Positions next = assemble(flowSolver.solve(freeRightFlow));
+      if (!next.allFinite()) break;
+      // The largest part of the step that keeps every vertex inside its allowance.
+      double fractionTaken = 0;
+      for (double fraction : {1.0, 0.5, 0.25}) {
+        Positions trial = x + fraction * (next - x);
+        if (((distances(trial) - allowed).array() <= 1e-12).all()) {
+          fractionTaken = fraction;
+          next = trial;
+          break;
+        }
+      }
+      if (fractionTaken == 0) {
+        result.flowStop = "distance bound";
+        break;
+      }
+      SurfaceMeasures nextMeasures = measureOpenSurface(withPositions(surface, next), opening, ring.centre);
+      if (!(nextMeasures.volumeToArea > measures.volumeToArea)) {
+        result.flowStop = "no gain";
+        break;
+      }
+      x = next;
+      measures = nextMeasures;
+      ++result.flowSteps;
+      if (fractionTaken < 1) {
+        result.flowStop = "distance bound";
+        break;
+      }
+    }
+  }
+
+  result.surface = withPositions(surface, x);
+  result.after = measureOpenSurface(result.surface, opening, ring.centre);
+  Eigen::VectorXd distance = distances(x);
+  result.vertexDistance.assign(distance.data(), distance.data() + n);
+  result.maxDistance = distance.maxCoeff();
+  result.rmsDistance = std::sqrt(distance.squaredNorm() / n);
+  for (int v = 0; v < n; ++v)
+    if (freeIndex[v] >= 0) result.maxDistanceAwayFromRing = std::max(result.maxDistanceAwayFromRing, distance[v]);
+  return result;
+}
+
+}  // namespace sky

@@ -1,0 +1,392 @@
+// cutOpen: exact clipping, the opening count, errors with suggestions, the automatic height.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/cut.h"
+#include "core/prepare.h"
+#include "support/test_support.h"
+
+namespace {
+
+// A tiny OBJ reader for these tests (v and f lines; polygons fanned; vertices welded by exact position),
+// so the shape stages can be tested on the real meshes without depending on the intake stage.
+sky::Mesh loadObj(const std::string& relative) {
+  sky::Mesh mesh;
+  auto bytes = skytest::readFile(skytest::testdataPath(relative));
+  if (!bytes) return mesh;
+  std::string text(bytes->begin(), bytes->end());
+  std::istringstream in(text);
+  std::string line;
+  std::vector<int> weld;
+  std::map<std::array<double, 3>, int> byPosition;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string kind;
+    words >> kind;
+    if (kind == "v") {
+      std::array<double, 3> p{};
+      words >> p[0] >> p[1] >> p[2];
+      auto [it, added] = byPosition.emplace(p, mesh.vertexCount());
+      if (added) mesh.positions.emplace_back(p[0], p[1], p[2]);
+      weld.push_back(it->second);
+    } else if (kind == "f") {
+      std::vector<int> polygon;
+      std::string corner;
+      while (words >> corner) {
+        int index = std::stoi(corner.substr(0, corner.find('/')));
+        polygon.push_back(weld[index > 0 ? index - 1 : static_cast<int>(weld.size()) + index]);
+      }
+      for (size_t k = 2; k < polygon.size(); ++k) {
+        sky::Triangle t{polygon[0], polygon[k - 1], polygon[k]};
+        if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) mesh.triangles.push_back(t);
+      }
+    }
+  }
+  return mesh;
+}
+// An icosphere of the given radius centred at (0, 0, radius): subdivided `levels` times, outward.
+sky::Mesh icosphere(double radius, int levels) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  sky::Mesh mesh;
+  for (auto p : std::vector<sky::Vec3>{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                       {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}})
+    mesh.positions.push_back(p.normalized());
+  mesh.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                    {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<int, int>, int> middle;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      auto it = middle.find(key);
+      if (it != middle.end()) return it->second;
+      mesh.positions.push_back((mesh.positions[a] + mesh.positions[b]).normalized());
+      return middle[key] = mesh.vertexCount() - 1;
+    };
+    std::vector<sky::Triangle> finer;
+    for (const auto& tri : mesh.triangles) {
+      int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
+      finer.push_back({tri[0], ab, ca});
+      finer.push_back({tri[1], bc, ab});
+      finer.push_back({tri[2], ca, bc});
+      finer.push_back({ab, bc, ca});
+    }
+    mesh.triangles = std::move(finer);
+  }
+  for (auto& p : mesh.positions) p = radius * p + sky::Vec3(0, 0, radius);
+  return mesh;
+}
+
+// The boundary of a union of unit voxels (outward quads, split in two), scaled by `scale`.
+sky::Mesh voxels(const std::set<std::array<int, 3>>& filled, double scale) {
+  sky::Mesh mesh;
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](std::array<int, 3> p) {
+    auto [it, added] = index.emplace(p, mesh.vertexCount());
+    if (added) mesh.positions.emplace_back(scale * p[0], scale * p[1], scale * p[2]);
+    return it->second;
+  };
+  for (const auto& cell : filled)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sign : {-1, 1}) {
+        auto neighbour = cell;
+        neighbour[axis] += sign;
+        if (filled.count(neighbour)) continue;
+        int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        std::array<int, 3> base = cell;
+        if (sign > 0) base[axis] += 1;
+        std::array<std::array<int, 3>, 4> corners{base, base, base, base};
+        corners[1][u] += 1;
+        corners[2][u] += 1, corners[2][v] += 1;
+        corners[3][v] += 1;
+        if (sign < 0) std::swap(corners[1], corners[3]);  // (u × v) is +axis: reverse for the minus side
+        int q[4];
+        for (int k = 0; k < 4; ++k) q[k] = vertex(corners[k]);
+        mesh.triangles.push_back({q[0], q[1], q[2]});
+        mesh.triangles.push_back({q[0], q[2], q[3]});
+      }
+  return mesh;
+}
+
+// A standing torus (its axis along y), height 1 from z = 0, tube radius `tube`.
+sky::Mesh standingTorus(double tube, int around, int roundTube) {
+  const double major = 0.5 - tube;
+  sky::Mesh mesh;
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < roundTube; ++j) {
+      double u = 2 * M_PI * i / around, v = 2 * M_PI * j / roundTube;
+      sky::Vec3 p((major + tube * std::cos(v)) * std::cos(u), (major + tube * std::cos(v)) * std::sin(u), tube * std::sin(v));
+      mesh.positions.emplace_back(p.x(), -p.z(), p.y() + 0.5);  // a rotation about x: the axis becomes y
+    }
+  auto id = [&](int i, int j) { return (i % around) * roundTube + (j % roundTube); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < roundTube; ++j) {
+      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return mesh;
+}
+
+double minimumEdge(const sky::Mesh& mesh) {
+  double shortest = INFINITY;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) shortest = std::min(shortest, (mesh.positions[t[k]] - mesh.positions[t[(k + 1) % 3]]).norm());
+  return shortest;
+}
+
+double meanEdge(const sky::Mesh& mesh) {
+  double total = 0;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) total += (mesh.positions[t[k]] - mesh.positions[t[(k + 1) % 3]]).norm();
+  return total / (3.0 * mesh.triangleCount());
+}
+
+TEST(Cut, SphereOpeningHasTheAnalyticRadius) {
+  const double radius = 0.5;
+  sky::Mesh sphere = icosphere(radius, 5);  // 20480 triangles, height 1
+  for (double h : {0.1, 0.25, 0.4}) {
+    sky::CutParams params;
+    params.heightFraction = h;
+    auto cut = sky::cutOpen(sphere, params);
+    ASSERT_TRUE(cut.ok()) << cut.error().message;
+    double expected = std::sqrt(radius * radius - (radius - h) * (radius - h));
+    ASSERT_GE(cut->opening.size(), 20u);
+    // Every opening point lies on the plane, on a chord of the sphere: inside the circle by at most the sagitta.
+    for (int v : cut->opening) {
+      const auto& p = cut->surface.positions[v];
+      EXPECT_NEAR(p.z(), h, 1e-12);
+      EXPECT_NEAR(std::hypot(p.x(), p.y()), expected, 0.002);
+    }
+    EXPECT_NEAR(cut->openingRadius, expected, 0.002);
+    EXPECT_FALSE(cut->automatic);
+    EXPECT_EQ(cut->planeNormal, sky::Vec3::UnitZ());
+    EXPECT_NEAR(cut->planeOffset, h, 1e-12);
+    // Nothing below the plane is kept.
+    for (const auto& p : cut->surface.positions) EXPECT_GE(p.z(), h - 1e-12);
+    // The kept area matches the spherical cap's 2πR(2R − h), to the resolution of the mesh.
+    EXPECT_NEAR(sky::surfaceArea(cut->surface), 2 * M_PI * radius * (2 * radius - h), 0.01);
+  }
+}
+
+TEST(Cut, PlaneAlongEdgesCutsCleanly) {
+  // A tower of four cubes, height 1: the plane z = 0.5 runs through vertices and along edges.
+  sky::Mesh tower = voxels({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}, 0.25);
+  sky::CutParams params;
+  params.heightFraction = 0.5;
+  auto cut = sky::cutOpen(tower, params);
+  ASSERT_TRUE(cut.ok()) << cut.error().message;
+  EXPECT_EQ(cut->splitTriangles, 0);
+  EXPECT_EQ(cut->snappedVertices, 0);
+  EXPECT_EQ(cut->opening.size(), 4u);
+  EXPECT_EQ(cut->surface.triangleCount(), 2 + 4 * 2 * 2);  // the top and two cubes' sides
+  EXPECT_NEAR(sky::surfaceArea(cut->surface), 0.0625 + 8 * 0.0625, 1e-12);
+  EXPECT_NEAR(minimumEdge(cut->surface), 0.25, 1e-12);
+}
+
+TEST(Cut, NearVertexPlanesLeaveNoSlivers) {
+  sky::Mesh sphere = icosphere(0.5, 4);
+  const double typical = meanEdge(sphere);
+  // Heights just above and below rings of vertices, where clipping without snapping makes needles.
+  for (double h = 0.05; h < 0.95; h += 0.0137) {
+    sky::CutParams params;
+    params.heightFraction = h;
+    auto cut = sky::cutOpen(sphere, params);
+    ASSERT_TRUE(cut.ok()) << h << ": " << cut.error().message;
+    EXPECT_GT(minimumEdge(cut->surface), 0.03 * typical) << "at " << h;
+    auto topology = sky::edgeTopology(cut->surface);
+    EXPECT_EQ(sky::boundaryLoops(cut->surface, topology).size(), 1u);
+    for (const auto& faces : topology.edgeTriangles) EXPECT_LE(faces.size(), 2u);
+  }
+}
+
+// An arch: two legs (the lower half) under a bar, refined to a working resolution (the snapping distance
+// follows the edge length, so a 20-triangle arch would snap whole faces).
+sky::Mesh arch() {
+  sky::PrepareParams params;
+  params.up = "+z";
+  params.targetTriangles = 8000;
+  return sky::prepareMesh(voxels({{0, 0, 0}, {2, 0, 0}, {0, 0, 1}, {1, 0, 1}, {2, 0, 1}}, 0.5), params)->mesh;
+}
+
+TEST(Cut, TwoOpeningsGiveAnErrorWithAHeightThatWorks) {
+  // Below 50% the plane cuts both legs.
+  sky::Mesh arch = ::arch();
+  sky::CutParams params;
+  params.heightFraction = 0.25;
+  auto counted = sky::countCut(arch, 0.25, params);
+  EXPECT_EQ(counted.openings, 2);
+  EXPECT_EQ(counted.components, 1);
+  auto cut = sky::cutOpen(arch, params);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_EQ(cut.error().kind, sky::Error::Kind::CannotBuild);
+  const std::string& message = cut.error().message;
+  EXPECT_NE(message.find("the cut at 25% leaves 2 openings"), std::string::npos) << message;
+  EXPECT_NE(message.find("try a height of 50%"), std::string::npos) << message;
+  params.heightFraction = 0.5;
+  auto above = sky::cutOpen(arch, params);
+  ASSERT_TRUE(above.ok()) << above.error().message;
+  // The opening is the bar's whole underside, a 1.5 × 0.5 rectangle.
+  double length = 0;
+  for (size_t i = 0; i < above->opening.size(); ++i)
+    length += (above->surface.positions[above->opening[i]] -
+               above->surface.positions[above->opening[(i + 1) % above->opening.size()]]).norm();
+  EXPECT_NEAR(length, 4.0, 1e-9);
+}
+
+TEST(Cut, AutomaticHeightIsTheLowestThatWorks) {
+  sky::Mesh arch = ::arch();
+  auto cut = sky::cutOpen(arch, sky::CutParams{});
+  ASSERT_TRUE(cut.ok()) << cut.error().message;
+  EXPECT_TRUE(cut->automatic);
+  EXPECT_DOUBLE_EQ(cut->heightFraction, 0.5);
+  ASSERT_FALSE(cut->tried.empty());
+  EXPECT_EQ(cut->tried.front().second, 2);  // 2% cuts both legs
+  auto sphere = sky::cutOpen(icosphere(0.5, 3), sky::CutParams{});
+  ASSERT_TRUE(sphere.ok());
+  EXPECT_DOUBLE_EQ(sphere->heightFraction, 0.02);
+}
+
+TEST(Cut, HandleIsReportedAsSuch) {
+  // A torus lying flat: every plane leaves two openings (inside and outside the hole) or none.
+  sky::Mesh flat = standingTorus(0.15, 64, 24);
+  for (auto& p : flat.positions) p = sky::Vec3(p.x(), -(p.z() - 0.5), p.y() + 0.15);  // axis y → z, rotating
+  ASSERT_GT(sky::signedVolume(flat), 0);
+  auto cut = sky::cutOpen(flat, sky::CutParams{});
+  ASSERT_FALSE(cut.ok());
+  EXPECT_EQ(cut.error().kind, sky::Error::Kind::CannotBuild);
+  EXPECT_NE(cut.error().message.find("handle"), std::string::npos) << cut.error().message;
+  EXPECT_EQ(sky::countCut(flat, 0.5, sky::CutParams{}).openings, 2);
+  // A standing ring keeps its handle under any cut below the hole; the lowest good cut is above it.
+  sky::Mesh standing = standingTorus(0.15, 64, 24);
+  auto low = sky::countCut(standing, 0.1, sky::CutParams{});
+  EXPECT_EQ(low.openings, 1);
+  EXPECT_EQ(low.genus, 1);
+  auto above = sky::cutOpen(standing, sky::CutParams{});
+  ASSERT_TRUE(above.ok()) << above.error().message;
+  EXPECT_GT(above->heightFraction, 0.7);  // the hole reaches 0.5 + (0.35 − 0.15)
+}
+
+TEST(Cut, HoleAboveThePlaneIsAnErrorThatSaysWhere) {
+  sky::Mesh sphere = icosphere(0.5, 3);
+  std::vector<int> keep;
+  for (int t = 0; t < sphere.triangleCount(); ++t) {
+    const auto& tri = sphere.triangles[t];
+    double top = std::max({sphere.positions[tri[0]].z(), sphere.positions[tri[1]].z(), sphere.positions[tri[2]].z()});
+    if (sphere.positions[tri[0]].z() < 0.97 || sphere.positions[tri[1]].z() < 0.97 || sphere.positions[tri[2]].z() < 0.97 || top < 0.97)
+      keep.push_back(t);
+  }
+  sky::Mesh open = sky::subMesh(sphere, keep);
+  sky::CutParams params;
+  params.heightFraction = 0.3;
+  auto cut = sky::cutOpen(open, params);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.error().message.find("hole"), std::string::npos) << cut.error().message;
+  EXPECT_NE(cut.error().message.find("of the height"), std::string::npos) << cut.error().message;
+  // A hole below the plane is cut away and does not matter.
+  for (auto& p : open.positions) p = sky::Vec3(p.x(), -p.y(), 1 - p.z());  // upside down (a rotation)
+  auto below = sky::cutOpen(open, params);
+  ASSERT_TRUE(below.ok()) << below.error().message;
+  auto count = sky::countCut(open, 0.3, params);
+  EXPECT_EQ(count.holesAbove, 0);
+  EXPECT_EQ(count.openings, 1);
+}
+
+TEST(Cut, TiltedPlaneLeavesAPlanarOpening) {
+  sky::Mesh sphere = icosphere(0.5, 4);
+  sky::CutParams params;
+  params.heightFraction = 0.3;
+  params.tiltDegrees = 10;
+  params.tiltAzimuthDegrees = 90;
+  auto cut = sky::cutOpen(sphere, params);
+  ASSERT_TRUE(cut.ok()) << cut.error().message;
+  sky::Vec3 expected(0, std::sin(10 * M_PI / 180), std::cos(10 * M_PI / 180));
+  EXPECT_NEAR((cut->planeNormal - expected).norm(), 0, 1e-12);
+  for (int v : cut->opening) EXPECT_NEAR(cut->planeNormal.dot(cut->surface.positions[v]), cut->planeOffset, 1e-12);
+}
+
+TEST(Cut, BadParametersAreErrors) {
+  sky::Mesh sphere = icosphere(0.5, 2);
+  sky::CutParams params;
+  params.heightFraction = 1.5;
+  auto cut = sky::cutOpen(sphere, params);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_EQ(cut.error().kind, sky::Error::Kind::BadArgument);
+}
+
+// The automatic heights on the real meshes (natural up axis), against the counts in ALGORITHMS.md §2.
+struct RealCut {
+  const char* file;
+  const char* up;
+  double low, high;  // where the automatic height must land
+};
+
+class RealMeshCut : public ::testing::TestWithParam<RealCut> {};
+
+TEST_P(RealMeshCut, AutomaticHeight) {
+  SKY_REQUIRE_TESTDATA();
+  const RealCut& real = GetParam();
+  sky::Mesh model = loadObj(real.file);
+  ASSERT_GT(model.triangleCount(), 0);
+  sky::PrepareParams prepare;
+  prepare.up = real.up;
+  auto prepared = sky::prepareMesh(model, prepare);
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  auto start = std::chrono::steady_clock::now();
+  auto cut = sky::cutOpen(prepared->mesh, sky::CutParams{});
+  double automaticMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(cut.ok()) << real.file << ": " << cut.error().message;
+  EXPECT_GE(cut->heightFraction, real.low) << real.file;
+  EXPECT_LE(cut->heightFraction, real.high) << real.file;
+  sky::CutParams fixed;
+  fixed.heightFraction = cut->heightFraction;
+  start = std::chrono::steady_clock::now();
+  auto again = sky::cutOpen(prepared->mesh, fixed);
+  double fixedMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->surface.triangleCount(), cut->surface.triangleCount());
+  std::cout << real.file << ": auto " << 100 * cut->heightFraction << "% (" << automaticMs << " ms), fixed cut "
+            << fixedMs << " ms on " << prepared->mesh.triangleCount() << " triangles, opening radius "
+            << cut->openingRadius << " of " << cut->lanternRadius << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    TestData, RealMeshCut,
+    ::testing::Values(RealCut{"good/odedstein-meshes/spot.obj", "+y", 0.15, 0.25},
+                      RealCut{"good/odedstein-meshes/penguin.obj", "+y", 0.05, 0.12},
+                      RealCut{"good/odedstein-meshes/koala.obj", "+y", 0.30, 0.42},
+                      RealCut{"good/trimesh/capsule.obj", "+z", 0.02, 0.02},
+                      RealCut{"good/common-3d-test-models/fandisk.obj", "+y", 0.02, 0.05}));
+
+TEST(Cut, RealMeshCountsMatchTheTable) {
+  SKY_REQUIRE_TESTDATA();
+  // ALGORITHMS.md §2: openings at 2/5/10/15/20/25/30/40% for spot and penguin (natural up axis).
+  std::vector<double> heights{0.02, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.40};
+  struct Row { const char* file; std::vector<int> openings; };
+  for (const Row& row : {Row{"good/odedstein-meshes/spot.obj", {4, 4, 4, 5, 1, 1, 1, 1}},
+                         Row{"good/odedstein-meshes/penguin.obj", {2, 2, 1, 1, 1, 1, 3, 3}}}) {
+    auto prepared = sky::prepareMesh(loadObj(row.file), sky::PrepareParams{});
+    ASSERT_TRUE(prepared.ok());
+    for (size_t i = 0; i < heights.size(); ++i)
+      EXPECT_EQ(sky::countCut(prepared->mesh, heights[i], sky::CutParams{}).openings, row.openings[i])
+          << row.file << " at " << heights[i];
+  }
+}
+
+TEST(Cut, QuadknotHasAHandle) {
+  SKY_REQUIRE_TESTDATA();
+  auto prepared = sky::prepareMesh(loadObj("good/trimesh/quadknot.obj"), sky::PrepareParams{});
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  auto cut = sky::cutOpen(prepared->mesh, sky::CutParams{});
+  ASSERT_FALSE(cut.ok());
+  EXPECT_EQ(cut.error().kind, sky::Error::Kind::CannotBuild);
+  EXPECT_NE(cut.error().message.find("handle"), std::string::npos) << cut.error().message;
+}
+
+}  // namespace

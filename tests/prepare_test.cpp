@@ -1,0 +1,198 @@
+// prepareMesh: the lantern frame (rotation, translation, scale) and the working resolution.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <array>
+#include <chrono>
+#include <map>
+#include <sstream>
+
+#include "core/prepare.h"
+#include "support/test_support.h"
+
+namespace {
+
+// A tiny OBJ reader for these tests (v and f lines; polygons fanned; vertices welded by exact position),
+// so the shape stages can be tested on the real meshes without depending on the intake stage.
+sky::Mesh loadObj(const std::string& relative) {
+  sky::Mesh mesh;
+  auto bytes = skytest::readFile(skytest::testdataPath(relative));
+  if (!bytes) return mesh;
+  std::string text(bytes->begin(), bytes->end());
+  std::istringstream in(text);
+  std::string line;
+  std::vector<int> weld;
+  std::map<std::array<double, 3>, int> byPosition;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string kind;
+    words >> kind;
+    if (kind == "v") {
+      std::array<double, 3> p{};
+      words >> p[0] >> p[1] >> p[2];
+      auto [it, added] = byPosition.emplace(p, mesh.vertexCount());
+      if (added) mesh.positions.emplace_back(p[0], p[1], p[2]);
+      weld.push_back(it->second);
+    } else if (kind == "f") {
+      std::vector<int> polygon;
+      std::string corner;
+      while (words >> corner) {
+        int index = std::stoi(corner.substr(0, corner.find('/')));
+        polygon.push_back(weld[index > 0 ? index - 1 : static_cast<int>(weld.size()) + index]);
+      }
+      for (size_t k = 2; k < polygon.size(); ++k) {
+        sky::Triangle t{polygon[0], polygon[k - 1], polygon[k]};
+        if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) mesh.triangles.push_back(t);
+      }
+    }
+  }
+  return mesh;
+}
+
+// A 2 × 3 × 4 box from (1, 2, 3), outward, 12 triangles.
+sky::Mesh box() {
+  sky::Mesh mesh;
+  for (int i = 0; i < 8; ++i) mesh.positions.emplace_back(1 + 2.0 * (i & 1), 2 + 3.0 * ((i >> 1) & 1), 3 + 4.0 * ((i >> 2) & 1));
+  int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (auto& q : quads) {
+    mesh.triangles.push_back({q[0], q[1], q[2]});
+    mesh.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return mesh;
+}
+
+TEST(Prepare, UpRotationsAreProperAndTakeTheAxisToZ) {
+  std::map<std::string, sky::Vec3> axes{{"+x", sky::Vec3::UnitX()}, {"-x", -sky::Vec3::UnitX()},
+                                        {"+y", sky::Vec3::UnitY()}, {"-y", -sky::Vec3::UnitY()},
+                                        {"+z", sky::Vec3::UnitZ()}, {"-z", -sky::Vec3::UnitZ()}};
+  for (const auto& [name, axis] : axes) {
+    auto rotation = sky::upRotation(name);
+    ASSERT_TRUE(rotation.ok()) << name;
+    EXPECT_NEAR(rotation->determinant(), 1.0, 1e-12) << name;
+    EXPECT_NEAR(((*rotation) * axis - sky::Vec3::UnitZ()).norm(), 0.0, 1e-12) << name;
+  }
+  auto bad = sky::upRotation("up");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().kind, sky::Error::Kind::BadArgument);
+  EXPECT_NE(bad.error().message.find("+x"), std::string::npos);
+}
+
+TEST(Prepare, LanternFrameIsUnitHeightOnTheAxis) {
+  sky::PrepareParams params;
+  params.up = "+y";
+  params.targetTriangles = 12;  // keep the box as it is
+  auto prepared = sky::prepareMesh(box(), params);
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  EXPECT_EQ(prepared->method, "kept");
+  EXPECT_DOUBLE_EQ(prepared->modelHeight, 3.0);  // the y extent
+  auto frame = sky::boundingBox(prepared->mesh);
+  EXPECT_NEAR(frame.min.z(), 0.0, 1e-12);
+  EXPECT_NEAR(frame.max.z(), 1.0, 1e-12);
+  EXPECT_NEAR(frame.min.x() + frame.max.x(), 0.0, 1e-12);
+  EXPECT_NEAR(frame.min.y() + frame.max.y(), 0.0, 1e-12);
+  // The recorded transform maps each model vertex to its lantern-frame vertex, and keeps the orientation.
+  sky::Mesh model = box();
+  for (int v = 0; v < model.vertexCount(); ++v) {
+    sky::Vec3 mapped = prepared->scale * (prepared->rotation * model.positions[v]) + prepared->offset;
+    EXPECT_NEAR((mapped - prepared->mesh.positions[v]).norm(), 0.0, 1e-12);
+  }
+  EXPECT_NEAR(sky::signedVolume(prepared->mesh), 24.0 / 27.0, 1e-12);  // 2·3·4 / 3³, still positive
+}
+
+TEST(Prepare, ZeroHeightAndEmptyMeshesAreErrors) {
+  sky::Mesh flat = box();
+  for (auto& p : flat.positions) p.z() = 0;
+  sky::PrepareParams params;
+  params.up = "+z";
+  auto result = sky::prepareMesh(flat, params);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.error().message.find("up axis"), std::string::npos);
+  EXPECT_FALSE(sky::prepareMesh(sky::Mesh{}, params).ok());
+}
+
+TEST(Prepare, CoarseBoxIsRefinedWithoutChangingItsShape) {
+  sky::PrepareParams params;
+  params.up = "+z";
+  auto prepared = sky::prepareMesh(box(), params);
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  EXPECT_EQ(prepared->method, "refined");
+  EXPECT_EQ(prepared->inputTriangles, 12);
+  EXPECT_NEAR(prepared->workingTriangles, 20000, 0.2 * 20000);
+  const sky::Mesh& mesh = prepared->mesh;
+  // Every vertex still lies on the box (0.5 × 0.75 × 1 in the frame), area and volume are exact.
+  for (const auto& p : mesh.positions) {
+    double onFace = std::min({std::abs(std::abs(p.x()) - 0.25), std::abs(std::abs(p.y()) - 0.375),
+                              std::abs(p.z()), std::abs(p.z() - 1)});
+    EXPECT_LT(onFace, 1e-12);
+  }
+  EXPECT_NEAR(sky::surfaceArea(mesh), 2 * (0.5 * 0.75 + 0.5 * 1 + 0.75 * 1), 1e-9);
+  EXPECT_NEAR(sky::signedVolume(mesh), 0.375, 1e-9);
+  auto topology = sky::edgeTopology(mesh);
+  EXPECT_TRUE(sky::boundaryLoops(mesh, topology).empty());
+  for (const auto& faces : topology.edgeTriangles) ASSERT_EQ(faces.size(), 2u);
+  // Fine enough to be smoothed: no edge longer than a tenth of the height.
+  double longest = 0;
+  for (const auto& e : topology.edges) longest = std::max(longest, (mesh.positions[e[0]] - mesh.positions[e[1]]).norm());
+  EXPECT_LT(longest, 0.1);
+}
+
+TEST(Prepare, KoalaIsDecimatedToTheWorkingResolution) {
+  SKY_REQUIRE_TESTDATA();
+  sky::Mesh koala = loadObj("good/odedstein-meshes/koala.obj");
+  ASSERT_EQ(koala.triangleCount(), 99994);
+  sky::PrepareParams params;  // +y, 20000
+  auto start = std::chrono::steady_clock::now();
+  auto prepared = sky::prepareMesh(koala, params);
+  double milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  std::cout << "koala 99994 -> " << prepared->workingTriangles << " triangles in " << milliseconds << " ms\n";
+  EXPECT_EQ(prepared->method, "decimated");
+  EXPECT_NEAR(prepared->workingTriangles, 20000, 0.2 * 20000);
+  EXPECT_NEAR(prepared->modelHeight, 5.3665, 1e-3);  // the y extent in the manifest
+  const sky::Mesh& mesh = prepared->mesh;
+  auto frame = sky::boundingBox(mesh);
+  EXPECT_NEAR(frame.min.z(), 0.0, 1e-12);
+  EXPECT_NEAR(frame.max.z(), 1.0, 0.01);
+  auto topology = sky::edgeTopology(mesh);
+  EXPECT_TRUE(sky::boundaryLoops(mesh, topology).empty());
+  // The decimated koala keeps its volume within 1% (quadrics put vertices where the surface was).
+  sky::Mesh original = koala;
+  for (auto& p : original.positions) p = prepared->scale * (prepared->rotation * p) + prepared->offset;
+  EXPECT_NEAR(sky::signedVolume(mesh) / sky::signedVolume(original), 1.0, 0.01);
+}
+
+TEST(Prepare, DecimationKeepsHolesExactly) {
+  SKY_REQUIRE_TESTDATA();
+  sky::Mesh penguin = loadObj("good/odedstein-meshes/penguin.obj");
+  ASSERT_GT(penguin.triangleCount(), 6000);
+  // Open the penguin at the bottom: drop every triangle with a vertex below 3% of its height (y is up).
+  auto box = sky::boundingBox(penguin);
+  double cut = box.min.y() + 0.03 * box.extent().y();
+  std::vector<int> keep;
+  for (int t = 0; t < penguin.triangleCount(); ++t) {
+    const auto& tri = penguin.triangles[t];
+    if (penguin.positions[tri[0]].y() > cut && penguin.positions[tri[1]].y() > cut && penguin.positions[tri[2]].y() > cut)
+      keep.push_back(t);
+  }
+  sky::Mesh open = sky::subMesh(penguin, keep);
+  auto openTopology = sky::edgeTopology(open);
+  auto holes = sky::boundaryLoops(open, openTopology);
+  ASSERT_GE(holes.size(), 1u);
+  size_t boundaryVertices = 0;
+  for (auto& loop : holes) boundaryVertices += loop.size();
+
+  sky::PrepareParams params;
+  params.targetTriangles = 2000;
+  auto prepared = sky::prepareMesh(open, params);
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  EXPECT_EQ(prepared->method, "decimated");
+  EXPECT_NEAR(prepared->workingTriangles, 2000, 400);
+  auto topology = sky::edgeTopology(prepared->mesh);
+  auto after = sky::boundaryLoops(prepared->mesh, topology);
+  ASSERT_EQ(after.size(), holes.size());
+  size_t afterVertices = 0;
+  for (auto& loop : after) afterVertices += loop.size();
+  EXPECT_EQ(afterVertices, boundaryVertices);
+}
+
+}  // namespace
