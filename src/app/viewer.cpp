@@ -1,0 +1,231 @@
+// Orbit camera and mesh renderer of the 3D view (see viewer.h).
+#include "app/viewer.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace sky::app {
+namespace {
+
+constexpr float kMaxPitch = 1.55f;  // just short of the poles, where yaw would flip the view
+
+const char* kVertexShader = R"(#version 300 es
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 barycentric;
+uniform mat4 viewProjection;
+out vec3 worldPosition;
+out vec3 worldNormal;
+out vec3 edgeCoordinates;
+void main() {
+  worldPosition = position;
+  worldNormal = normal;
+  edgeCoordinates = barycentric;
+  gl_Position = viewProjection * vec4(position, 1.0);
+}
+)";
+
+// Two-sided: an open lantern shows its inside, drawn darker so the opening reads as an opening.
+// The light rides above the eye, so whatever the user looks at is lit; the hemisphere term keeps the faces
+// that turn away from it readable (sky blue from above, a warm bounce from below, like a lantern at dusk).
+const char* kFragmentShader = R"(#version 300 es
+precision highp float;
+in vec3 worldPosition;
+in vec3 worldNormal;
+in vec3 edgeCoordinates;
+uniform vec3 eye;
+uniform vec3 paperColour;
+uniform float showEdges;
+out vec4 fragmentColour;
+void main() {
+  vec3 normal = normalize(worldNormal);
+  vec3 toEye = normalize(eye - worldPosition);
+  bool inside = !gl_FrontFacing;
+  if (inside) normal = -normal;
+  vec3 ambient = mix(vec3(0.32, 0.27, 0.24), vec3(0.50, 0.56, 0.72), 0.5 + 0.5 * normal.z);
+  vec3 toLight = normalize(toEye + vec3(0.0, 0.0, 0.5));
+  float diffuse = max(dot(normal, toLight), 0.0);
+  float specular = pow(max(dot(normal, normalize(toLight + toEye)), 0.0), 40.0) * 0.18;
+  vec3 base = inside ? paperColour * 0.5 : paperColour;
+  vec3 colour = base * (0.6 * ambient + 0.7 * diffuse) + vec3(specular);
+  if (showEdges > 0.5) {
+    vec3 coverage = smoothstep(vec3(0.0), 1.2 * fwidth(edgeCoordinates), edgeCoordinates);
+    float edge = 1.0 - min(min(coverage.x, coverage.y), coverage.z);
+    colour = mix(colour, colour * 0.6, edge);
+  }
+  fragmentColour = vec4(min(colour, vec3(1.0)), 1.0);
+}
+)";
+
+GLuint compileShader(GLenum kind, const char* source, std::string& message) {
+  const GLuint shader = glCreateShader(kind);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint compiled = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &compiled);
+  if (compiled == GL_TRUE) return shader;
+  char log[1024] = {};
+  glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+  message = std::string(kind == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log;
+  glDeleteShader(shader);
+  return 0;
+}
+
+Eigen::Matrix4f lookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, const Eigen::Vector3f& up) {
+  const Eigen::Vector3f forward = (target - eye).normalized();
+  const Eigen::Vector3f side = forward.cross(up).normalized();
+  const Eigen::Vector3f trueUp = side.cross(forward);
+  Eigen::Matrix4f view = Eigen::Matrix4f::Identity();
+  view.block<1, 3>(0, 0) = side.transpose();
+  view.block<1, 3>(1, 0) = trueUp.transpose();
+  view.block<1, 3>(2, 0) = -forward.transpose();
+  view(0, 3) = -side.dot(eye);
+  view(1, 3) = -trueUp.dot(eye);
+  view(2, 3) = forward.dot(eye);
+  return view;
+}
+
+}  // namespace
+
+Eigen::Vector3f OrbitCamera::eye() const {
+  const Eigen::Vector3f direction(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+  return target + distance * direction;
+}
+
+Eigen::Matrix4f OrbitCamera::view() const { return lookAt(eye(), target, Eigen::Vector3f::UnitZ()); }
+
+Eigen::Matrix4f OrbitCamera::projection(float aspect) const {
+  // Planes that hug the scene keep depth precision where the mesh is, however far the user zooms.
+  const float nearPlane = std::max(distance - 2.0f * sceneRadius, 0.01f * sceneRadius);
+  const float farPlane = distance + 2.0f * sceneRadius;
+  const float focal = 1.0f / std::tan(0.5f * verticalFieldOfView);
+  Eigen::Matrix4f projection = Eigen::Matrix4f::Zero();
+  projection(0, 0) = focal / aspect;
+  projection(1, 1) = focal;
+  projection(2, 2) = (farPlane + nearPlane) / (nearPlane - farPlane);
+  projection(2, 3) = 2.0f * farPlane * nearPlane / (nearPlane - farPlane);
+  projection(3, 2) = -1.0f;
+  return projection;
+}
+
+void fitToView(OrbitCamera& camera, const BoundingBox& box, float aspect) {
+  const Eigen::Vector3f centre = (0.5 * (box.min + box.max)).cast<float>();
+  const float radius = std::max(0.5f * static_cast<float>(box.diagonal()), 1e-6f);
+  // The bounding sphere must fit the narrower of the two fields of view, with a margin for the panels.
+  const float halfVertical = 0.5f * camera.verticalFieldOfView;
+  const float halfHorizontal = std::atan(std::tan(halfVertical) * aspect);
+  const float halfField = std::min(halfVertical, halfHorizontal);
+  camera.target = centre;
+  camera.sceneRadius = radius;
+  camera.distance = 1.1f * radius / std::sin(halfField);
+}
+
+void orbit(OrbitCamera& camera, float deltaX, float deltaY) {
+  constexpr float radiansPerPixel = 0.008f;
+  camera.yaw -= deltaX * radiansPerPixel;
+  camera.pitch = std::clamp(camera.pitch + deltaY * radiansPerPixel, -kMaxPitch, kMaxPitch);
+}
+
+void pan(OrbitCamera& camera, float deltaX, float deltaY, float viewportHeight) {
+  // One pixel of drag moves the target by one pixel's worth of the view at the target's depth.
+  const float unitsPerPixel =
+      2.0f * camera.distance * std::tan(0.5f * camera.verticalFieldOfView) / std::max(viewportHeight, 1.0f);
+  const Eigen::Matrix4f view = camera.view();
+  const Eigen::Vector3f side = view.block<1, 3>(0, 0).transpose();
+  const Eigen::Vector3f up = view.block<1, 3>(1, 0).transpose();
+  camera.target += unitsPerPixel * (-deltaX * side + deltaY * up);
+}
+
+void zoom(OrbitCamera& camera, float factor) {
+  camera.distance = std::clamp(camera.distance * factor, 0.05f * camera.sceneRadius, 50.0f * camera.sceneRadius);
+}
+
+MeshRenderer::~MeshRenderer() {
+  if (vertexBuffer_) glDeleteBuffers(1, &vertexBuffer_);
+  if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
+  if (program_) glDeleteProgram(program_);
+}
+
+bool MeshRenderer::create(std::string& message) {
+  const GLuint vertexShader = compileShader(GL_VERTEX_SHADER, kVertexShader, message);
+  if (!vertexShader) return false;
+  const GLuint fragmentShader = compileShader(GL_FRAGMENT_SHADER, kFragmentShader, message);
+  if (!fragmentShader) {
+    glDeleteShader(vertexShader);
+    return false;
+  }
+  program_ = glCreateProgram();
+  glAttachShader(program_, vertexShader);
+  glAttachShader(program_, fragmentShader);
+  glLinkProgram(program_);
+  glDeleteShader(vertexShader);
+  glDeleteShader(fragmentShader);
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program_, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) {
+    char log[1024] = {};
+    glGetProgramInfoLog(program_, sizeof log, nullptr, log);
+    message = std::string("shader program: ") + log;
+    return false;
+  }
+  viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
+  eyeLocation_ = glGetUniformLocation(program_, "eye");
+  colourLocation_ = glGetUniformLocation(program_, "paperColour");
+  edgesLocation_ = glGetUniformLocation(program_, "showEdges");
+
+  glGenVertexArrays(1, &vertexArray_);
+  glGenBuffers(1, &vertexBuffer_);
+  glBindVertexArray(vertexArray_);
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  constexpr GLsizei stride = 9 * sizeof(float);
+  for (GLuint attribute = 0; attribute < 3; ++attribute) {
+    glEnableVertexAttribArray(attribute);
+    glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(3 * attribute * sizeof(float))));
+  }
+  glBindVertexArray(0);
+  return true;
+}
+
+void MeshRenderer::upload(const Mesh& mesh) {
+  std::vector<float> vertices;
+  vertices.reserve(mesh.triangles.size() * 27);
+  static const float corners[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int triangle = 0; triangle < mesh.triangleCount(); ++triangle) {
+    const Eigen::Vector3f normal = triangleNormal(mesh, triangle).cast<float>();
+    for (int corner = 0; corner < 3; ++corner) {
+      const Eigen::Vector3f position = mesh.positions[mesh.triangles[triangle][corner]].cast<float>();
+      vertices.insert(vertices.end(), {position.x(), position.y(), position.z(), normal.x(), normal.y(), normal.z(),
+                                       corners[corner][0], corners[corner][1], corners[corner][2]});
+    }
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
+               GL_STATIC_DRAW);
+  vertexCount_ = static_cast<int>(vertices.size() / 9);
+}
+
+void MeshRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight,
+                        const ViewStyle& style) const {
+  if (!program_ || vertexCount_ == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
+  const float aspect = static_cast<float>(framebufferWidth) / static_cast<float>(framebufferHeight);
+  const Eigen::Matrix4f viewProjection = camera.projection(aspect) * camera.view();
+  const Eigen::Vector3f eye = camera.eye();
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(program_);
+  glUniformMatrix4fv(viewProjectionLocation_, 1, GL_FALSE, viewProjection.data());  // Eigen is column-major
+  glUniform3f(eyeLocation_, eye.x(), eye.y(), eye.z());
+  glUniform3f(colourLocation_, style.paperColour.x(), style.paperColour.y(), style.paperColour.z());
+  glUniform1f(edgesLocation_, style.showEdges ? 1.0f : 0.0f);
+  glBindVertexArray(vertexArray_);
+  glDrawArrays(GL_TRIANGLES, 0, vertexCount_);
+  glBindVertexArray(0);
+  glDisable(GL_DEPTH_TEST);
+}
+
+}  // namespace sky::app

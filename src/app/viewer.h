@@ -1,0 +1,68 @@
+// The 3D view: an orbit camera around +Z (the lantern frame's up axis) and a WebGL2 renderer that draws a
+// Mesh flat-shaded with two-sided Blinn–Phong over a sky/ground hemisphere light, edges optional
+// (barycentric wireframe, after Bærentzen et al. 2006, "Single-pass wireframe rendering").
+#pragma once
+#include <Eigen/Core>
+#include <GLES3/gl3.h>
+
+#include <string>
+
+#include "core/mesh.h"
+
+namespace sky::app {
+
+// Spherical coordinates around a target point; z is up. Angles in radians, lengths in model units.
+struct OrbitCamera {
+  Eigen::Vector3f target = Eigen::Vector3f::Zero();
+  float distance = 3.0f;
+  float yaw = 0.6f;     // around +Z, from +X
+  float pitch = 0.35f;  // elevation above the XY plane
+  float verticalFieldOfView = 0.75f;
+  float sceneRadius = 1.0f;  // of what was fitted: sets the clipping planes and the pan and zoom limits
+
+  Eigen::Vector3f eye() const;
+  Eigen::Matrix4f view() const;
+  Eigen::Matrix4f projection(float aspect) const;
+};
+
+// Frames the whole bounding box, looking from the current direction (a fresh camera's on first load).
+void fitToView(OrbitCamera& camera, const BoundingBox& box, float aspect);
+// Drags in CSS pixels of a viewport `viewportHeight` pixels tall.
+void orbit(OrbitCamera& camera, float deltaX, float deltaY);
+void pan(OrbitCamera& camera, float deltaX, float deltaY, float viewportHeight);
+// factor > 1 moves away.
+void zoom(OrbitCamera& camera, float factor);
+
+struct ViewStyle {
+  Eigen::Vector3f paperColour{0.96f, 0.58f, 0.24f};  // a warm lantern orange, lit from inside and out
+  Eigen::Vector3f backgroundColour{0.07f, 0.09f, 0.16f};
+  bool showEdges = true;
+};
+
+// GPU copy of one mesh and the program that draws it. Needs a current WebGL2 context.
+class MeshRenderer {
+ public:
+  MeshRenderer() = default;
+  MeshRenderer(const MeshRenderer&) = delete;
+  MeshRenderer& operator=(const MeshRenderer&) = delete;
+  ~MeshRenderer();
+
+  // Compiles the shaders; false (with the log in `message`) when the context refuses them.
+  bool create(std::string& message);
+  // Replaces what is drawn. Vertices are unshared so each face keeps its own normal: paper is flat.
+  void upload(const Mesh& mesh);
+  void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight, const ViewStyle& style) const;
+  int triangleCount() const { return vertexCount_ / 3; }
+
+ private:
+  GLuint program_ = 0;
+  GLuint vertexArray_ = 0;
+  GLuint vertexBuffer_ = 0;
+  GLint viewProjectionLocation_ = -1;
+  GLint eyeLocation_ = -1;
+  GLint colourLocation_ = -1;
+  GLint edgesLocation_ = -1;
+  int vertexCount_ = 0;
+};
+
+}  // namespace sky::app
