@@ -201,14 +201,18 @@ Result<FairingResult> fairSurface(const Mesh& surface, const std::vector<int>& o
   result.flowStop = "off";
   Mesh current = withPositions(surface, x);
   SurfaceMeasures measures = measureOpenSurface(current, opening, ring.centre);
+  result.smoothed = measures;
   if (params.volumeToArea > 0 && params.maxFlowSteps > 0) {
     SparseMatrix flowStiffness;
     Eigen::VectorXd flowMass;
     cotangentMatrices(current, flowStiffness, flowMass);
     const double step = 1e-3 * params.volumeToArea;
-    const double flowAnchor = 1e4;  // per unit area and time: strong next to the curvature scale of the flow
+    // Feature vertices and their one-ring (every vertex of a triangle at a crease) are anchored so strongly
+    // (10⁶ × their area: weaker anchors, 10³, still let fandisk's creases drift by ~3° over eight steps, the
+    // cotangent weights of thin triangles being large) that the creases keep their dihedral angles; the flow
+    // rounds everything else.
     Eigen::VectorXd flowAnchorWeight(n);
-    for (int v = 0; v < n; ++v) flowAnchorWeight[v] = onFeature[v] ? step * flowAnchor * flowMass[v] : 0;
+    for (int v = 0; v < n; ++v) flowAnchorWeight[v] = keepDetail[v] ? 1e6 * flowMass[v] : 0;
     SparseMatrix flowMatrix = step * flowStiffness;
     Eigen::VectorXd diagonal = flowMass + flowAnchorWeight;
     for (int v = 0; v < n; ++v) flowMatrix.coeffRef(v, v) += diagonal[v];
@@ -218,54 +222,54 @@ Result<FairingResult> fairSurface(const Mesh& surface, const std::vector<int>& o
     if (flowSolver.info() != Eigen::Success)
       return cannotBuild("the flow system could not be factored (degenerate triangles?); re-run intake");
     Positions coupled = flowCoupling * fixedTargets;
+    // ALGORITHMS.md stops the whole flow at the first vertex that would pass the bound; a horn or an ear
+    // (high curvature, fast under MCF) then blocks the rest of the surface at once. Instead each vertex is
+    // held at its bound (projected back onto the ball around where it started) and the rest keeps flowing.
     Eigen::VectorXd allowed(n);
     for (int v = 0; v < n; ++v) allowed[v] = std::max(params.maxDistance, smoothedDistance[v]);
     result.flowStop = "steps";
+    bool clamped = false;
     for (int k = 0; k < params.maxFlowSteps; ++k) {
       Positions normals = vertexNormals(surface, x);
-      Positions curvature = flowStiffness * x;  // 2H n Mᵢ
-      double pressure = 0, freeArea = 0;
+      Positions curvature = flowStiffness * x;  // 2H·n times the vertex area
+      // The pressure that keeps the volume of the moving part: the mean of 2H over the vertices that flow
+      // (creases would otherwise dominate it and inflate the flat faces).
+      double pressure = 0, flowingArea = 0;
       for (int v = 0; v < n; ++v)
-        if (freeIndex[v] >= 0) {
+        if (freeIndex[v] >= 0 && !keepDetail[v]) {
           pressure += curvature.row(v).dot(normals.row(v));
-          freeArea += flowMass[v];
+          flowingArea += flowMass[v];
         }
-      pressure /= freeArea;
+      if (flowingArea <= 0) break;
+      pressure /= flowingArea;
       Positions right = flowMass.asDiagonal() * (x + step * pressure * normals);
-      right += flowAnchorWeight.asDiagonal() * input;
+      right += flowAnchorWeight.asDiagonal() * x;
       Positions freeRightFlow(freeCount, 3);
       for (int v = 0; v < n; ++v)
         if (freeIndex[v] >= 0) freeRightFlow.row(freeIndex[v]) = right.row(v);
       freeRightFlow -= coupled;
       Positions next = assemble(flowSolver.solve(freeRightFlow));
       if (!next.allFinite()) break;
-      // The largest part of the step that keeps every vertex inside its allowance.
-      double fractionTaken = 0;
-      for (double fraction : {1.0, 0.5, 0.25}) {
-        Positions trial = x + fraction * (next - x);
-        if (((distances(trial) - allowed).array() <= 1e-12).all()) {
-          fractionTaken = fraction;
-          next = trial;
-          break;
+      bool clampedNow = false;
+      for (int v = 0; v < n; ++v) {
+        Eigen::RowVector3d offset = next.row(v) - input.row(v);
+        double length = offset.norm();
+        if (length > allowed[v]) {
+          next.row(v) = input.row(v) + offset * (allowed[v] / length);
+          clampedNow = true;
         }
       }
-      if (fractionTaken == 0) {
-        result.flowStop = "distance bound";
-        break;
-      }
       SurfaceMeasures nextMeasures = measureOpenSurface(withPositions(surface, next), opening, ring.centre);
-      if (!(nextMeasures.volumeToArea > measures.volumeToArea)) {
-        result.flowStop = "no gain";
+      if (!(nextMeasures.volumeToArea > measures.volumeToArea * (1 + 1e-5))) {
+        result.flowStop = clamped || clampedNow ? "distance bound" : "no gain";
         break;
       }
+      clamped = clamped || clampedNow;
       x = next;
       measures = nextMeasures;
       ++result.flowSteps;
-      if (fractionTaken < 1) {
-        result.flowStop = "distance bound";
-        break;
-      }
     }
+    if (result.flowStop == "steps" && clamped) result.flowStop = "steps (some vertices at the distance bound)";
   }
 
   result.surface = withPositions(surface, x);

@@ -29,7 +29,7 @@ struct FairingResult {
   Mesh surface;
   std::vector<int> opening;          // the same vertex cycle, now on the ring
   std::vector<char> featureEdge;     // per edge of edgeTopology(surface), found on the input
-  SurfaceMeasures before, after;       // see measure.h
+  SurfaceMeasures before, smoothed, after;  // see measure.h; smoothed = after step 1, before the flow
   double maxDistance = 0, rmsDistance = 0;  // from the input, over the vertices
   double maxDistanceAwayFromRing = 0;       // the same, leaving out the ring's own move
   std::vector<double> vertexDistance;       // from the input, per vertex

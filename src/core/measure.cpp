@@ -93,6 +93,7 @@ nlohmann::json toJson(const RingResult& ring) {
           {"planarity", ring.planarity},
           {"rms_error", ring.rmsError},
           {"iterations", ring.iterations},
+          {"warnings", ring.warnings},
           {"note", kFrameNote}};
 }
 
@@ -100,6 +101,7 @@ nlohmann::json toJson(const FairingResult& fairing) {
   int features = 0;
   for (char f : fairing.featureEdge) features += f;
   return {{"before", toJson(fairing.before)},
+          {"smoothed", toJson(fairing.smoothed)},
           {"after", toJson(fairing.after)},
           {"max_distance", fairing.maxDistance},
           {"rms_distance", fairing.rmsDistance},

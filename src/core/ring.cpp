@@ -109,6 +109,18 @@ Result<RingResult> fitRing(const Mesh& surface, const std::vector<int>& opening,
     ring.planarity = std::max(ring.planarity, std::abs(d.dot(normal)));
   }
   Circle2 circle = fitCircle(points, params.fixedRadius);
+  // A closed loop goes round its ring's centre. A loop that is nearly straight (a slit) fits best a huge
+  // circle far away; then the ring is centred on the loop's centroid with its mean radius instead.
+  double farthestFromCentroid = 0, meanFromCentroid = 0;
+  for (const Vec2& p : points) {
+    farthestFromCentroid = std::max(farthestFromCentroid, p.norm());
+    meanFromCentroid += p.norm() / count;
+  }
+  if (!(circle.centre.norm() <= farthestFromCentroid) || !(circle.radius <= 2 * farthestFromCentroid)) {
+    circle.centre = Vec2::Zero();
+    circle.radius = params.fixedRadius ? *params.fixedRadius : meanFromCentroid;
+    circle.iterations = 0;
+  }
   if (!(circle.radius > 0) || !std::isfinite(circle.radius))
     return cannotBuild("the opening is degenerate (its points lie on a line); no ring fits it");
   ring.centre = centroid + circle.centre.x() * u + circle.centre.y() * v;
@@ -126,6 +138,11 @@ Result<RingResult> fitRing(const Mesh& surface, const std::vector<int>& opening,
   }
   ring.roundness = (farthest - nearest) / circle.radius;
   ring.rmsError = std::sqrt(squares / count);
+  if (ring.roundness > 0.5)
+    ring.warnings.push_back("the opening is far from round (its radius varies by " +
+                            std::to_string(static_cast<int>(std::lround(100 * ring.roundness))) +
+                            "% of the ring's): making it a circle reshapes the bottom; a higher cut may give a "
+                            "rounder opening");
 
   // Targets: the loop's arc-length parameter mapped onto the circle, running the loop's way round, turned so
   // that the targets sit as close to their vertices as a rigid rotation allows.

@@ -5,6 +5,7 @@
 // (Eigen's unsupported NonLinearOptimization) on the geometric error Σ(‖pᵢ − c‖ − r)².
 #pragma once
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/mesh.h"
@@ -26,6 +27,7 @@ struct RingResult {
   int iterations = 0;           // Levenberg–Marquardt iterations
   // One per opening vertex, on the circle, in the loop's order with its arc-length spacing.
   std::vector<Vec3> targets;
+  std::vector<std::string> warnings;  // e.g. an opening far from round, which the ring will reshape
 };
 
 // A circle fitted to points in a plane: centre (2D) and radius, Kåsa start refined by Levenberg–Marquardt.
