@@ -358,6 +358,7 @@ Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params
     for (const Tab& tab : tabs->tabsOfPiece[index]) {
       PlacedTab out;
       out.seam = tab.seam;
+      out.outlineEdge = tab.outlineEdge;
       for (const Vec2& point : tab.polygon) out.polygon.push_back(placed.toSheet(point));
       out.foldFrom = placed.toSheet(tab.foldFrom);
       out.foldTo = placed.toSheet(tab.foldTo);
@@ -369,6 +370,11 @@ Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params
       fold.angleDegrees = 180;
       placed.folds.push_back(fold);
       pattern.paperArea += std::abs(signedArea(tab.polygon));
+    }
+    {
+      std::vector<Polygon2> parts = {placed.outlinePolygon()};
+      for (const PlacedTab& tab : placed.tabs) parts.push_back(tab.polygon);
+      placed.cut = polygonUnion(parts);
     }
     for (FoldLine fold : pieceFolds(piece, params.foldThresholdDegrees)) {
       fold.from = placed.toSheet(fold.from);

@@ -49,6 +49,7 @@ struct Label {
 
 struct PlacedTab {
   int seam = -1;  // -1: a ring tab
+  int outlineEdge = -1;  // index into PatternPiece::outline of the edge it hangs on
   Polygon2 polygon;  // sheet coordinates
   Vec2 foldFrom = Vec2::Zero(), foldTo = Vec2::Zero();
 };
@@ -67,6 +68,7 @@ struct PatternPiece {
   std::vector<int> outline;
   std::vector<int> outlineSeam;
   std::vector<PlacedTab> tabs;
+  std::vector<Polygon2> cut;    // closed lines the scissors follow: the outline of the piece with its tabs
   std::vector<FoldLine> folds;  // interior folds and the tabs' fold lines
   std::vector<Label> labels;    // the piece id, one seam number per seam chain, "UP"
   std::vector<Polygon2> marks;  // open polylines: the up arrow

@@ -236,6 +236,32 @@ std::vector<OutlineChain> outlineChains(const Piece& piece) {
   return chains;
 }
 
+std::vector<Polygon2> polygonUnion(const std::vector<Polygon2>& polygons) {
+  ClipperLib::Paths paths = toPaths(polygons);
+  for (auto& path : paths) {
+    if (!ClipperLib::Orientation(path)) ClipperLib::ReversePath(path);
+  }
+  // Tabs meet their piece along its edges, but a tab's end points inside an edge round onto the integer
+  // grid a fraction off that edge; growing everything by a micrometre before the union and shrinking it
+  // after closes such slivers without moving any real corner (mitred joins).
+  const double seal = 1e-6 * kClipperScale;
+  ClipperLib::Paths grown, result;
+  ClipperLib::ClipperOffset grow(8.0);
+  grow.AddPaths(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  grow.Execute(grown, seal);
+  ClipperLib::ClipperOffset shrink(8.0);
+  shrink.AddPaths(grown, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  shrink.Execute(result, -seal);
+  ClipperLib::CleanPolygons(result, 2.0);
+  std::vector<Polygon2> out;
+  for (const auto& path : result) {
+    Polygon2 polygon;
+    for (const auto& point : path) polygon.emplace_back(point.X / kClipperScale, point.Y / kClipperScale);
+    out.push_back(std::move(polygon));
+  }
+  return out;
+}
+
 Polygon2 outlinePolygon(const Piece& piece) {
   Polygon2 polygon;
   polygon.reserve(piece.outline.size());

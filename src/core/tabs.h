@@ -54,6 +54,9 @@ double signedArea(const Polygon2& polygon);  // counter-clockwise (y up) is posi
 double intersectionArea(const std::vector<Polygon2>& first, const std::vector<Polygon2>& second);
 // Area of ∪ polygons minus the part inside the axis-aligned rectangle [low, high].
 double areaOutsideRectangle(const std::vector<Polygon2>& polygons, const Vec2& low, const Vec2& high);
+// The boundary of ∪ polygons (any orientation in, counter-clockwise outer boundaries and clockwise holes
+// out, y up): a piece with its tabs becomes the one line a cutter follows.
+std::vector<Polygon2> polygonUnion(const std::vector<Polygon2>& polygons);
 // The piece's outline as a polygon in its own frame.
 Polygon2 outlinePolygon(const Piece& piece);
 
