@@ -6,6 +6,7 @@
 
 #include "core/materials.h"
 #include "core/physics.h"
+#include "core/samples.h"
 
 namespace {
 
@@ -79,6 +80,7 @@ TEST(Physics, SmallestFlyableScaleReproducesThePaper) {
   EXPECT_NEAR(margined->liftG, 1.2 * margined->weightG, 1e-9 * margined->weightG);
   EXPECT_TRUE(margined->flies);
   EXPECT_NEAR(margined->spareLift, 0.2, 1e-9);
+  EXPECT_EQ(margined->verdict.find("less than"), std::string::npos) << margined->verdict;
 }
 
 TEST(Physics, CubicRootOnExtremeInputs) {
@@ -341,6 +343,59 @@ TEST(Physics, JsonReportSection) {
   EXPECT_EQ(json["flyable_height_range_mm"].size(), 2u);
   EXPECT_EQ(json["flies"].get<bool>(), true);
   EXPECT_EQ(json["materials"]["preset"], "sky-lantern-tissue");
+}
+
+// The classic sample with its flat bottom removed, moved off the origin: an open lantern whose ring
+// (radius 0.25, where the bottom fillet starts) closes it again.
+sky::Mesh openClassic(const sky::Vec3& offset) {
+  sky::Mesh closed = sky::sampleMesh("classic").value();
+  std::vector<int> kept;
+  for (int t = 0; t < closed.triangleCount(); ++t) {
+    double z = 0;
+    for (int corner : closed.triangles[t]) z += closed.positions[corner].z();
+    if (z > 1e-12) kept.push_back(t);
+  }
+  sky::Mesh open = sky::subMesh(closed, kept);
+  for (sky::Vec3& p : open.positions) p += offset;
+  return open;
+}
+
+TEST(Physics, MeasuresOfAnOpenSurfaceClosedByItsRing) {
+  sky::Mesh closed = sky::sampleMesh("classic").value();
+  const sky::Vec3 offset(1, 2, 3);
+  sky::Mesh open = openClassic(offset);
+  sky::ShapeMeasures shape = sky::measureShape(open, offset, 0.25);
+  EXPECT_NEAR(shape.volume, sky::signedVolume(closed), 1e-12);
+  EXPECT_NEAR(shape.area, sky::surfaceArea(closed) - kPi * 0.25 * 0.25, 2e-3);  // the polygonal bottom disk
+  EXPECT_NEAR(shape.area, sky::surfaceArea(open), 1e-12);
+  EXPECT_NEAR(shape.frameLength, 2 * kPi * 0.25, 1e-12);
+  EXPECT_NEAR(shape.height, 1.0, 1e-12);
+  EXPECT_EQ(shape.ringCentre[2], 3.0);
+}
+
+TEST(Physics, MeasuresOfThePiecesBuilt) {
+  const double scale = 1.7;
+  sky::Mesh open = openClassic(sky::Vec3::Zero());
+  sky::PieceSet pieces;
+  for (int half = 0; half < 2; ++half) {
+    std::vector<int> triangles;
+    for (int t = half; t < open.triangleCount(); t += 2) triangles.push_back(t);
+    sky::Mesh part = sky::subMesh(open, triangles);
+    sky::Piece piece;
+    for (const sky::Vec3& p : part.positions) piece.positions3d.push_back(p * scale);
+    piece.triangles = part.triangles;
+    pieces.pieces.push_back(piece);
+  }
+  pieces.seams = {{0, 0, 1, 1.7}, {1, 0, 1, 3.4}};
+  auto measured = sky::measurePieces(pieces, sky::Vec3::Zero(), 0.25 * scale, scale);
+  ASSERT_TRUE(measured.ok());
+  sky::ShapeMeasures unit = sky::measureShape(open, sky::Vec3::Zero(), 0.25);
+  EXPECT_NEAR(measured->volume, unit.volume, 1e-12);
+  EXPECT_NEAR(measured->area, unit.area, 1e-12);
+  EXPECT_NEAR(measured->ringRadius, 0.25, 1e-12);
+  EXPECT_NEAR(measured->height, 1.0, 1e-12);
+  EXPECT_NEAR(measured->seamLength, 3.0, 1e-12);
+  EXPECT_FALSE(sky::measurePieces(pieces, sky::Vec3::Zero(), 0.25, 0).ok());
 }
 
 TEST(Materials, Presets) {

@@ -1,5 +1,6 @@
 #include "core/physics.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -173,6 +174,45 @@ std::optional<std::pair<double, double>> flyableScaleRange(const ShapeMeasures& 
   return std::make_pair(lower, fallsBelowZero(peak));
 }
 
+ShapeMeasures measureShape(const Mesh& openSurface, const Vec3& ringCentre, double ringRadius) {
+  ShapeMeasures shape;
+  double sixVolume = 0;
+  for (const Triangle& t : openSurface.triangles)
+    sixVolume += (openSurface.positions[t[0]] - ringCentre)
+                     .dot((openSurface.positions[t[1]] - ringCentre).cross(openSurface.positions[t[2]] - ringCentre));
+  // Relative to the ring centre, the fan triangles (b, a, centre) over each boundary edge a→b contribute
+  // nothing: one of their corners is the origin. So measuring from the centre is the closed volume.
+  shape.volume = sixVolume / 6;
+  shape.area = surfaceArea(openSurface);
+  shape.ringRadius = ringRadius;
+  shape.frameLength = 2 * 3.14159265358979323846 * ringRadius;
+  BoundingBox box = boundingBox(openSurface);
+  shape.height = box.extent().z();
+  shape.ringCentre = {ringCentre.x(), ringCentre.y(), ringCentre.z()};
+  return shape;
+}
+
+Result<ShapeMeasures> measurePieces(const PieceSet& pieces, const Vec3& ringCentre, double ringRadius, double scale) {
+  if (!(std::isfinite(scale) && scale > 0)) return invalidInput("the pieces' scale must be a positive number");
+  Mesh surface;  // the pieces' 3D triangles side by side (seam vertices duplicated: fine for V and A)
+  for (const Piece& piece : pieces.pieces) {
+    int first = surface.vertexCount();
+    surface.positions.insert(surface.positions.end(), piece.positions3d.begin(), piece.positions3d.end());
+    for (const Triangle& t : piece.triangles) surface.triangles.push_back({t[0] + first, t[1] + first, t[2] + first});
+  }
+  ShapeMeasures shape = measureShape(surface, ringCentre, ringRadius);
+  double seams = 0;
+  for (const Seam& seam : pieces.seams) seams += seam.length;
+  shape.volume /= scale * scale * scale;
+  shape.area /= scale * scale;
+  shape.ringRadius /= scale;
+  shape.frameLength /= scale;
+  shape.height /= scale;
+  shape.seamLength = seams / scale;
+  for (double& coordinate : shape.ringCentre) coordinate /= scale;
+  return shape;
+}
+
 Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams& params) {
   const ShapeMeasures& shape = unitShape;
   if (!(std::isfinite(shape.volume) && shape.volume > 0))
@@ -261,7 +301,7 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
   } else {
     flight.verdict = "flies with " + percent(flight.spareLift) + " spare lift at " + metres(flight.heightM) +
                      " tall";
-    if (flight.spareLift < m.margin)
+    if (flight.spareLift < m.margin - 1e-9)
       flight.verdict += " (less than the " + percent(m.margin) + " margin: at " +
                         metres(*flight.optimalScale * shape.height) + " it would have it)";
     if (flight.reachableTHotK + 1e-9 < m.tHotK) {

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "core/materials.h"
+#include "core/mesh.h"
+#include "core/pieces.h"
 #include "core/result.h"
 
 namespace sky {
@@ -27,6 +29,16 @@ struct ShapeMeasures {
   double seamLength = 0;   // m, total length of the glued seams; 0 when not known yet
   std::array<double, 3> ringCentre{0, 0, 0};  // m, where the cross wires meet and the fuel cell hangs
 };
+
+// Measures of an open lantern surface (its one boundary loop is the opening, closed by the ring disk).
+// Inputs: the surface, the fitted ring's centre and radius. Volume = ⅙ Σ x_a·(x_b × x_c) over the faces
+// plus a fan from each boundary edge to the ring centre; frame length 2π·ringRadius; height = z extent.
+ShapeMeasures measureShape(const Mesh& openSurface, const Vec3& ringCentre, double ringRadius);
+
+// The same measures for the paper actually built (physics again, after unfolding): area of the pieces'
+// 3D triangles, seam length from the seams, volume from the pieces' 3D triangles closed by the ring disk;
+// divided by `scale` (> 0; pieces are at the final size) so the result is again the unit lantern's.
+Result<ShapeMeasures> measurePieces(const PieceSet& pieces, const Vec3& ringCentre, double ringRadius, double scale);
 
 struct FlightParams {
   Materials materials;
