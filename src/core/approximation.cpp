@@ -1,0 +1,163 @@
+#include "core/approximation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sky {
+
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Voronoi regions of the vertices, then the edges, then the face (Ericson 5.1.5).
+  Vec3 ab = b - a, ac = c - a, ap = p - a;
+  double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  Vec3 bp = p - b;
+  double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  Vec3 cp = p - c;
+  double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  double sum = va + vb + vc;
+  if (!(std::abs(sum) > 0)) return a;  // degenerate triangle: every region test failed
+  double v = vb / sum, w = vc / sum;
+  return a + ab * v + ac * w;
+}
+
+TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles)
+    : positions_(positions), triangles_(triangles) {
+  order_.resize(triangles_.size());
+  centroids_.resize(triangles_.size());
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    order_[t] = static_cast<int>(t);
+    const Triangle& tri = triangles_[t];
+    centroids_[t] = (positions_[tri[0]] + positions_[tri[1]] + positions_[tri[2]]) / 3.0;
+  }
+  if (!triangles_.empty()) {
+    nodes_.reserve(2 * triangles_.size() / 2 + 4);
+    build(0, static_cast<int>(triangles_.size()));
+  }
+}
+
+int TriangleTree::build(int first, int count) {
+  int index = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
+  Eigen::AlignedBox3d box, centroidBox;
+  for (int i = first; i < first + count; ++i) {
+    const Triangle& tri = triangles_[order_[i]];
+    for (int k = 0; k < 3; ++k) box.extend(positions_[tri[k]]);
+    centroidBox.extend(centroids_[order_[i]]);
+  }
+  nodes_[index].box = box;
+  if (count <= 4) {
+    nodes_[index].first = first;
+    nodes_[index].count = count;
+    return index;
+  }
+  int axis;
+  centroidBox.sizes().maxCoeff(&axis);
+  int middle = first + count / 2;
+  std::nth_element(order_.begin() + first, order_.begin() + middle, order_.begin() + first + count,
+                   [&](int a, int b) { return centroids_[a][axis] < centroids_[b][axis]; });
+  int left = build(first, middle - first);
+  int right = build(middle, first + count - middle);
+  nodes_[index].left = left;
+  nodes_[index].right = right;
+  return index;
+}
+
+double TriangleTree::distance(const Vec3& point, int* nearestTriangle) const {
+  double best = std::numeric_limits<double>::infinity();
+  int bestTriangle = -1;
+  if (nodes_.empty()) return best;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (node.box.squaredExteriorDistance(point) >= best) continue;
+    if (node.left < 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        const Triangle& tri = triangles_[order_[i]];
+        Vec3 q = closestPointOnTriangle(point, positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]);
+        double d = (q - point).squaredNorm();
+        if (d < best) {
+          best = d;
+          bestTriangle = order_[i];
+        }
+      }
+      continue;
+    }
+    // Visit the nearer child first so the far one is usually pruned.
+    double dl = nodes_[node.left].box.squaredExteriorDistance(point);
+    double dr = nodes_[node.right].box.squaredExteriorDistance(point);
+    if (top + 2 > 128) continue;  // cannot happen for balanced trees of < 2^60 triangles
+    if (dl < dr) {
+      stack[top++] = node.right;
+      stack[top++] = node.left;
+    } else {
+      stack[top++] = node.left;
+      stack[top++] = node.right;
+    }
+  }
+  if (nearestTriangle) *nearestTriangle = bestTriangle;
+  return std::sqrt(best);
+}
+
+std::vector<Vec3> surfaceSamples(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,
+                                 double spacing, std::vector<int>* triangleOfSample) {
+  std::vector<Vec3> samples;
+  if (triangleOfSample) triangleOfSample->clear();
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const Vec3& a = positions[triangles[t][0]];
+    const Vec3& b = positions[triangles[t][1]];
+    const Vec3& c = positions[triangles[t][2]];
+    double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    int steps = spacing > 0 ? std::max(1, static_cast<int>(std::ceil(longest / spacing))) : 1;
+    steps = std::min(steps, 64);
+    for (int i = 0; i <= steps; ++i)
+      for (int j = 0; i + j <= steps; ++j) {
+        double u = double(i) / steps, v = double(j) / steps;
+        samples.push_back(a + (b - a) * u + (c - a) * v);
+        if (triangleOfSample) triangleOfSample->push_back(static_cast<int>(t));
+      }
+    samples.push_back((a + b + c) / 3.0);
+    if (triangleOfSample) triangleOfSample->push_back(static_cast<int>(t));
+  }
+  return samples;
+}
+
+ApproximationDistance approximationDistance(const Mesh& approximation, const Mesh& reference,
+                                            double sampleSpacing) {
+  ApproximationDistance result;
+  TriangleTree referenceTree(reference.positions, reference.triangles);
+  TriangleTree approximationTree(approximation.positions, approximation.triangles);
+  double sumSquares = 0;
+  double forwardSum = 0, backwardSum = 0;
+  auto forward = surfaceSamples(approximation.positions, approximation.triangles, sampleSpacing);
+  for (const Vec3& p : forward) {
+    double d = referenceTree.distance(p);
+    result.forwardMax = std::max(result.forwardMax, d);
+    forwardSum += d * d;
+  }
+  auto backward = surfaceSamples(reference.positions, reference.triangles, sampleSpacing);
+  for (const Vec3& p : backward) {
+    double d = approximationTree.distance(p);
+    result.backwardMax = std::max(result.backwardMax, d);
+    backwardSum += d * d;
+  }
+  sumSquares = forwardSum + backwardSum;
+  result.samples = static_cast<int>(forward.size() + backward.size());
+  if (!forward.empty()) result.forwardRms = std::sqrt(forwardSum / forward.size());
+  if (!backward.empty()) result.backwardRms = std::sqrt(backwardSum / backward.size());
+  if (result.samples > 0) result.rms = std::sqrt(sumSquares / result.samples);
+  result.hausdorff = std::max(result.forwardMax, result.backwardMax);
+  return result;
+}
+
+}  // namespace sky

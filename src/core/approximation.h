@@ -1,0 +1,56 @@
+// Distances between two triangulated surfaces: how far the paper pieces are from the optimized surface.
+// In: two triangle meshes (positions + triangles). Out: one-sided and two-sided Hausdorff and RMS distances
+// from dense samples of each surface to the exact nearest point of the other (point-to-triangle distance,
+// Ericson, "Real-Time Collision Detection" §5.1.5, queried through an AABB tree with median splits).
+#pragma once
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace sky {
+
+// Nearest-point queries against a fixed set of triangles: a bounding-volume hierarchy built once.
+class TriangleTree {
+ public:
+  TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles);
+  // Exact distance from `point` to the nearest triangle (infinity when there are none); `nearestTriangle`
+  // receives that triangle's index when not null.
+  double distance(const Vec3& point, int* nearestTriangle = nullptr) const;
+  bool empty() const { return nodes_.empty(); }
+
+ private:
+  struct Node {
+    Eigen::AlignedBox3d box;
+    int left = -1, right = -1;  // children, or -1 for a leaf
+    int first = 0, count = 0;   // leaf range in order_
+  };
+  int build(int first, int count);
+  std::vector<Vec3> positions_;
+  std::vector<Triangle> triangles_;
+  std::vector<int> order_;
+  std::vector<Vec3> centroids_;
+  std::vector<Node> nodes_;
+};
+
+// The closest point to p on triangle (a, b, c), exactly (barycentric region test).
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Samples on every triangle: a barycentric grid fine enough that no two neighbours are more than `spacing`
+// apart (corners and edge points included). `triangleOfSample` receives the source triangle when not null.
+std::vector<Vec3> surfaceSamples(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,
+                                 double spacing, std::vector<int>* triangleOfSample = nullptr);
+
+struct ApproximationDistance {
+  double forwardMax = 0, forwardRms = 0;    // from samples of the approximation to the reference
+  double backwardMax = 0, backwardRms = 0;  // from samples of the reference to the approximation
+  double hausdorff = 0;                     // max of both directions
+  double rms = 0;                           // over all samples of both directions
+  int samples = 0;
+};
+
+// Two-sided distances between `approximation` and `reference`, sampled every `sampleSpacing` metres.
+ApproximationDistance approximationDistance(const Mesh& approximation, const Mesh& reference,
+                                            double sampleSpacing);
+
+}  // namespace sky

@@ -1,0 +1,1289 @@
+#include "core/strips.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+#include "core/approximation.h"
+#include "core/segment.h"
+#include "core/unfold.h"
+
+namespace sky {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ---------------------------------------------------------------------------------------------------------
+// Union-find over small integer ids.
+struct DisjointSets {
+  std::vector<int> parent;
+  explicit DisjointSets(int count) : parent(count) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  bool unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    parent[b] = a;
+    return true;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// The surface cut exactly along the level sets of a field. Original vertices keep their indices; crossing
+// points are appended. Every triangle lies in one band (between two consecutive levels).
+struct Refined {
+  std::vector<Vec3> positions;
+  std::vector<double> value;
+  std::vector<int> parentVertex;  // original vertex or -1
+  std::vector<int> parentEdge;    // original edge of a crossing point or -1
+  std::vector<Triangle> triangles;
+  std::vector<int> band, region;
+};
+
+// For a periodic field (angles) values are unwrapped per triangle and levels repeat every `period`.
+struct FieldSpec {
+  std::vector<double> value;   // per original vertex
+  std::vector<double> levels;  // increasing; bands are [levels[k], levels[k+1]]
+  double period = 0;           // 0: not periodic; else levels span [levels[0], levels[0] + period]
+};
+
+Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, const FieldSpec& field,
+                         const std::vector<int>& regionOfTriangle) {
+  Refined out;
+  const int vertexCount = surface.vertexCount();
+  const std::vector<double>& levels = field.levels;
+  const int bandCount = static_cast<int>(levels.size()) - 1;
+  out.positions = surface.positions;
+  out.value = field.value;
+  out.parentVertex.resize(vertexCount);
+  std::iota(out.parentVertex.begin(), out.parentVertex.end(), 0);
+  out.parentEdge.assign(vertexCount, -1);
+  const bool periodic = field.period > 0;
+  // Snap values within a small fraction of a level gap onto the level: contours then pass through the vertex
+  // instead of leaving a sliver next to it.
+  double smallestGap = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < bandCount; ++k) smallestGap = std::min(smallestGap, levels[k + 1] - levels[k]);
+  const double snap = 1e-3 * smallestGap;
+  auto snapValue = [&](double v) {
+    auto it = std::lower_bound(levels.begin(), levels.end(), v);
+    if (it != levels.end() && *it - v < snap) return *it;
+    if (it != levels.begin() && v - *(it - 1) < snap) return *(it - 1);
+    return v;
+  };
+  if (!periodic)
+    for (double& v : out.value) v = snapValue(v);
+  // Crossing points per edge: (level value, vertex id), created once so both triangles share them.
+  std::unordered_map<long long, int> crossing;  // key: edge * (levels+1) + level index (periodic: modulo)
+  auto crossingPoint = [&](int edge, int a, int b, double va, double vb, double level, int levelKey) {
+    long long key = static_cast<long long>(edge) * (levels.size() + 1) + levelKey;
+    auto found = crossing.find(key);
+    if (found != crossing.end()) return found->second;
+    double t = (level - va) / (vb - va);
+    int id = static_cast<int>(out.positions.size());
+    out.positions.push_back(surface.positions[a] + t * (surface.positions[b] - surface.positions[a]));
+    out.value.push_back(level);
+    out.parentVertex.push_back(-1);
+    out.parentEdge.push_back(edge);
+    crossing.emplace(key, id);
+    return id;
+  };
+  struct Point {
+    int vertex;
+    double value;
+  };
+  std::vector<Point> perimeter;
+  std::vector<int> polygon;
+  for (int t = 0; t < surface.triangleCount(); ++t) {
+    const Triangle& tri = surface.triangles[t];
+    double corner[3];
+    for (int k = 0; k < 3; ++k) corner[k] = out.value[tri[k]];
+    double shift = 0;  // periodic: values unwrapped around corner 0 and shifted into [levels.front(), ...)
+    if (periodic) {
+      double base = corner[0];
+      for (int k = 1; k < 3; ++k) {
+        double d = std::remainder(corner[k] - base, field.period);
+        corner[k] = base + d;
+      }
+      double low = std::min({corner[0], corner[1], corner[2]});
+      shift = std::floor((low - levels.front()) / field.period) * field.period;
+      for (double& c : corner) c -= shift;
+      for (double& c : corner) c = snapValue(c);
+    }
+    perimeter.clear();
+    for (int k = 0; k < 3; ++k) {
+      int a = tri[k];
+      double va = corner[k], vb = corner[(k + 1) % 3];
+      perimeter.push_back({a, va});
+      if (va == vb) continue;
+      int edge = topology.triangleEdges[t][k];
+      double low = std::min(va, vb), high = std::max(va, vb);
+      auto first = std::upper_bound(levels.begin(), levels.end(), low);
+      auto last = std::lower_bound(levels.begin(), levels.end(), high);
+      std::vector<std::pair<double, int>> points;
+      for (auto it = first; it != last; ++it) {
+        int levelIndex = static_cast<int>(it - levels.begin());
+        int key = levelIndex;
+        if (periodic && levelIndex == bandCount) key = 0;  // the last level is the first, one period on
+        // The crossing is computed from the edge's canonical direction so both triangles agree exactly.
+        int ca = topology.edges[edge][0], cb = topology.edges[edge][1];
+        double vca = ca == a ? va : vb, vcb = ca == a ? vb : va;
+        // Periodic values are unwrapped per triangle; the interpolation is shift-invariant, so both
+        // triangles of the edge still produce the same point.
+        points.push_back({*it, crossingPoint(edge, ca, cb, vca, vcb, *it, key)});
+      }
+      if (va > vb) std::reverse(points.begin(), points.end());
+      for (const auto& [level, id] : points) perimeter.push_back({id, level});
+    }
+    double low = std::min({corner[0], corner[1], corner[2]});
+    double high = std::max({corner[0], corner[1], corner[2]});
+    int firstBand, lastBand;
+    if (low == high) {  // a plateau: the band below its level
+      int k = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
+      firstBand = lastBand = std::max(0, std::min(bandCount - 1, k));
+    } else {
+      firstBand = static_cast<int>(std::upper_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
+      lastBand = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), high) - levels.begin()) - 1;
+      firstBand = std::max(0, std::min(bandCount - 1, firstBand));
+      lastBand = std::max(firstBand, std::min(bandCount - 1, lastBand));
+    }
+    for (int band = firstBand; band <= lastBand; ++band) {
+      double from = band == 0 ? -std::numeric_limits<double>::infinity() : levels[band];
+      double to = band == bandCount - 1 ? std::numeric_limits<double>::infinity() : levels[band + 1];
+      if (low == high) from = -std::numeric_limits<double>::infinity(), to = -from;
+      polygon.clear();
+      for (const Point& p : perimeter)
+        if (p.value >= from && p.value <= to) polygon.push_back(p.vertex);
+      if (polygon.size() < 3) continue;
+      // Fan from the polygon corner that gives the largest smallest triangle (the slice is convex).
+      const int n = static_cast<int>(polygon.size());
+      int bestStart = 0;
+      double bestArea = -1;
+      for (int s = 0; s < (n > 3 ? n : 1); ++s) {
+        double smallest = std::numeric_limits<double>::infinity();
+        for (int i = 1; i + 1 < n; ++i) {
+          const Vec3& a = out.positions[polygon[s]];
+          const Vec3& b = out.positions[polygon[(s + i) % n]];
+          const Vec3& c = out.positions[polygon[(s + i + 1) % n]];
+          smallest = std::min(smallest, (b - a).cross(c - a).norm());
+        }
+        if (smallest > bestArea) {
+          bestArea = smallest;
+          bestStart = s;
+        }
+      }
+      for (int i = 1; i + 1 < n; ++i) {
+        Triangle piece{polygon[bestStart], polygon[(bestStart + i) % n], polygon[(bestStart + i + 1) % n]};
+        out.triangles.push_back(piece);
+        out.band.push_back(band);
+        out.region.push_back(regionOfTriangle[t]);
+      }
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Strips: triangulations without interior vertices of each part between two levels.
+struct Strip {
+  std::vector<Triangle> triangles;
+  int region = 0, band = 0;
+  bool kept = false;      // the part's own (refined input) triangles
+  bool fallback = false;  // kept although not flat (a saddle part): flattened as a tree of triangles
+  std::vector<std::array<int, 2>> forcedCuts;  // vertex pairs that must stay cut (a closed band's ruling)
+};
+
+struct LoftContext {
+  const std::vector<Vec3>& positions;
+};
+
+// Minimum-twist loft between chains P and Q (running the same way): triangles (P_i, P_i+1, Q_j) and
+// (P_i, Q_j+1, Q_j); a dynamic program over the (|P|)×(|Q|) grid minimizing the dihedral angles between
+// consecutive triangles plus a small rung-length term, so flat bands get their shortest rungs.
+std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::vector<int>& P,
+                                 const std::vector<int>& Q) {
+  const int n = static_cast<int>(P.size()) - 1, m = static_cast<int>(Q.size()) - 1;
+  std::vector<Triangle> result;
+  if (n < 0 || m < 0 || n + m == 0) return result;
+  double meanRung = 0;
+  {
+    int samples = 0;
+    for (int i = 0; i <= n; i += std::max(1, n / 8)) {
+      int j = m > 0 ? static_cast<int>(std::lround(double(i) * m / std::max(1, n))) : 0;
+      meanRung += (positions[P[i]] - positions[Q[j]]).norm();
+      ++samples;
+    }
+    meanRung = std::max(meanRung / samples, 1e-12);
+  }
+  const int columns = m + 1;
+  const double infinity = std::numeric_limits<double>::infinity();
+  // cost[(i*columns + j)*2 + last]: best cost reaching rung (i, j) with the last move along P (0) or Q (1).
+  std::vector<double> cost(static_cast<size_t>(n + 1) * columns * 2, infinity);
+  std::vector<unsigned char> from(cost.size(), 0);
+  auto index = [&](int i, int j, int last) { return (static_cast<size_t>(i) * columns + j) * 2 + last; };
+  auto normalOf = [&](int a, int b, int c) {
+    return Vec3((positions[b] - positions[a]).cross(positions[c] - positions[a]));
+  };
+  auto triangleFor = [&](int i, int j, int move) {
+    return move == 0 ? Triangle{P[i], P[i + 1], Q[j]} : Triangle{P[i], Q[j + 1], Q[j]};
+  };
+  auto stepCost = [&](int i, int j, int move, int previousMove, bool hasPrevious) {
+    Triangle t = triangleFor(i, j, move);
+    Vec3 normal = normalOf(t[0], t[1], t[2]);
+    double area = normal.norm();
+    int ni = move == 0 ? i + 1 : i, nj = move == 0 ? j : j + 1;
+    double rung = (positions[P[ni]] - positions[Q[nj]]).norm() / meanRung;
+    double value = 0.2 * rung;
+    if (area < 1e-14 * meanRung * meanRung) value += 10;  // a degenerate triangle
+    if (hasPrevious) {
+      int pi = previousMove == 0 ? i - 1 : i, pj = previousMove == 0 ? j : j - 1;
+      Triangle p = triangleFor(pi, pj, previousMove);
+      Vec3 previousNormal = normalOf(p[0], p[1], p[2]);
+      value += std::atan2(previousNormal.cross(normal).norm(), previousNormal.dot(normal));
+    }
+    return value;
+  };
+  // Start: the first move from (0,0) has no previous triangle.
+  if (n > 0) {
+    cost[index(1, 0, 0)] = stepCost(0, 0, 0, 0, false);
+  }
+  if (m > 0) {
+    cost[index(0, 1, 1)] = stepCost(0, 0, 1, 0, false);
+  }
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= m; ++j)
+      for (int last = 0; last < 2; ++last) {
+        double here = cost[index(i, j, last)];
+        if (here == infinity) continue;
+        if (i < n) {
+          double c = here + stepCost(i, j, 0, last, true);
+          if (c < cost[index(i + 1, j, 0)]) {
+            cost[index(i + 1, j, 0)] = c;
+            from[index(i + 1, j, 0)] = static_cast<unsigned char>(last);
+          }
+        }
+        if (j < m) {
+          double c = here + stepCost(i, j, 1, last, true);
+          if (c < cost[index(i, j + 1, 1)]) {
+            cost[index(i, j + 1, 1)] = c;
+            from[index(i, j + 1, 1)] = static_cast<unsigned char>(last);
+          }
+        }
+      }
+  int last = cost[index(n, m, 0)] <= cost[index(n, m, 1)] ? 0 : 1;
+  int i = n, j = m;
+  std::vector<Triangle> reversed;
+  while (i > 0 || j > 0) {
+    int previous = from[index(i, j, last)];
+    if (last == 0) {
+      reversed.push_back(triangleFor(i - 1, j, 0));
+      --i;
+    } else {
+      reversed.push_back(triangleFor(i, j - 1, 1));
+      --j;
+    }
+    last = previous;
+  }
+  result.assign(reversed.rbegin(), reversed.rend());
+  return result;
+}
+
+// The vertex of a loop that lies furthest towards the back (−Y) as seen from the loop's centre.
+int backMost(const std::vector<Vec3>& positions, const std::vector<int>& loop) {
+  Vec3 centre = Vec3::Zero();
+  for (int v : loop) centre += positions[v];
+  centre /= static_cast<double>(loop.size());
+  int best = 0;
+  double bestScore = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < loop.size(); ++i) {
+    Vec3 d = positions[loop[i]] - centre;
+    double horizontal = std::hypot(d.x(), d.y());
+    double score = horizontal > 0 ? -d.y() / horizontal : -1;
+    if (score > bestScore) {
+      bestScore = score;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+struct PartBuild {
+  std::vector<Strip> strips;
+  int fallbackParts = 0;
+};
+
+// Turns every part (connected triangles of one band and region) into a strip.
+PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegion) {
+  PartBuild build;
+  Mesh mesh;
+  mesh.positions = refined.positions;
+  mesh.triangles = refined.triangles;
+  EdgeTopology topology = edgeTopology(mesh);
+  std::vector<double> defect = angleDefects(mesh, topology);
+  const int triangleCount = mesh.triangleCount();
+  DisjointSets parts(triangleCount);
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    const auto& users = topology.edgeTriangles[e];
+    if (users.size() != 2) continue;
+    int a = users[0], b = users[1];
+    if (refined.region[a] != refined.region[b]) continue;
+    if (refined.band[a] != refined.band[b] && !flatRegion[refined.region[a]]) continue;
+    parts.unite(a, b);
+  }
+  std::map<int, std::vector<int>> members;
+  for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
+  for (auto& [root, list] : members) {
+    Strip strip;
+    strip.region = refined.region[list[0]];
+    strip.band = refined.band[list[0]];
+    std::vector<Triangle> own;
+    own.reserve(list.size());
+    for (int t : list) own.push_back(refined.triangles[t]);
+    auto cycles = patchBoundary(own, mesh.vertexCount());
+    std::vector<char> onBoundary;
+    std::unordered_map<int, char> boundaryVertex;
+    for (const auto& cycle : cycles)
+      for (int v : cycle) boundaryVertex[v] = 1;
+    std::vector<int> interior;
+    {
+      std::unordered_map<int, char> seen;
+      for (const Triangle& t : own)
+        for (int v : t)
+          if (!boundaryVertex.count(v) && !seen[v]) {
+            seen[v] = 1;
+            interior.push_back(v);
+          }
+    }
+    bool flat = true;
+    for (int v : interior)
+      if (std::abs(defect[v]) > 1e-9) flat = false;
+    auto keep = [&](bool isFallback) {
+      strip.triangles = own;
+      strip.kept = true;
+      strip.fallback = isFallback;
+      if (isFallback) ++build.fallbackParts;
+      build.strips.push_back(strip);
+    };
+    if (interior.empty() || flat || cycles.empty()) {
+      keep(false);
+      continue;
+    }
+    // Low/high classification of boundary vertices relative to the middle of the part's band.
+    double bandMiddle = 0;
+    {
+      double low = std::numeric_limits<double>::infinity(), high = -low;
+      for (const auto& cycle : cycles)
+        for (int v : cycle) {
+          low = std::min(low, refined.value[v]);
+          high = std::max(high, refined.value[v]);
+        }
+      bandMiddle = 0.5 * (low + high);
+      if (low == high) bandMiddle = low + 1;  // every border vertex on one level: all "low"
+    }
+    if (cycles.size() == 2) {
+      // A closed band: loft between its two loops, cut along the ruling at the back.
+      auto meanValue = [&](const std::vector<int>& cycle) {
+        double sum = 0;
+        for (int v : cycle) sum += refined.value[v];
+        return sum / cycle.size();
+      };
+      const std::vector<int>& lower = meanValue(cycles[0]) <= meanValue(cycles[1]) ? cycles[0] : cycles[1];
+      const std::vector<int>& upper = &lower == &cycles[0] ? cycles[1] : cycles[0];
+      std::vector<int> reversedUpper(upper.rbegin(), upper.rend());
+      int start = backMost(refined.positions, lower);
+      int startUpper = 0;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (size_t j = 0; j < reversedUpper.size(); ++j) {
+        double d = (refined.positions[reversedUpper[j]] - refined.positions[lower[start]]).squaredNorm();
+        if (d < nearest) {
+          nearest = d;
+          startUpper = static_cast<int>(j);
+        }
+      }
+      std::vector<int> P, Q;
+      for (size_t i = 0; i <= lower.size(); ++i) P.push_back(lower[(start + i) % lower.size()]);
+      for (size_t j = 0; j <= reversedUpper.size(); ++j)
+        Q.push_back(reversedUpper[(startUpper + j) % reversedUpper.size()]);
+      strip.triangles = loftChains(refined.positions, P, Q);
+      strip.forcedCuts.push_back({P[0], Q[0]});
+      build.strips.push_back(strip);
+      continue;
+    }
+    if (cycles.size() == 1) {
+      const std::vector<int>& cycle = cycles[0];
+      const int n = static_cast<int>(cycle.size());
+      std::vector<char> high(n);
+      for (int i = 0; i < n; ++i) high[i] = refined.value[cycle[i]] >= bandMiddle;
+      int transitions = 0;
+      for (int i = 0; i < n; ++i) transitions += high[i] != high[(i + 1) % n];
+      if (transitions == 0) {
+        // A cap: a cone fan from its border to the extreme vertex inside, cut along the ruling at the back.
+        bool border_is_high = high[0];
+        int apex = interior[0];
+        for (int v : interior)
+          if (border_is_high ? refined.value[v] < refined.value[apex] : refined.value[v] > refined.value[apex])
+            apex = v;
+        for (int i = 0; i < n; ++i) strip.triangles.push_back({cycle[i], cycle[(i + 1) % n], apex});
+        strip.forcedCuts.push_back({apex, cycle[backMost(refined.positions, cycle)]});
+        build.strips.push_back(strip);
+        continue;
+      }
+      if (transitions == 2) {
+        int lowStart = -1;
+        for (int i = 0; i < n; ++i)
+          if (!high[i] && high[(i + n - 1) % n]) lowStart = i;
+        std::vector<int> P, Q;
+        int i = lowStart;
+        while (!high[i]) {
+          P.push_back(cycle[i]);
+          i = (i + 1) % n;
+        }
+        // Q: the high run walked backwards from the vertex before the low run.
+        int j = (lowStart + n - 1) % n;
+        while (high[j]) {
+          Q.push_back(cycle[j]);
+          j = (j + n - 1) % n;
+        }
+        strip.triangles = loftChains(refined.positions, P, Q);
+        build.strips.push_back(strip);
+        continue;
+      }
+    }
+    keep(true);
+  }
+  return build;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Pieces as trees of triangles of the developable mesh.
+struct Graph {
+  // Per edge of the developable mesh with exactly two triangles.
+  struct Link {
+    int a, b;        // triangles
+    int u, v;        // vertices of the shared edge
+    int kind;        // 0 within a strip, 1 between strips of one region (a hinge candidate), 2 never joined
+    double weight;   // spanning-tree preference: larger at the back, so cuts go there
+    double length;
+  };
+  std::vector<Link> links;
+  std::vector<std::vector<int>> linksOfTriangle;
+};
+
+struct Work {
+  std::vector<int> triangles;                 // developable triangle ids
+  std::vector<std::array<Vec2, 3>> corners;   // parallel to triangles
+  std::vector<int> tree;                      // link ids joining the triangles as a tree
+};
+
+struct Sheet {
+  double width, height;
+};
+
+std::vector<Vec2> convexHull(std::vector<Vec2> points) {
+  std::sort(points.begin(), points.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (points.size() < 3) return points;
+  std::vector<Vec2> hull(2 * points.size());
+  size_t k = 0;
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  for (size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], points[i - 1]) <= 0) --k;
+    hull[k++] = points[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+// The rotation that fits `points` on the sheet with the most room; returns false when none fits.
+bool fitOnSheet(const std::vector<Vec2>& points, const Sheet& sheet, double* bestAngle) {
+  std::vector<Vec2> hull = convexHull(points);
+  std::vector<double> angles;
+  for (int k = 0; k < 90; ++k) angles.push_back(k * kPi / 90);
+  for (size_t i = 0; i < hull.size(); ++i) {
+    Vec2 d = hull[(i + 1) % hull.size()] - hull[i];
+    angles.push_back(-std::atan2(d.y(), d.x()));
+    angles.push_back(-std::atan2(d.y(), d.x()) + kPi / 2);
+  }
+  double bestSlack = -std::numeric_limits<double>::infinity();
+  double chosen = 0;
+  for (double angle : angles) {
+    double c = std::cos(angle), s = std::sin(angle);
+    double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
+    for (const Vec2& p : hull) {
+      double x = c * p.x() - s * p.y(), y = s * p.x() + c * p.y();
+      minX = std::min(minX, x);
+      maxX = std::max(maxX, x);
+      minY = std::min(minY, y);
+      maxY = std::max(maxY, y);
+    }
+    double w = maxX - minX, h = maxY - minY;
+    // Only the sheet's own orientation (width along x): the rotation sweep covers the other.
+    double slack = std::min(sheet.width - w, sheet.height - h);
+    if (slack > bestSlack) {
+      bestSlack = slack;
+      chosen = angle;
+    }
+  }
+  if (bestAngle) *bestAngle = chosen;
+  return bestSlack >= 0;
+}
+
+struct Assembled {
+  std::vector<Vec3> positions3d;
+  std::vector<Vec2> positions2d;
+  std::vector<Triangle> triangles;
+  std::vector<int> developableVertex;  // per piece vertex
+  std::vector<std::vector<int>> boundary;
+  std::vector<char> joinedLink;        // per link id touched: whether joined (only for this work's links)
+  std::vector<int> joinedLinks;
+};
+
+// Joins the corners of a work across every link (of kind 0 or 1, not forced cut) whose two sides landed in
+// the same place, then lists the piece's vertices, triangles and boundary.
+Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>& positions,
+                   const std::vector<Triangle>& triangles, const std::vector<int>& localOf) {
+  Assembled out;
+  const int count = static_cast<int>(work.triangles.size());
+  DisjointSets corners(3 * count);
+  double extent = 0;
+  {
+    Eigen::AlignedBox2d box;
+    for (const auto& c : work.corners)
+      for (const Vec2& p : c) box.extend(p);
+    extent = box.sizes().maxCoeff();
+  }
+  const double tolerance = 1e-10 * std::max(extent, 1e-9);
+  for (int local = 0; local < count; ++local) {
+    int t = work.triangles[local];
+    for (int linkId : graph.linksOfTriangle[t]) {
+      const Graph::Link& link = graph.links[linkId];
+      if (link.kind == 2) continue;
+      int other = link.a == t ? link.b : link.a;
+      if (other < t) continue;  // each link once
+      int otherLocal = localOf[other];
+      if (otherLocal < 0) continue;
+      auto cornerIndex = [&](int triangle, int vertex) {
+        for (int k = 0; k < 3; ++k)
+          if (triangles[triangle][k] == vertex) return k;
+        return -1;
+      };
+      int ku = cornerIndex(t, link.u), kv = cornerIndex(t, link.v);
+      int ou = cornerIndex(other, link.u), ov = cornerIndex(other, link.v);
+      if ((work.corners[local][ku] - work.corners[otherLocal][ou]).norm() > tolerance) continue;
+      if ((work.corners[local][kv] - work.corners[otherLocal][ov]).norm() > tolerance) continue;
+      corners.unite(3 * local + ku, 3 * otherLocal + ou);
+      corners.unite(3 * local + kv, 3 * otherLocal + ov);
+      out.joinedLinks.push_back(linkId);
+    }
+  }
+  std::unordered_map<int, int> vertexOfRoot;
+  out.triangles.resize(count);
+  for (int local = 0; local < count; ++local)
+    for (int k = 0; k < 3; ++k) {
+      int root = corners.find(3 * local + k);
+      auto found = vertexOfRoot.find(root);
+      int id;
+      if (found == vertexOfRoot.end()) {
+        id = static_cast<int>(out.positions2d.size());
+        vertexOfRoot.emplace(root, id);
+        int developable = triangles[work.triangles[local]][k];
+        out.positions2d.push_back(work.corners[local][k]);
+        out.positions3d.push_back(positions[developable]);
+        out.developableVertex.push_back(developable);
+      } else {
+        id = found->second;
+      }
+      out.triangles[local][k] = id;
+    }
+  out.boundary = patchBoundary(out.triangles, static_cast<int>(out.positions2d.size()));
+  return out;
+}
+
+bool overlapsOrLeaks(const Assembled& piece) {
+  if (piece.boundary.size() != 1) return true;  // a hole or a pinch: not a simple paper disc
+  for (const Triangle& t : piece.triangles) {
+    Vec2 a = piece.positions2d[t[0]], b = piece.positions2d[t[1]], c = piece.positions2d[t[2]];
+    Vec2 u = b - a, v = c - a;
+    if (!(u.x() * v.y() - u.y() * v.x() > 0)) return true;
+  }
+  std::vector<std::array<int, 2>> segments;
+  const auto& loop = piece.boundary[0];
+  for (size_t i = 0; i < loop.size(); ++i) segments.push_back({loop[i], loop[(i + 1) % loop.size()]});
+  return segmentsCross(piece.positions2d, segments);
+}
+
+struct PieceBuilder {
+  const std::vector<Vec3>& positions;
+  const std::vector<Triangle>& triangles;
+  const Graph& graph;
+  Sheet sheet;
+  std::vector<int> localOf;  // scratch, sized to the triangle count, kept at -1 between calls
+
+  bool acceptable(const Work& work, Assembled* assembledOut = nullptr) {
+    for (size_t i = 0; i < work.triangles.size(); ++i) localOf[work.triangles[i]] = static_cast<int>(i);
+    Assembled assembled = assemble(work, graph, positions, triangles, localOf);
+    for (int t : work.triangles) localOf[t] = -1;
+    bool good = !overlapsOrLeaks(assembled) && fitOnSheet(assembled.positions2d, sheet, nullptr);
+    if (assembledOut) *assembledOut = std::move(assembled);
+    return good;
+  }
+
+  // Splits a work in two along the tree link that balances the triangle counts best.
+  std::pair<Work, Work> split(const Work& work) {
+    const int count = static_cast<int>(work.triangles.size());
+    for (int i = 0; i < count; ++i) localOf[work.triangles[i]] = i;
+    std::vector<std::vector<std::pair<int, int>>> adjacency(count);  // (neighbour, tree index)
+    for (size_t k = 0; k < work.tree.size(); ++k) {
+      const auto& link = graph.links[work.tree[k]];
+      int a = localOf[link.a], b = localOf[link.b];
+      adjacency[a].push_back({b, static_cast<int>(k)});
+      adjacency[b].push_back({a, static_cast<int>(k)});
+    }
+    // Subtree sizes from root 0 (iterative depth-first order).
+    std::vector<int> parent(count, -1), parentLink(count, -1), order;
+    std::vector<char> seen(count, 0);
+    std::vector<int> stack{0};
+    seen[0] = 1;
+    while (!stack.empty()) {
+      int x = stack.back();
+      stack.pop_back();
+      order.push_back(x);
+      for (auto [y, k] : adjacency[x])
+        if (!seen[y]) {
+          seen[y] = 1;
+          parent[y] = x;
+          parentLink[y] = k;
+          stack.push_back(y);
+        }
+    }
+    std::vector<int> size(count, 1);
+    for (auto it = order.rbegin(); it != order.rend(); ++it)
+      if (parent[*it] >= 0) size[parent[*it]] += size[*it];
+    int cut = -1, bestGap = count + 1;
+    for (int x = 0; x < count; ++x)
+      if (parent[x] >= 0 && std::abs(count - 2 * size[x]) < bestGap) {
+        bestGap = std::abs(count - 2 * size[x]);
+        cut = x;
+      }
+    std::pair<Work, Work> halves;
+    std::vector<char> side(count, 0);  // 1: in the subtree below `cut`
+    if (cut >= 0) {
+      std::vector<int> below{cut};
+      side[cut] = 1;
+      while (!below.empty()) {
+        int x = below.back();
+        below.pop_back();
+        for (auto [y, k] : adjacency[x])
+          if (!side[y] && y != parent[x]) {
+            side[y] = 1;
+            below.push_back(y);
+          }
+      }
+    } else {
+      // Not connected as a tree (should not happen): split off what the tree does not reach.
+      for (int x = 0; x < count; ++x) side[x] = !seen[x];
+    }
+    for (int i = 0; i < count; ++i) {
+      Work& half = side[i] ? halves.second : halves.first;
+      half.triangles.push_back(work.triangles[i]);
+      half.corners.push_back(work.corners[i]);
+    }
+    for (size_t k = 0; k < work.tree.size(); ++k) {
+      if (cut >= 0 && static_cast<int>(k) == parentLink[cut]) continue;
+      const auto& link = graph.links[work.tree[k]];
+      int a = localOf[link.a], b = localOf[link.b];
+      if (side[a] != side[b]) continue;
+      (side[a] ? halves.second : halves.first).tree.push_back(work.tree[k]);
+    }
+    for (int t : work.triangles) localOf[t] = -1;
+    return halves;
+  }
+};
+
+}  // namespace
+
+// ===========================================================================================================
+namespace {
+
+struct Attempt {
+  StripsResult result;
+  std::vector<double> bandError;  // per band, measured
+  bool ok = false;
+  Error error;
+};
+
+struct Inputs {
+  const Mesh& surface;
+  const EdgeTopology& topology;
+  const Segmentation& segmentation;
+  const std::vector<char>& flatRegion;
+  const std::vector<char>& featureEdge;
+  const TriangleTree& surfaceTree;
+  const std::vector<Vec3>& surfaceSamples;
+  const std::vector<double>& sampleValue;  // field value of each surface sample
+  Vec3 axis;                               // a point on the ring's axis (ring centre)
+};
+
+// Builds strips and pieces for one set of levels and measures them.
+Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params) {
+  Attempt attempt;
+  StripsResult& result = attempt.result;
+  Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
+  PartBuild parts = buildStrips(refined, in.flatRegion);
+  result.fallbackParts = parts.fallbackParts;
+  result.stripCount = static_cast<int>(parts.strips.size());
+  // The developable mesh over the refined vertices.
+  std::vector<Triangle> triangles;
+  std::vector<int> stripOfTriangle;
+  for (size_t s = 0; s < parts.strips.size(); ++s)
+    for (const Triangle& t : parts.strips[s].triangles) {
+      triangles.push_back(t);
+      stripOfTriangle.push_back(static_cast<int>(s));
+    }
+  const std::vector<Vec3>& positions = refined.positions;
+  Mesh developable;
+  developable.positions = positions;
+  developable.triangles = triangles;
+  EdgeTopology topology = edgeTopology(developable);
+  Graph graph;
+  graph.linksOfTriangle.resize(triangles.size());
+  std::map<std::pair<int, int>, char> forced;
+  for (const Strip& strip : parts.strips)
+    for (const auto& cut : strip.forcedCuts) forced[{std::min(cut[0], cut[1]), std::max(cut[0], cut[1])}] = 1;
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    const auto& users = topology.edgeTriangles[e];
+    if (users.size() != 2) continue;
+    Graph::Link link;
+    link.a = users[0];
+    link.b = users[1];
+    link.u = topology.edges[e][0];
+    link.v = topology.edges[e][1];
+    int sa = stripOfTriangle[link.a], sb = stripOfTriangle[link.b];
+    if (sa == sb)
+      link.kind = forced.count({link.u, link.v}) ? 2 : 0;
+    else if (parts.strips[sa].region == parts.strips[sb].region)
+      link.kind = 1;
+    else
+      link.kind = 2;
+    Vec3 middle = 0.5 * (positions[link.u] + positions[link.v]) - in.axis;
+    double horizontal = std::hypot(middle.x(), middle.y());
+    link.weight = horizontal > 0 ? 1.0 - middle.y() / horizontal : 1.0;  // 0 at the front, 2 at the back
+    link.length = (positions[link.u] - positions[link.v]).norm();
+    graph.linksOfTriangle[link.a].push_back(static_cast<int>(graph.links.size()));
+    graph.linksOfTriangle[link.b].push_back(static_cast<int>(graph.links.size()));
+    graph.links.push_back(link);
+  }
+  Sheet sheet{params.sheetWidth - 2 * (params.sheetMargin + params.tabWidth),
+              params.sheetHeight - 2 * (params.sheetMargin + params.tabWidth)};
+  if (sheet.width <= 0 || sheet.height <= 0) {
+    attempt.error = badArgument("the sheet is smaller than its margins and tabs; use a larger sheet or a smaller tab width");
+    return attempt;
+  }
+  PieceBuilder builder{positions, triangles, graph, sheet, std::vector<int>(triangles.size(), -1)};
+  // Each strip's spanning tree (Kruskal over its inner links, cheapest first: cuts land at the back).
+  std::vector<Work> works;
+  {
+    std::vector<std::vector<int>> trianglesOfStrip(parts.strips.size());
+    for (size_t t = 0; t < triangles.size(); ++t) trianglesOfStrip[stripOfTriangle[t]].push_back(static_cast<int>(t));
+    std::vector<std::vector<int>> linksOfStrip(parts.strips.size());
+    for (size_t l = 0; l < graph.links.size(); ++l)
+      if (graph.links[l].kind == 0) linksOfStrip[stripOfTriangle[graph.links[l].a]].push_back(static_cast<int>(l));
+    DisjointSets forest(static_cast<int>(triangles.size()));
+    std::vector<Work> pending;
+    for (size_t s = 0; s < parts.strips.size(); ++s) {
+      if (trianglesOfStrip[s].empty()) continue;
+      auto& links = linksOfStrip[s];
+      std::sort(links.begin(), links.end(),
+                [&](int a, int b) { return graph.links[a].weight < graph.links[b].weight; });
+      Work work;
+      work.triangles = trianglesOfStrip[s];
+      for (int l : links)
+        if (forest.unite(graph.links[l].a, graph.links[l].b)) work.tree.push_back(l);
+      std::vector<Triangle> local;
+      std::unordered_map<int, int> localIndex;
+      for (size_t i = 0; i < work.triangles.size(); ++i) {
+        localIndex[work.triangles[i]] = static_cast<int>(i);
+        local.push_back(triangles[work.triangles[i]]);
+      }
+      std::vector<std::array<int, 2>> hinges;
+      for (int l : work.tree) hinges.push_back({localIndex[graph.links[l].a], localIndex[graph.links[l].b]});
+      work.corners = unfoldAcrossHinges(positions, local, hinges);
+      pending.push_back(std::move(work));
+    }
+    // Split along tree links until every strip part flattens without overlap and fits.
+    while (!pending.empty()) {
+      Work work = std::move(pending.back());
+      pending.pop_back();
+      if (builder.acceptable(work) || work.triangles.size() <= 1) {
+        if (work.triangles.size() == 1 && !builder.acceptable(work)) {
+          attempt.error = cannotBuild("a single paper triangle does not fit the sheet; use a larger sheet or a "
+                                      "finer working resolution");
+          return attempt;
+        }
+        works.push_back(std::move(work));
+        continue;
+      }
+      auto halves = builder.split(work);
+      if (halves.first.triangles.empty() || halves.second.triangles.empty()) {
+        works.push_back(std::move(work));
+        continue;
+      }
+      pending.push_back(std::move(halves.first));
+      pending.push_back(std::move(halves.second));
+    }
+  }
+  // Merge neighbouring works through single hinge links while the union stays a simple piece on the sheet.
+  {
+    std::vector<int> workOf(triangles.size(), -1);
+    auto reindex = [&]() {
+      for (size_t w = 0; w < works.size(); ++w)
+        for (int t : works[w].triangles) workOf[t] = static_cast<int>(w);
+    };
+    reindex();
+    for (int pass = 0; pass < 6; ++pass) {
+      // Shared hinge-candidate length per pair of works.
+      std::map<std::pair<int, int>, std::vector<int>> shared;
+      for (size_t l = 0; l < graph.links.size(); ++l) {
+        const auto& link = graph.links[l];
+        if (link.kind == 2) continue;
+        int wa = workOf[link.a], wb = workOf[link.b];
+        if (wa == wb) continue;
+        shared[{std::min(wa, wb), std::max(wa, wb)}].push_back(static_cast<int>(l));
+      }
+      std::vector<std::pair<double, std::pair<int, int>>> order;
+      for (const auto& [pair, links] : shared) {
+        double length = 0;
+        for (int l : links) length += graph.links[l].length;
+        order.push_back({length, pair});
+      }
+      std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::vector<char> alive(works.size(), 1);
+      std::vector<int> redirect(works.size());
+      std::iota(redirect.begin(), redirect.end(), 0);
+      std::function<int(int)> current = [&](int w) { return redirect[w] == w ? w : redirect[w] = current(redirect[w]); };
+      bool merged = false;
+      for (const auto& [length, pair] : order) {
+        int wa = current(pair.first), wb = current(pair.second);
+        if (wa == wb) continue;
+        // The hinge: the shared link nearest the middle of the shared border.
+        const auto& links = shared[pair];
+        Vec3 centre = Vec3::Zero();
+        for (int l : links) centre += 0.5 * (positions[graph.links[l].u] + positions[graph.links[l].v]);
+        centre /= static_cast<double>(links.size());
+        std::vector<int> candidates(links.begin(), links.end());
+        std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
+          auto distance = [&](int l) {
+            return (0.5 * (positions[graph.links[l].u] + positions[graph.links[l].v]) - centre).squaredNorm();
+          };
+          return distance(a) < distance(b);
+        });
+        if (candidates.size() > 3) candidates.resize(3);
+        for (int hinge : candidates) {
+          const auto& link = graph.links[hinge];
+          int ta = workOf[link.a] == wa ? link.a : link.b;
+          int tb = ta == link.a ? link.b : link.a;
+          if (workOf[tb] != wb) continue;
+          Work& A = works[wa];
+          Work& B = works[wb];
+          auto cornerAt = [&](const Work& w, int triangle, int vertex) {
+            for (size_t i = 0; i < w.triangles.size(); ++i)
+              if (w.triangles[i] == triangle)
+                for (int k = 0; k < 3; ++k)
+                  if (triangles[triangle][k] == vertex) return w.corners[i][k];
+            return Vec2(0, 0);
+          };
+          Vec2 au = cornerAt(A, ta, link.u), av = cornerAt(A, ta, link.v);
+          Vec2 bu = cornerAt(B, tb, link.u), bv = cornerAt(B, tb, link.v);
+          double angle = std::atan2((av - au).y(), (av - au).x()) - std::atan2((bv - bu).y(), (bv - bu).x());
+          Eigen::Rotation2Dd rotation(angle);
+          Work joined = A;
+          for (size_t i = 0; i < B.triangles.size(); ++i) {
+            joined.triangles.push_back(B.triangles[i]);
+            std::array<Vec2, 3> c;
+            for (int k = 0; k < 3; ++k) c[k] = au + rotation * (B.corners[i][k] - bu);
+            joined.corners.push_back(c);
+          }
+          // Land the hinge corners exactly on A's so the agreement test joins them.
+          for (size_t i = A.triangles.size(); i < joined.triangles.size(); ++i)
+            if (joined.triangles[i] == tb)
+              for (int k = 0; k < 3; ++k) {
+                if (triangles[tb][k] == link.u) joined.corners[i][k] = au;
+                if (triangles[tb][k] == link.v) joined.corners[i][k] = av;
+              }
+          joined.tree.insert(joined.tree.end(), B.tree.begin(), B.tree.end());
+          joined.tree.push_back(hinge);
+          if (!builder.acceptable(joined)) continue;
+          works[wa] = std::move(joined);
+          works[wb] = Work();
+          alive[wb] = 0;
+          redirect[wb] = wa;
+          for (int t : works[wa].triangles) workOf[t] = wa;
+          merged = true;
+          break;
+        }
+      }
+      std::vector<Work> survivors;
+      for (size_t w = 0; w < works.size(); ++w)
+        if (alive[w] && !works[w].triangles.empty()) survivors.push_back(std::move(works[w]));
+      works = std::move(survivors);
+      reindex();
+      if (!merged) break;
+    }
+  }
+  // Final pieces: orient each on the sheet, name it, record which developable edges stayed joined.
+  std::vector<Assembled> assembled(works.size());
+  std::vector<int> pieceOfTriangle(triangles.size(), -1);
+  std::vector<char> joinedLink(graph.links.size(), 0);
+  for (size_t w = 0; w < works.size(); ++w) {
+    builder.acceptable(works[w], &assembled[w]);
+    for (int l : assembled[w].joinedLinks) joinedLink[l] = 1;
+    for (int t : works[w].triangles) pieceOfTriangle[t] = static_cast<int>(w);
+  }
+  // Seams: cut links grouped by the pair of pieces and by shared vertices along the cut.
+  std::map<std::pair<int, int>, int> linkOfEdge;  // developable vertex pair -> link
+  for (size_t l = 0; l < graph.links.size(); ++l) linkOfEdge[{graph.links[l].u, graph.links[l].v}] = static_cast<int>(l);
+  std::vector<int> seamOfLink(graph.links.size(), -1);
+  {
+    std::map<std::pair<int, int>, std::vector<int>> cutsByPair;
+    for (size_t l = 0; l < graph.links.size(); ++l) {
+      if (joinedLink[l]) continue;
+      int pa = pieceOfTriangle[graph.links[l].a], pb = pieceOfTriangle[graph.links[l].b];
+      cutsByPair[{std::min(pa, pb), std::max(pa, pb)}].push_back(static_cast<int>(l));
+    }
+    int nextSeam = 0;
+    for (const auto& [pair, links] : cutsByPair) {
+      std::unordered_map<int, int> chainOfVertex;
+      DisjointSets chains(static_cast<int>(links.size()));
+      for (size_t i = 0; i < links.size(); ++i)
+        for (int v : {graph.links[links[i]].u, graph.links[links[i]].v}) {
+          auto found = chainOfVertex.find(v);
+          if (found == chainOfVertex.end())
+            chainOfVertex.emplace(v, static_cast<int>(i));
+          else
+            chains.unite(found->second, static_cast<int>(i));
+        }
+      std::unordered_map<int, int> seamOfChain;
+      for (size_t i = 0; i < links.size(); ++i) {
+        int root = chains.find(static_cast<int>(i));
+        auto found = seamOfChain.find(root);
+        int seam;
+        if (found == seamOfChain.end()) {
+          seam = nextSeam++;
+          seamOfChain.emplace(root, seam);
+          Seam record;
+          record.id = seam;
+          record.pieceA = pair.first;
+          record.pieceB = pair.second;
+          result.pieces.seams.push_back(record);
+        } else {
+          seam = found->second;
+        }
+        seamOfLink[links[i]] = seam;
+        result.pieces.seams[seam].length += graph.links[links[i]].length;
+      }
+    }
+  }
+  // Piece records.
+  for (size_t w = 0; w < works.size(); ++w) {
+    Assembled& a = assembled[w];
+    double angle = 0;
+    fitOnSheet(a.positions2d, sheet, &angle);
+    Eigen::Rotation2Dd rotation(angle);
+    Vec2 low(1e300, 1e300);
+    for (Vec2& p : a.positions2d) {
+      p = rotation * p;
+      low = low.cwiseMin(p);
+    }
+    for (Vec2& p : a.positions2d) p -= low;
+    Piece piece;
+    int region = parts.strips[stripOfTriangle[works[w].triangles[0]]].region;
+    std::string letters;
+    for (int r = region;; r = r / 26 - 1) {
+      letters.insert(letters.begin(), static_cast<char>('A' + r % 26));
+      if (r < 26) break;
+    }
+    piece.name = letters;  // numbered below within the region
+    piece.positions3d = a.positions3d;
+    piece.positions2d = a.positions2d;
+    piece.triangles = a.triangles;
+    if (!a.boundary.empty()) piece.outline = a.boundary[0];
+    for (size_t i = 0; i < piece.outline.size(); ++i) {
+      int u = a.developableVertex[piece.outline[i]];
+      int v = a.developableVertex[piece.outline[(i + 1) % piece.outline.size()]];
+      auto found = linkOfEdge.find({std::min(u, v), std::max(u, v)});
+      piece.outlineSeam.push_back(found == linkOfEdge.end() ? -1 : seamOfLink[found->second]);
+    }
+    result.pieces.pieces.push_back(std::move(piece));
+  }
+  {
+    std::map<std::string, int> counter;
+    for (Piece& piece : result.pieces.pieces) piece.name += std::to_string(++counter[piece.name]);
+  }
+  // The developable mesh, compacted.
+  {
+    std::vector<int> used(positions.size(), -1);
+    for (size_t t = 0; t < triangles.size(); ++t) {
+      Triangle out;
+      for (int k = 0; k < 3; ++k) {
+        int v = triangles[t][k];
+        if (used[v] < 0) {
+          used[v] = result.developable.vertexCount();
+          result.developable.positions.push_back(positions[v]);
+        }
+        out[k] = used[v];
+      }
+      result.developable.triangles.push_back(out);
+    }
+    result.pieceOfTriangle = pieceOfTriangle;
+  }
+  // Strain of the flattening.
+  for (const Piece& piece : result.pieces.pieces)
+    result.maxStrain = std::max(result.maxStrain, checkUnfolding(piece).maxEdgeError);
+  // Feature edges on seams: the length of each feature edge covered by cut or boundary developable edges.
+  {
+    std::vector<double> covered(in.topology.edges.size(), 0);
+    auto parentEdgeOf = [&](int u, int v) {
+      int pu = refined.parentVertex[u], pv = refined.parentVertex[v];
+      if (pu >= 0 && pv >= 0) return in.topology.edgeIndex(pu, pv);
+      int eu = refined.parentEdge[u], ev = refined.parentEdge[v];
+      if (eu >= 0 && ev >= 0) return eu == ev ? eu : -1;
+      int crossingEdge = eu >= 0 ? eu : ev;
+      int vertex = pu >= 0 ? pu : pv;
+      const auto& ends = in.topology.edges[crossingEdge];
+      return ends[0] == vertex || ends[1] == vertex ? crossingEdge : -1;
+    };
+    for (size_t e = 0; e < topology.edges.size(); ++e) {
+      bool cut = topology.edgeTriangles[e].size() != 2;
+      if (!cut) {
+        auto found = linkOfEdge.find({topology.edges[e][0], topology.edges[e][1]});
+        cut = found == linkOfEdge.end() || !joinedLink[found->second];
+      }
+      if (!cut) continue;
+      int parent = parentEdgeOf(topology.edges[e][0], topology.edges[e][1]);
+      if (parent >= 0) covered[parent] += (positions[topology.edges[e][0]] - positions[topology.edges[e][1]]).norm();
+    }
+    double total = 0, onSeams = 0;
+    for (size_t e = 0; e < in.topology.edges.size(); ++e) {
+      if (e >= in.featureEdge.size() || !in.featureEdge[e]) continue;
+      double length = (in.surface.positions[in.topology.edges[e][0]] - in.surface.positions[in.topology.edges[e][1]]).norm();
+      total += length;
+      onSeams += std::min(length, covered[e]);
+    }
+    result.featureEdgesOnSeams = total > 0 ? onSeams / total : 1.0;
+  }
+  result.pieceCount = static_cast<int>(result.pieces.pieces.size());
+  // Measured error per band, both directions.
+  const int bandCount = static_cast<int>(field.levels.size()) - 1;
+  attempt.bandError.assign(std::max(bandCount, 1), 0);
+  TriangleTree developableTree(positions, triangles);
+  double sumSquares = 0;
+  long samples = 0;
+  for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
+    double d = developableTree.distance(in.surfaceSamples[i]);
+    double v = in.sampleValue[i];
+    if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
+    int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
+    band = std::max(0, std::min(bandCount - 1, band));
+    attempt.bandError[band] = std::max(attempt.bandError[band], d);
+    result.hausdorff = std::max(result.hausdorff, d);
+    sumSquares += d * d;
+    ++samples;
+  }
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const Triangle& tri = triangles[t];
+    const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+    int band = parts.strips[stripOfTriangle[t]].band;
+    for (const Vec3& p : {Vec3((a + b + c) / 3), Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2)}) {
+      double d = in.surfaceTree.distance(p);
+      attempt.bandError[band] = std::max(attempt.bandError[band], d);
+      result.hausdorff = std::max(result.hausdorff, d);
+      sumSquares += d * d;
+      ++samples;
+    }
+  }
+  result.rms = samples > 0 ? std::sqrt(sumSquares / samples) : 0;
+  result.levels = bandCount;
+  attempt.ok = true;
+  return attempt;
+}
+
+// Levels of a height-like field spaced evenly in arc length across the level sets: the arc length per unit
+// of field is (area per unit field) / (length of the level set), both from the coarea formula per triangle.
+std::vector<double> evenLevels(const Mesh& surface, const std::vector<double>& value, double low, double high,
+                               int bands, double* totalArcLength = nullptr) {
+  const int bins = 512;
+  std::vector<double> area(bins, 0), gradientArea(bins, 0);
+  double span = high - low;
+  for (int t = 0; t < surface.triangleCount(); ++t) {
+    const Triangle& tri = surface.triangles[t];
+    double v[3] = {value[tri[0]], value[tri[1]], value[tri[2]]};
+    double tLow = std::min({v[0], v[1], v[2]}), tHigh = std::max({v[0], v[1], v[2]});
+    // The gradient of the linear field on the triangle.
+    Vec3 p0 = surface.positions[tri[0]], e1 = surface.positions[tri[1]] - p0, e2 = surface.positions[tri[2]] - p0;
+    Vec3 normal = e1.cross(e2);
+    double doubleArea = normal.norm();
+    if (!(doubleArea > 0)) continue;
+    Vec3 gradient = ((v[1] - v[0]) * normal.cross(e2) * -1 + (v[2] - v[0]) * normal.cross(e1)) /
+                    (doubleArea * doubleArea);
+    double g = gradient.norm();
+    int b0 = std::max(0, std::min(bins - 1, static_cast<int>((tLow - low) / span * bins)));
+    int b1 = std::max(0, std::min(bins - 1, static_cast<int>((tHigh - low) / span * bins)));
+    double share = 0.5 * doubleArea / (b1 - b0 + 1);
+    for (int b = b0; b <= b1; ++b) {
+      area[b] += share;
+      gradientArea[b] += share * g;
+    }
+  }
+  std::vector<double> arc(bins + 1, 0);
+  for (int b = 0; b < bins; ++b) {
+    double perField = gradientArea[b] > 0 ? area[b] / gradientArea[b] : 0;
+    arc[b + 1] = arc[b] + perField * span / bins;
+  }
+  if (totalArcLength) *totalArcLength = arc[bins];
+  std::vector<double> levels{low};
+  for (int k = 1; k < bands; ++k) {
+    double target = arc[bins] * k / bands;
+    int b = static_cast<int>(std::lower_bound(arc.begin(), arc.end(), target) - arc.begin());
+    b = std::max(1, std::min(bins, b));
+    double fraction = arc[b] > arc[b - 1] ? (target - arc[b - 1]) / (arc[b] - arc[b - 1]) : 0;
+    double level = low + span * (b - 1 + fraction) / bins;
+    if (level > levels.back() + 1e-9 * span && level < high - 1e-9 * span) levels.push_back(level);
+  }
+  levels.push_back(high);
+  return levels;
+}
+
+}  // namespace
+
+Result<StripsResult> developablePieces(const Mesh& surface, const std::vector<int>& opening,
+                                       const std::vector<char>& featureEdgeIn, const StripParams& params) {
+  if (surface.triangles.empty()) return invalidInput("the surface has no triangles: nothing to make pieces from");
+  if (!(params.tolerance > 0)) return badArgument("the tolerance must be positive (for example 2 mm)");
+  EdgeTopology topology = edgeTopology(surface);
+  std::vector<char> featureEdge = featureEdgeIn;
+  if (featureEdge.size() != topology.edges.size()) featureEdge = featureEdges(surface, topology, params.featureAngle);
+  SegmentParams segmentParams;
+  segmentParams.featureAngle = params.featureAngle;
+  Segmentation segmentation = segmentSurface(surface, opening, featureEdge, segmentParams);
+  // Intrinsically flat regions are developable as they are.
+  std::vector<char> flatRegion(segmentation.regions, 1);
+  {
+    std::vector<double> defect = angleDefects(surface, topology);
+    for (int t = 0; t < surface.triangleCount(); ++t)
+      for (int v : surface.triangles[t])
+        if (std::abs(defect[v]) > 1e-9) flatRegion[segmentation.regionOfTriangle[t]] = 0;
+  }
+  // The ring's axis: the centre of the opening (or of the surface when there is none).
+  Vec3 axis = Vec3::Zero();
+  if (!opening.empty()) {
+    for (int v : opening) axis += surface.positions[v];
+    axis /= static_cast<double>(opening.size());
+  } else {
+    BoundingBox box = boundingBox(surface);
+    axis = 0.5 * (box.min + box.max);
+  }
+  TriangleTree surfaceTree(surface.positions, surface.triangles);
+  std::vector<Vec3> samples = surface.positions;
+  for (int t = 0; t < surface.triangleCount(); ++t) {
+    const Triangle& tri = surface.triangles[t];
+    samples.push_back((surface.positions[tri[0]] + surface.positions[tri[1]] + surface.positions[tri[2]]) / 3);
+  }
+  // Height field: bands.
+  std::vector<double> height(surface.vertexCount());
+  for (int v = 0; v < surface.vertexCount(); ++v) height[v] = surface.positions[v].z();
+  double ringHeight = std::numeric_limits<double>::infinity();
+  for (int v : opening) ringHeight = std::min(ringHeight, height[v]);
+  for (int v : opening) height[v] = ringHeight;  // the ring is the first level exactly
+  std::vector<double> sampleValue;
+  for (int v = 0; v < surface.vertexCount(); ++v) sampleValue.push_back(height[v]);
+  for (const Triangle& tri : surface.triangles) sampleValue.push_back((height[tri[0]] + height[tri[1]] + height[tri[2]]) / 3);
+  Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValue, axis};
+
+  double low = *std::min_element(height.begin(), height.end());
+  double high = *std::max_element(height.begin(), height.end());
+  StripsResult best;
+  bool haveBest = false;
+  double tolerance = params.tolerance;
+  for (int budgetRound = 0; budgetRound < 6; ++budgetRound) {
+    FieldSpec field;
+    field.value = height;
+    if (!(high > low)) {
+      field.levels = {low, low + 1};
+    } else {
+      // First spacing from the sagitta bound with the radius of a sphere of the same area.
+      double radius = std::sqrt(surfaceArea(surface) / (4 * kPi));
+      double width = std::sqrt(8 * radius * tolerance);
+      double arcLength = 0;
+      evenLevels(surface, height, low, high, 1, &arcLength);
+      int bands = std::max(1, static_cast<int>(std::ceil(arcLength / (1.2 * width))));
+      field.levels = evenLevels(surface, height, low, high, bands);
+    }
+    Attempt attempt;
+    for (int round = 0; round <= params.maxRefinements; ++round) {
+      attempt = buildOnce(inputs, field, params);
+      if (!attempt.ok) return attempt.error;
+      // Split every band whose measured error is above the tolerance (aiming a little inside it).
+      std::vector<double> next{field.levels[0]};
+      bool split = false;
+      for (size_t k = 0; k + 1 < field.levels.size(); ++k) {
+        if (attempt.bandError[k] > 0.9 * tolerance && field.levels[k + 1] - field.levels[k] > 1e-6 * (high - low)) {
+          next.push_back(0.5 * (field.levels[k] + field.levels[k + 1]));
+          split = true;
+        }
+        next.push_back(field.levels[k + 1]);
+      }
+      if (!split || round == params.maxRefinements) break;
+      field.levels = next;
+    }
+    attempt.result.modeUsed = "bands";
+    attempt.result.tolerance = tolerance;
+    if (!haveBest || attempt.result.pieceCount < best.pieceCount) {
+      best = std::move(attempt.result);
+      haveBest = true;
+    }
+    if (params.pieceBudget <= 0 || best.pieceCount <= params.pieceBudget) break;
+    tolerance *= 1.6;  // fewer, wider strips for the budget
+  }
+  if (params.pieceBudget > 0 && best.pieceCount > params.pieceBudget)
+    best.notes.push_back("the piece budget of " + std::to_string(params.pieceBudget) + " could not be met: " +
+                         std::to_string(best.pieceCount) + " pieces at a tolerance of " +
+                         std::to_string(best.tolerance * 1000) + " mm; the sheet size limits how large a piece can be");
+  if (best.hausdorff > best.tolerance)
+    best.notes.push_back("the measured distance " + std::to_string(best.hausdorff * 1000) +
+                         " mm is above the tolerance of " + std::to_string(best.tolerance * 1000) + " mm");
+  if (best.fallbackParts > 0)
+    best.notes.push_back(std::to_string(best.fallbackParts) +
+                         " part(s) around saddles of the height field keep the model's own triangles (more seams there)");
+  if (params.mode == StripMode::Gores) best.notes.push_back("gores are not implemented yet: bands were made");
+  return best;
+}
+
+nlohmann::json toJson(const StripsResult& result) {
+  nlohmann::json json;
+  json["pieces"] = result.pieceCount;
+  json["strips"] = result.stripCount;
+  json["levels"] = result.levels;
+  json["mode"] = result.modeUsed;
+  json["tolerance_mm"] = result.tolerance * 1000;
+  json["hausdorff_mm"] = result.hausdorff * 1000;
+  json["rms_mm"] = result.rms * 1000;
+  json["max_strain"] = result.maxStrain;
+  json["feature_edges_on_seams"] = result.featureEdgesOnSeams;
+  json["notes"] = result.notes;
+  return json;
+}
+
+}  // namespace sky

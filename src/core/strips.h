@@ -1,0 +1,73 @@
+// Exactly developable paper pieces for the optimized lantern surface (ALGORITHMS.md §4–5; issue 5).
+// In: the open surface at its final size (metres, up +Z, the opening `opening` near z = 0), its feature edges
+// (per edge of edgeTopology(surface), may be empty) and a tolerance. Out: a PieceSet whose pieces are
+// triangulated strips with every vertex on the piece boundary (or intrinsically flat patches), each flattened
+// exactly (2D edge lengths = 3D), without overlap, fitting the material sheet; neighbouring pieces meet
+// conformingly (the same 3D points on both sides of a seam) and together close the surface up to its ring.
+//
+// Method, after Mitani & Suzuki 2004 "Making papercraft toys from meshes using strip-based approximate
+// unfolding", with these choices of ours:
+//  1. Regions bounded by feature lines (segment.h). Intrinsically flat regions are kept as they are.
+//  2. A scalar field per region: height z (horizontal bands) or the angle around the ring's axis (vertical
+//     gores). The surface is cut exactly along the field's level sets (new vertices on mesh edges), so strip
+//     borders are polylines on the surface shared by both neighbours: seams are conforming by construction.
+//  3. Each connected part between two consecutive levels (an edge of the field's Reeb graph) becomes a strip
+//     with no interior vertex: an annulus or a band crossing a region is lofted between its two border chains
+//     by a dynamic program minimizing the total dihedral angle (a minimum-twist developable loft); a part
+//     holding a maximum is a cone fan to its apex, cut along one ruling. Parts of any other topology (saddles)
+//     keep the input's own triangles and are flattened like a papercraft unfolder (a spanning tree of them).
+//  4. Level spacing starts at the sagitta bound w = √(8Rε) and is refined band by band until the measured
+//     distance (both directions, exact point-to-triangle) is within the tolerance.
+//  5. Pieces are trees of triangles: each strip (split along rulings where it would overlap itself or not fit
+//     the sheet), then neighbouring strips joined through single hinge edges (plus any other shared edges that
+//     land in the same place, so flat strips glue along their whole border) while the union still flattens
+//     without overlap and fits the sheet. Closed bands are cut at the back of the lantern: the −Y side in the
+//     lantern frame (the app shows +Y to the camera), or along a feature where the region has one.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/mesh.h"
+#include "core/pieces.h"
+#include "core/result.h"
+
+namespace sky {
+
+enum class StripMode { Auto, Bands, Gores };
+
+struct StripParams {
+  StripMode mode = StripMode::Auto;
+  double tolerance = 0.002;   // metres at the final size (Hausdorff bound aimed for)
+  int pieceBudget = 0;        // 0: no budget; otherwise the tolerance is relaxed until the count fits
+  double sheetWidth = 0.5, sheetHeight = 0.75, sheetMargin = 0.01, tabWidth = 0.008;  // metres
+  double featureAngle = 35;   // degrees, used only when no feature edges are given
+  int maxRefinements = 8;     // rounds of band splitting while the measured error is above tolerance
+};
+
+struct StripsResult {
+  PieceSet pieces;
+  Mesh developable;                  // every piece's 3D triangles as one conforming mesh
+  std::vector<int> pieceOfTriangle;  // per triangle of `developable`
+  std::string modeUsed;              // "bands" or "gores"
+  double tolerance = 0;              // the tolerance finally used (relaxed for a piece budget)
+  double hausdorff = 0, rms = 0;     // metres, both directions, developable vs surface
+  double maxStrain = 0;              // largest relative edge-length change in the flattening
+  double featureEdgesOnSeams = 1;    // share of the feature edges' length that lies on seams or the ring
+  int pieceCount = 0;
+  int stripCount = 0;                // strips before merging
+  int levels = 0;                    // level sets used (bands) or gores
+  int fallbackParts = 0;             // parts that kept the input's triangles (saddles of the field)
+  std::vector<std::string> notes;    // what a person should know (budget not met, fallbacks, ...)
+};
+
+// Pieces for `surface` (see the top of this file). Fails with an actionable message when the surface has no
+// triangles, the sheet is too small for a single triangle, or nothing can be built.
+Result<StripsResult> developablePieces(const Mesh& surface, const std::vector<int>& opening,
+                                       const std::vector<char>& featureEdge, const StripParams& params);
+
+// The "approximation" section of report.json: pieces, tolerance_mm, hausdorff_mm, rms_mm, max_strain,
+// feature_edges_on_seams, mode (plus strips, levels and notes).
+nlohmann::json toJson(const StripsResult& result);
+
+}  // namespace sky

@@ -1,0 +1,266 @@
+#include "core/unfold.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+#include <unordered_map>
+
+namespace sky {
+namespace {
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Third corner r of a triangle whose edge q→p is already placed, r to the left of q→p (counter-clockwise).
+Vec2 placeThirdCorner(const Vec2& q, const Vec2& p, double lengthQR, double lengthPR) {
+  Vec2 edge = p - q;
+  double length = edge.norm();
+  if (!(length > 0)) return q;
+  Vec2 direction = edge / length;
+  Vec2 left(-direction.y(), direction.x());
+  double along = (lengthQR * lengthQR - lengthPR * lengthPR + length * length) / (2 * length);
+  double height = std::sqrt(std::max(0.0, lengthQR * lengthQR - along * along));
+  return q + along * direction + height * left;
+}
+
+}  // namespace
+
+std::vector<std::array<Vec2, 3>> unfoldAcrossHinges(const std::vector<Vec3>& positions,
+                                                    const std::vector<Triangle>& triangles,
+                                                    const std::vector<std::array<int, 2>>& hinges) {
+  const int count = static_cast<int>(triangles.size());
+  std::vector<std::array<Vec2, 3>> corners(count);
+  std::vector<std::vector<int>> neighbours(count);
+  for (const auto& hinge : hinges) {
+    if (hinge[0] < 0 || hinge[1] < 0 || hinge[0] >= count || hinge[1] >= count) continue;
+    neighbours[hinge[0]].push_back(hinge[1]);
+    neighbours[hinge[1]].push_back(hinge[0]);
+  }
+  std::vector<char> placed(count, 0);
+  std::queue<int> queue;
+  for (int root = 0; root < count; ++root) {
+    if (placed[root]) continue;
+    const Triangle& t = triangles[root];
+    double ab = (positions[t[1]] - positions[t[0]]).norm();
+    double ac = (positions[t[2]] - positions[t[0]]).norm();
+    double bc = (positions[t[2]] - positions[t[1]]).norm();
+    corners[root][0] = Vec2(0, 0);
+    corners[root][1] = Vec2(ab, 0);
+    corners[root][2] = placeThirdCorner(corners[root][0], corners[root][1], ac, bc);
+    placed[root] = 1;
+    queue.push(root);
+    while (!queue.empty()) {
+      int current = queue.front();
+      queue.pop();
+      const Triangle& c = triangles[current];
+      for (int next : neighbours[current]) {
+        if (placed[next]) continue;
+        const Triangle& n = triangles[next];
+        // Find the shared edge: in `next` it runs q→p (the reverse of how `current` runs it).
+        int shared = -1;
+        for (int k = 0; k < 3 && shared < 0; ++k) {
+          int q = n[k], p = n[(k + 1) % 3];
+          for (int j = 0; j < 3; ++j)
+            if ((c[j] == p && c[(j + 1) % 3] == q) || (c[j] == q && c[(j + 1) % 3] == p)) {
+              shared = k;
+              break;
+            }
+        }
+        if (shared < 0) continue;  // not actually adjacent
+        int q = n[shared], p = n[(shared + 1) % 3], r = n[(shared + 2) % 3];
+        auto cornerOf = [&](int vertex) {
+          for (int j = 0; j < 3; ++j)
+            if (c[j] == vertex) return corners[current][j];
+          return Vec2(0, 0);
+        };
+        Vec2 q2 = cornerOf(q), p2 = cornerOf(p);
+        double qr = (positions[r] - positions[q]).norm();
+        double pr = (positions[r] - positions[p]).norm();
+        corners[next][shared] = q2;
+        corners[next][(shared + 1) % 3] = p2;
+        corners[next][(shared + 2) % 3] = placeThirdCorner(q2, p2, qr, pr);
+        placed[next] = 1;
+        queue.push(next);
+      }
+    }
+  }
+  return corners;
+}
+
+Result<std::vector<Vec2>> unfoldPatch(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles) {
+  if (triangles.empty()) return invalidInput("the patch has no triangles to unfold");
+  for (const Triangle& t : triangles)
+    for (int v : t)
+      if (v < 0 || v >= static_cast<int>(positions.size()))
+        return invalidInput("a triangle refers to a vertex that does not exist");
+  // Every manifold interior edge is a hinge; breadth-first keeps the first placement of each vertex.
+  std::map<std::pair<int, int>, std::vector<int>> edgeTriangles;
+  for (int t = 0; t < static_cast<int>(triangles.size()); ++t)
+    for (int k = 0; k < 3; ++k) {
+      int a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+      edgeTriangles[{std::min(a, b), std::max(a, b)}].push_back(t);
+    }
+  std::vector<std::array<int, 2>> hinges;
+  for (const auto& [edge, users] : edgeTriangles)
+    if (users.size() == 2) hinges.push_back({users[0], users[1]});
+  // Breadth-first from triangle 0 over all hinges gives a spanning tree; the rest must close up exactly.
+  auto corners = unfoldAcrossHinges(positions, triangles, hinges);
+  std::vector<Vec2> result(positions.size(), Vec2::Zero());
+  std::vector<char> have(positions.size(), 0);
+  // Take each vertex from the first triangle, in breadth-first order from triangle 0.
+  std::vector<std::vector<int>> neighbours(triangles.size());
+  for (const auto& h : hinges) {
+    neighbours[h[0]].push_back(h[1]);
+    neighbours[h[1]].push_back(h[0]);
+  }
+  std::vector<char> seen(triangles.size(), 0);
+  std::queue<int> queue;
+  queue.push(0);
+  seen[0] = 1;
+  int reached = 0;
+  while (!queue.empty()) {
+    int t = queue.front();
+    queue.pop();
+    ++reached;
+    for (int k = 0; k < 3; ++k)
+      if (!have[triangles[t][k]]) {
+        have[triangles[t][k]] = 1;
+        result[triangles[t][k]] = corners[t][k];
+      }
+    for (int n : neighbours[t])
+      if (!seen[n]) {
+        seen[n] = 1;
+        queue.push(n);
+      }
+  }
+  if (reached != static_cast<int>(triangles.size()))
+    return invalidInput("the patch is not connected through its edges; unfold each part separately");
+  double worst = 0;
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      int a = t[k], b = t[(k + 1) % 3];
+      double length3 = (positions[a] - positions[b]).norm();
+      double length2 = (result[a] - result[b]).norm();
+      if (length3 > 0) worst = std::max(worst, std::abs(length2 - length3) / length3);
+    }
+  if (worst > 1e-9)
+    return cannotBuild("the patch does not flatten exactly (an edge changes length by " +
+                       std::to_string(worst * 100) +
+                       "%): it has interior vertices that are not flat or it is not a disc; split it into strips");
+  return result;
+}
+
+std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangles, int vertexCount) {
+  std::map<std::pair<int, int>, int> directed;  // count of each directed edge
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) directed[{t[k], t[(k + 1) % 3]}]++;
+  std::unordered_multimap<int, int> next;
+  for (const auto& [edge, uses] : directed) {
+    auto reverse = directed.find({edge.second, edge.first});
+    if (reverse == directed.end()) next.insert({edge.first, edge.second});
+  }
+  std::map<std::pair<int, int>, char> used;
+  std::vector<std::vector<int>> loops;
+  for (const auto& [edge, uses] : directed) {
+    if (directed.count({edge.second, edge.first})) continue;
+    if (used[edge]) continue;
+    std::vector<int> loop{edge.first};
+    used[edge] = 1;
+    int current = edge.second;
+    int guard = 0;
+    while (current != edge.first && guard++ < vertexCount + 8) {
+      loop.push_back(current);
+      int following = -1;
+      auto range = next.equal_range(current);
+      for (auto it = range.first; it != range.second; ++it)
+        if (!used[{current, it->second}]) {
+          following = it->second;
+          break;
+        }
+      if (following < 0) break;
+      used[{current, following}] = 1;
+      current = following;
+    }
+    loops.push_back(std::move(loop));
+  }
+  std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return loops;
+}
+
+bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments) {
+  if (segments.size() < 2) return false;
+  Eigen::AlignedBox2d box;
+  double totalLength = 0;
+  for (const auto& s : segments) {
+    box.extend(points[s[0]]);
+    box.extend(points[s[1]]);
+    totalLength += (points[s[0]] - points[s[1]]).norm();
+  }
+  double scale = std::max(box.sizes().maxCoeff(), 1e-300);
+  double cell = std::max(totalLength / segments.size(), scale / 2048);
+  int columns = std::max(1, std::min(4096, static_cast<int>(std::ceil(box.sizes().x() / cell)) + 1));
+  int rows = std::max(1, std::min(4096, static_cast<int>(std::ceil(box.sizes().y() / cell)) + 1));
+  std::unordered_map<long long, std::vector<int>> grid;
+  auto cellOf = [&](const Vec2& p, int& cx, int& cy) {
+    cx = std::min(columns - 1, std::max(0, static_cast<int>((p.x() - box.min().x()) / cell)));
+    cy = std::min(rows - 1, std::max(0, static_cast<int>((p.y() - box.min().y()) / cell)));
+  };
+  const double tiny = 1e-12 * scale * scale;
+  auto orient = [](const Vec2& a, const Vec2& b, const Vec2& c) { return cross2(b - a, c - a); };
+  auto crosses = [&](int i, int j) {
+    const auto& s = segments[i];
+    const auto& t = segments[j];
+    if (s[0] == t[0] || s[0] == t[1] || s[1] == t[0] || s[1] == t[1]) return false;
+    const Vec2 &a = points[s[0]], &b = points[s[1]], &c = points[t[0]], &d = points[t[1]];
+    double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+    auto strictlyOpposite = [&](double x, double y) {
+      return (x > tiny && y < -tiny) || (x < -tiny && y > tiny);
+    };
+    return strictlyOpposite(o1, o2) && strictlyOpposite(o3, o4);
+  };
+  for (int i = 0; i < static_cast<int>(segments.size()); ++i) {
+    int x0, y0, x1, y1;
+    cellOf(points[segments[i][0]], x0, y0);
+    cellOf(points[segments[i][1]], x1, y1);
+    if (x0 > x1) std::swap(x0, x1);
+    if (y0 > y1) std::swap(y0, y1);
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0; y <= y1; ++y) {
+        auto& list = grid[static_cast<long long>(x) * rows + y];
+        for (int j : list)
+          if (crosses(i, j)) return true;
+        list.push_back(i);
+      }
+  }
+  return false;
+}
+
+UnfoldCheck checkUnfolding(const Piece& piece) {
+  UnfoldCheck check;
+  double area3 = 0, area2 = 0;
+  for (const Triangle& t : piece.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      int a = t[k], b = t[(k + 1) % 3];
+      double length3 = (piece.positions3d[a] - piece.positions3d[b]).norm();
+      double length2 = (piece.positions2d[a] - piece.positions2d[b]).norm();
+      if (length3 > 0) check.maxEdgeError = std::max(check.maxEdgeError, std::abs(length2 - length3) / length3);
+    }
+    const Vec2 &a = piece.positions2d[t[0]], &b = piece.positions2d[t[1]], &c = piece.positions2d[t[2]];
+    double signedArea = 0.5 * cross2(b - a, c - a);
+    if (!(signedArea > 0)) check.flipped = true;
+    area2 += signedArea;
+    area3 += 0.5 * (piece.positions3d[t[1]] - piece.positions3d[t[0]])
+                       .cross(piece.positions3d[t[2]] - piece.positions3d[t[0]])
+                       .norm();
+  }
+  if (area3 > 0) check.areaError = std::abs(area2 - area3) / area3;
+  // The boundary of the 2D patch (all of it, not only the stored outline, so holes count too).
+  std::vector<std::array<int, 2>> segments;
+  for (const auto& loop : patchBoundary(piece.triangles, static_cast<int>(piece.positions2d.size())))
+    for (size_t i = 0; i < loop.size(); ++i) segments.push_back({loop[i], loop[(i + 1) % loop.size()]});
+  check.overlaps = segmentsCross(piece.positions2d, segments);
+  return check;
+}
+
+}  // namespace sky

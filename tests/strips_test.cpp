@@ -1,0 +1,276 @@
+// Developable pieces on analytic lanterns with known flattenings: cylinder, cone frustum, flat disc,
+// hemisphere (within tolerance, measured here by brute-force point-to-triangle distances).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "core/approximation.h"
+#include "core/strips.h"
+#include "core/unfold.h"
+
+namespace {
+
+using sky::Mesh;
+using sky::Vec2;
+using sky::Vec3;
+constexpr double kPi = 3.14159265358979323846;
+
+// A surface of revolution around +Z from a profile of (radius, height) rows, bottom row first (the opening).
+// A last row of radius 0 becomes a single apex vertex; `capTop` closes the top row with a flat fan.
+struct Revolution {
+  Mesh mesh;
+  std::vector<int> opening;
+};
+Revolution revolve(const std::vector<std::pair<double, double>>& profile, int segments, bool capTop = false) {
+  Revolution out;
+  std::vector<int> rowStart;
+  for (size_t r = 0; r < profile.size(); ++r) {
+    rowStart.push_back(out.mesh.vertexCount());
+    if (profile[r].first == 0) {
+      out.mesh.positions.emplace_back(0, 0, profile[r].second);
+      continue;
+    }
+    for (int s = 0; s < segments; ++s) {
+      double angle = 2 * kPi * s / segments;
+      out.mesh.positions.emplace_back(profile[r].first * std::cos(angle), profile[r].first * std::sin(angle),
+                                      profile[r].second);
+    }
+  }
+  for (size_t r = 0; r + 1 < profile.size(); ++r) {
+    bool apex = profile[r + 1].first == 0;
+    for (int s = 0; s < segments; ++s) {
+      int a = rowStart[r] + s, b = rowStart[r] + (s + 1) % segments;
+      if (apex) {
+        out.mesh.triangles.push_back({a, b, rowStart[r + 1]});
+        continue;
+      }
+      int c = rowStart[r + 1] + (s + 1) % segments, d = rowStart[r + 1] + s;
+      out.mesh.triangles.push_back({a, b, c});
+      out.mesh.triangles.push_back({a, c, d});
+    }
+  }
+  if (capTop && profile.back().first > 0) {
+    int centre = out.mesh.vertexCount();
+    out.mesh.positions.emplace_back(0, 0, profile.back().second);
+    int top = rowStart.back();
+    for (int s = 0; s < segments; ++s) out.mesh.triangles.push_back({top + s, top + (s + 1) % segments, centre});
+  }
+  // The opening runs as the bottom triangles' edges do.
+  for (int s = segments - 1; s >= 0; --s) out.opening.push_back(s);
+  return out;
+}
+
+Revolution sphereCap(double radius, double bottomHeightFraction, int rows, int segments) {
+  // Sphere of `radius` centred above the opening so the opening is at z = 0 and the apex on top.
+  double bottomPolar = std::acos(2 * bottomHeightFraction - 1);  // polar angle of the bottom ring from the top
+  std::vector<std::pair<double, double>> profile;
+  double zBottom = radius * std::cos(bottomPolar);
+  for (int r = 0; r <= rows; ++r) {
+    double polar = bottomPolar * (1.0 - double(r) / rows);
+    profile.push_back({r == rows ? 0.0 : radius * std::sin(polar), radius * std::cos(polar) - zBottom});
+  }
+  return revolve(profile, segments);
+}
+
+// Exact point-to-surface distance by brute force over every triangle (independent of the stage's own tree).
+double bruteDistance(const Vec3& p, const Mesh& mesh) {
+  double best = 1e300;
+  for (const auto& t : mesh.triangles)
+    best = std::min(best, (sky::closestPointOnTriangle(p, mesh.positions[t[0]], mesh.positions[t[1]],
+                                                        mesh.positions[t[2]]) - p).norm());
+  return best;
+}
+std::vector<Vec3> denseSamples(const Mesh& mesh, int steps) {
+  std::vector<Vec3> samples;
+  for (const auto& t : mesh.triangles)
+    for (int i = 0; i <= steps; ++i)
+      for (int j = 0; i + j <= steps; ++j) {
+        double u = double(i) / steps, v = double(j) / steps;
+        samples.push_back(mesh.positions[t[0]] + u * (mesh.positions[t[1]] - mesh.positions[t[0]]) +
+                          v * (mesh.positions[t[2]] - mesh.positions[t[0]]));
+      }
+  return samples;
+}
+
+// Every property the brief asks of a piece set.
+void expectValidPieces(const sky::StripsResult& result, const sky::StripParams& params) {
+  const auto& pieces = result.pieces.pieces;
+  ASSERT_FALSE(pieces.empty());
+  double usableWidth = params.sheetWidth - 2 * (params.sheetMargin + params.tabWidth);
+  double usableHeight = params.sheetHeight - 2 * (params.sheetMargin + params.tabWidth);
+  for (const auto& piece : pieces) {
+    auto check = sky::checkUnfolding(piece);
+    EXPECT_LT(check.maxEdgeError, 1e-9) << piece.name;
+    EXPECT_LT(check.areaError, 1e-9) << piece.name;
+    EXPECT_FALSE(check.flipped) << piece.name;
+    EXPECT_FALSE(check.overlaps) << piece.name;
+    Eigen::AlignedBox2d box;
+    for (const Vec2& p : piece.positions2d) box.extend(p);
+    EXPECT_LE(box.sizes().x(), usableWidth + 1e-9) << piece.name;
+    EXPECT_LE(box.sizes().y(), usableHeight + 1e-9) << piece.name;
+    // Every vertex lies on the boundary, or the piece is flat (checked by the isometry above).
+    ASSERT_EQ(piece.outline.size(), piece.outlineSeam.size());
+  }
+  // Seams are conforming: each seam's edges, gathered from all pieces, pair up with the same 3D endpoints.
+  std::map<int, std::multiset<std::pair<std::array<double, 3>, std::array<double, 3>>>> sides;
+  auto key = [](const Vec3& p) {
+    return std::array<double, 3>{std::round(p.x() * 1e9), std::round(p.y() * 1e9), std::round(p.z() * 1e9)};
+  };
+  for (const auto& piece : pieces)
+    for (size_t i = 0; i < piece.outline.size(); ++i) {
+      int seam = piece.outlineSeam[i];
+      if (seam < 0) continue;
+      auto a = key(piece.positions3d[piece.outline[i]]);
+      auto b = key(piece.positions3d[piece.outline[(i + 1) % piece.outline.size()]]);
+      sides[seam].insert(std::min(a, b) == a ? std::make_pair(a, b) : std::make_pair(b, a));
+    }
+  for (const auto& [seam, edges] : sides)
+    for (const auto& edge : edges) EXPECT_EQ(edges.count(edge) % 2, 0u) << "seam " << seam << " unmatched";
+}
+
+TEST(Strips, CylinderFlattensToItsRectangle) {
+  const double radius = 0.07, height = 0.2;
+  const int segments = 48;
+  std::vector<std::pair<double, double>> profile;
+  for (int r = 0; r <= 4; ++r) profile.push_back({radius, height * r / 4});
+  auto lantern = revolve(profile, segments);
+  sky::StripParams params;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expectValidPieces(*result, params);
+  ASSERT_EQ(result->pieceCount, 1);
+  const auto& piece = result->pieces.pieces[0];
+  Eigen::AlignedBox2d box;
+  for (const Vec2& p : piece.positions2d) box.extend(p);
+  double perimeter = segments * 2 * radius * std::sin(kPi / segments);  // the polygon's circumference
+  double longSide = std::max(box.sizes().x(), box.sizes().y()), shortSide = std::min(box.sizes().x(), box.sizes().y());
+  EXPECT_NEAR(longSide, perimeter, 1e-9);
+  EXPECT_NEAR(shortSide, height, 1e-9);
+  EXPECT_NEAR(longSide, 2 * kPi * radius, 1e-3 * 2 * kPi * radius);  // the polygon is within 0.1% of the circle
+  EXPECT_LT(result->hausdorff, 1e-9);
+}
+
+
+TEST(Strips, FrustumFlattensToItsAnnularSector) {
+  const double r1 = 0.05, r2 = 0.09, height = 0.12;  // top radius r1 < bottom radius r2
+  const int segments = 64;
+  std::vector<std::pair<double, double>> profile;
+  for (int r = 0; r <= 6; ++r) profile.push_back({r2 + (r1 - r2) * r / 6.0, height * r / 6});
+  auto lantern = revolve(profile, segments);
+  sky::StripParams params;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expectValidPieces(*result, params);
+  ASSERT_EQ(result->pieceCount, 1);
+  const auto& piece = result->pieces.pieces[0];
+  // The polygonal frustum's rows are polygons of circumradius r; their chords give the exact sector.
+  double chordFactor = std::sin(kPi / segments) * segments / kPi;  // polygon perimeter / circle perimeter
+  double slant = std::hypot(r2 - r1, height);
+  double outer = slant * r2 / (r2 - r1), inner = outer - slant;
+  // Find the apex in 2D: it is equidistant (ρ₂) from every bottom-ring vertex. Fit a circle (Kåsa) to them.
+  std::vector<Vec2> bottom, top;
+  for (size_t v = 0; v < piece.positions3d.size(); ++v) {
+    if (std::abs(piece.positions3d[v].z()) < 1e-12) bottom.push_back(piece.positions2d[v]);
+    if (std::abs(piece.positions3d[v].z() - height) < 1e-12) top.push_back(piece.positions2d[v]);
+  }
+  ASSERT_EQ(bottom.size(), size_t(segments + 1));  // the closing vertex appears on both cut edges
+  Eigen::MatrixXd A(bottom.size(), 3);
+  Eigen::VectorXd b(bottom.size());
+  for (size_t i = 0; i < bottom.size(); ++i) {
+    A.row(i) << 2 * bottom[i].x(), 2 * bottom[i].y(), 1;
+    b(i) = bottom[i].squaredNorm();
+  }
+  Eigen::Vector3d circle = A.colPivHouseholderQr().solve(b);
+  Vec2 apex(circle(0), circle(1));
+  // Vertices of a polygonal frustum sit on a cone whose slant radii are the true ones at the vertices.
+  for (const Vec2& p : bottom) EXPECT_NEAR((p - apex).norm(), outer, 1e-9);
+  for (const Vec2& p : top) EXPECT_NEAR((p - apex).norm(), inner, 1e-9);
+  // The swept angle: total polygon length along the bottom over ρ₂, against Θ = 2π r₂/ρ₂.
+  double sweep = 0;
+  std::vector<double> angles;
+  for (const Vec2& p : bottom) angles.push_back(std::atan2((p - apex).y(), (p - apex).x()));
+  std::sort(angles.begin(), angles.end());
+  double largestGap = 2 * kPi - (angles.back() - angles.front());
+  for (size_t i = 0; i + 1 < angles.size(); ++i) largestGap = std::max(largestGap, angles[i + 1] - angles[i]);
+  sweep = 2 * kPi - largestGap;
+  double theta = 2 * kPi * r2 / outer;
+  // Chords of the polygon subtend slightly less than the arcs: Θ times the chord factor, exactly.
+  EXPECT_NEAR(2 * outer * std::sin(sweep / (2 * segments)) * segments, chordFactor * 2 * kPi * r2, 1e-9);
+  EXPECT_NEAR(sweep, theta, 2e-3 * theta);
+}
+
+TEST(Strips, FlatDiscStaysItself) {
+  const int segments = 40;
+  auto lantern = revolve({{0.1, 0}, {0.06, 0}, {0.0, 0}}, segments);
+  sky::StripParams params;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expectValidPieces(*result, params);
+  ASSERT_EQ(result->pieceCount, 1);
+  const auto& piece = result->pieces.pieces[0];
+  EXPECT_EQ(piece.triangles.size(), lantern.mesh.triangles.size());
+  EXPECT_EQ(piece.positions2d.size(), lantern.mesh.positions.size());  // nothing was cut
+  // Isometric to the disc: the pairwise distances of all vertices are kept (a rigid motion).
+  for (size_t i = 0; i < piece.positions3d.size(); i += 7)
+    for (size_t j = 0; j < piece.positions3d.size(); j += 5)
+      EXPECT_NEAR((piece.positions2d[i] - piece.positions2d[j]).norm(),
+                  (piece.positions3d[i] - piece.positions3d[j]).norm(), 1e-12);
+  for (int seam : piece.outlineSeam) EXPECT_EQ(seam, -1);  // the whole outline is the ring
+}
+
+TEST(Strips, HemisphereStaysWithinTolerance) {
+  auto lantern = sphereCap(0.15, 0.1, 40, 96);
+  sky::StripParams params;
+  params.tolerance = 0.002;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expectValidPieces(*result, params);
+  EXPECT_EQ(result->fallbackParts, 0);
+  // Independent, brute-force distances from dense samples of both surfaces.
+  double worst = 0;
+  for (const Vec3& p : denseSamples(result->developable, 3)) worst = std::max(worst, bruteDistance(p, lantern.mesh));
+  double worstBack = 0;
+  auto back = denseSamples(lantern.mesh, 2);
+  for (size_t i = 0; i < back.size(); i += 3) worstBack = std::max(worstBack, bruteDistance(back[i], result->developable));
+  EXPECT_LE(worst, params.tolerance);
+  EXPECT_LE(worstBack, params.tolerance);
+  // No interior vertices that are not flat: a vertex off the outline must have a 3D angle sum of 2π (it can
+  // only arise where two strips landed on each other along a whole edge chain, i.e. where they are flat).
+  for (const auto& piece : result->pieces.pieces) {
+    std::set<int> outline(piece.outline.begin(), piece.outline.end());
+    std::vector<double> angleSum(piece.positions3d.size(), 0);
+    for (const auto& t : piece.triangles)
+      for (int k = 0; k < 3; ++k) {
+        Vec3 u = piece.positions3d[t[(k + 1) % 3]] - piece.positions3d[t[k]];
+        Vec3 v = piece.positions3d[t[(k + 2) % 3]] - piece.positions3d[t[k]];
+        angleSum[t[k]] += std::atan2(u.cross(v).norm(), u.dot(v));
+      }
+    int inner = 0;
+    for (size_t v = 0; v < angleSum.size(); ++v)
+      if (!outline.count(static_cast<int>(v))) {
+        ++inner;
+        EXPECT_NEAR(angleSum[v], 2 * kPi, 1e-8) << piece.name << " vertex " << v;
+      }
+    EXPECT_LE(inner, static_cast<int>(angleSum.size()) / 50) << piece.name << ": mostly strips";
+  }
+  // The developable mesh closes the lantern up to its ring: one boundary loop, the opening's length.
+  auto topology = sky::edgeTopology(result->developable);
+  auto loops = sky::boundaryLoops(result->developable, topology);
+  ASSERT_EQ(loops.size(), 1u);
+  double ringLength = 0, loopLength = 0;
+  for (size_t i = 0; i < lantern.opening.size(); ++i)
+    ringLength += (lantern.mesh.positions[lantern.opening[i]] -
+                   lantern.mesh.positions[lantern.opening[(i + 1) % lantern.opening.size()]]).norm();
+  for (size_t i = 0; i < loops[0].size(); ++i)
+    loopLength += (result->developable.positions[loops[0][i]] -
+                   result->developable.positions[loops[0][(i + 1) % loops[0].size()]]).norm();
+  EXPECT_NEAR(loopLength, ringLength, 1e-9);
+  std::printf("hemisphere: %d pieces from %d strips, %d levels, H=%.3f mm (brute %.3f / %.3f), rms %.3f mm\n",
+              result->pieceCount, result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000,
+              worstBack * 1000, result->rms * 1000);
+}
+
+}  // namespace
