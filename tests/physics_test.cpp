@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "core/materials.h"
 #include "core/physics.h"
@@ -245,6 +246,58 @@ TEST(Physics, HeatBalanceRangeIsEmptyWhenTheFlameIsWeak) {
   // No heat at all: nothing flies by the heat balance either.
   params.materials.fuelHeatingValueJPerKg = 0;
   EXPECT_FALSE(sky::flyableScaleRange(commercialCylinder(), params.materials));
+}
+
+// Over random lanterns and materials: never NaN, and the heat-balance range is exactly where lift at the
+// reachable temperature beats (1 + margin)·weight (ends on the boundary, inside above it, outside below;
+// when absent, nothing on a fine log grid of sizes flies).
+TEST(Physics, HeatBalanceRangeOverRandomInputs) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int withRange = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    sky::ShapeMeasures shape;
+    double r = 0.05 + 0.6 * unit(random);
+    shape.ringRadius = r;
+    shape.volume = kPi * r * r * (0.3 + 0.7 * unit(random));
+    shape.area = 2 * kPi * r + kPi * r * r * (1 + 3 * unit(random));
+    shape.frameLength = 2 * kPi * r;
+    sky::Materials m;
+    m.paperGsm = 5 + 100 * unit(random);
+    m.fuelG = 100 * unit(random);
+    m.frameGPerM = 30 * unit(random);
+    m.burnTimeS = 60 + 5000 * unit(random);
+    m.tAmbientK = 250 + 60 * unit(random);
+    m.tHotK = std::min(280 + 200 * unit(random), m.paperIgnitionK - 1);
+    m.margin = unit(random);
+    m.envelopeUWPerM2K = 1 + 20 * unit(random);
+    m.safetyCapK = std::min(m.tAmbientK + (unit(random) < 0.1 ? -5 : 150 * unit(random)), m.paperIgnitionK - 1);
+    sky::FlightParams params{m, unit(random) < 0.5 ? std::optional<double>(0.1 + 5 * unit(random)) : std::nullopt};
+    auto flight = sky::analyseFlight(shape, params);
+    ASSERT_TRUE(flight.ok()) << flight.error().message;
+    for (double value : {flight->scale, flight->liftG, flight->weightG, flight->spareLift, flight->flightTimeS,
+                         flight->reachableTHotK, flight->liftMarginMinus10K, flight->liftMarginPlus10K})
+      ASSERT_TRUE(std::isfinite(value)) << trial;
+    auto excess = [&](double scale) {
+      double hot = sky::reachableHotK(shape, m, scale);
+      double lift = sky::liftGrams(shape.volume * scale * scale * scale, hot, m.tAmbientK, m.pressurePa);
+      return lift / ((1 + m.margin) * sky::weightParts(shape, m, scale).total()) - 1;
+    };
+    auto range = sky::flyableScaleRange(shape, m);
+    if (range) {
+      ++withRange;
+      auto [low, high] = *range;
+      ASSERT_LT(low, high) << trial;
+      EXPECT_NEAR(excess(low), 0, 1e-6) << trial;
+      EXPECT_NEAR(excess(high), 0, 1e-6) << trial;
+      EXPECT_GT(excess(0.5 * (low + high)), 0) << trial;
+      EXPECT_LT(excess(0.95 * low), 0) << trial;
+      EXPECT_LT(excess(1.05 * high), 0) << trial;
+    } else {
+      for (double scale = 1e-3; scale < 1e4; scale *= 1.05) ASSERT_LE(excess(scale), 1e-9) << trial << " " << scale;
+    }
+  }
+  EXPECT_GT(withRange, 20);  // both branches are exercised
 }
 
 TEST(Physics, PaperLanternIsTooBigForItsCandle) {
