@@ -153,7 +153,7 @@ std::vector<Label> seamLabels(const Piece& piece, const Polygon2& outline) {
     label.text = std::to_string(chain.seam);
     label.direction = along;
     // Large enough to read, small enough to stay near its edge; shrink inward for narrow pieces.
-    label.height = std::clamp(0.3 * total, 0.0025, 0.005);
+    label.height = std::clamp(0.3 * total, 0.0025, 0.006);
     label.position = middle + inward * (0.0025 + label.height / 2);
     for (int attempt = 0; attempt < 4 && clearance(outline, label.position) < label.height * 0.4; ++attempt) {
       label.height *= 0.8;

@@ -396,8 +396,9 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
     canvas.line(bar + Vec2(tick * page.scaleBarLength / 5, -tall), bar + Vec2(tick * page.scaleBarLength / 5, 0));
   }
   if (!page.tileName.empty()) {
-    canvas.gray(0.8);
-    canvas.text(page.tileName, page.contentOrigin + Vec2(0.012, 0.012), 0.01);
+    // Not the bare "B2": piece ids look the same.
+    canvas.gray(0.6);
+    canvas.text("tile " + page.tileName, page.contentOrigin + Vec2(0.003, 0.006), 0.005, Vec2(1, 0), false);
   }
 }
 

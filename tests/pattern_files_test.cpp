@@ -1,0 +1,156 @@
+// The pattern files of one design, written side by side as `skylantern design --out DIR` writes them
+// (pattern.json, pattern.pdf, sheet-N.svg, pattern.dxf), checked against each other: the same sheets, pages
+// and pieces everywhere, and seams that close up (each seam as long on both pieces as in 3D).
+// SKY_KEEP_PATTERN_FILES=DIR keeps the files there (to look at them: pdftoppm -r 150 -png).
+#define SKY_PATTERN_PIECES_ONLY
+#include "layout_test.cpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "core/export/dxf.h"
+#include "core/export/pattern_json.h"
+#include "core/export/pdf.h"
+#include "core/export/svg.h"
+
+using namespace patterntest;
+
+namespace {
+
+struct Written {
+  std::string directory;
+  nlohmann::json json;
+  int svgCount = 0;
+};
+
+Written writeAll(const PieceSet& set, const sky::LayoutParams& params, const std::string& name) {
+  Written written;
+  const char* keep = std::getenv("SKY_KEEP_PATTERN_FILES");
+  if (keep && *keep) {
+    written.directory = std::string(keep) + "/" + name;
+    std::system(("mkdir -p " + written.directory).c_str());
+  } else {
+    char pattern[] = "/tmp/skylantern-files-XXXXXX";
+    written.directory = mkdtemp(pattern) ? pattern : "";
+  }
+  auto laid = sky::layoutPattern(set, params);
+  EXPECT_TRUE(laid.ok()) << (laid.ok() ? "" : laid.error().message);
+  if (!laid.ok() || written.directory.empty()) return written;
+  written.json = sky::patternJson(*laid);
+  std::ofstream(written.directory + "/pattern.json") << written.json.dump(1);
+  const auto svgs = sky::writeSheetSvgs(*laid);
+  for (std::size_t i = 0; i < svgs.size(); ++i) {
+    std::ofstream(written.directory + "/sheet-" + std::to_string(i + 1) + ".svg") << svgs[i];
+  }
+  written.svgCount = static_cast<int>(svgs.size());
+  std::ofstream(written.directory + "/pattern.dxf") << sky::writeDxf(*laid);
+  sky::GuideInfo guide;
+  guide.modelName = params.modelName;
+  guide.ringDiameter = 0.2;
+  guide.wires = {"2 cross wires of 220 mm"};
+  guide.fuelCell = "The fuel cell hangs where the wires cross";
+  guide.flightVerdict = "It flies with a 20% margin at 333 K.";
+  auto pdf = sky::writePdf(*laid, guide);
+  EXPECT_TRUE(pdf.ok());
+  if (pdf.ok()) {
+    std::ofstream(written.directory + "/pattern.pdf", std::ios::binary)
+        .write(reinterpret_cast<const char*>(pdf->data()), static_cast<std::streamsize>(pdf->size()));
+  }
+  return written;
+}
+
+void removeUnlessKept(const Written& written) {
+  const char* keep = std::getenv("SKY_KEEP_PATTERN_FILES");
+  if (!(keep && *keep) && !written.directory.empty()) std::system(("rm -rf " + written.directory).c_str());
+}
+
+int pdfPages(const std::string& path) {
+  if (std::system("command -v pdfinfo >/dev/null 2>&1") != 0) return -1;
+  FILE* pipe = popen(("pdfinfo " + path + " 2>&1").c_str(), "r");
+  std::string info;
+  char buffer[1024];
+  while (std::size_t read = std::fread(buffer, 1, sizeof buffer, pipe)) info.append(buffer, read);
+  pclose(pipe);
+  std::smatch match;
+  return std::regex_search(info, match, std::regex(R"(Pages:\s+(\d+))")) ? std::stoi(match[1]) : 0;
+}
+
+// From pattern.json alone: every seam has the same length on both sides, equal to its 3D length, and the
+// DXF carries every piece id as text.
+void expectFilesAgree(const Written& written, const PieceSet& set) {
+  const auto& json = written.json;
+  ASSERT_TRUE(json.contains("pieces"));
+  EXPECT_EQ(written.svgCount, json["sheets"].get<int>());
+  const int pages = pdfPages(written.directory + "/pattern.pdf");
+  if (pages >= 0) EXPECT_EQ(pages, 1 + json["print"]["pages"].get<int>());  // the guide, then the pattern
+  if (json["print"]["mode"] == "direct") EXPECT_EQ(json["print"]["pages"], json["sheets"]);
+  std::ifstream dxfFile(written.directory + "/pattern.dxf");
+  std::stringstream dxf;
+  dxf << dxfFile.rdbuf();
+  std::map<int, std::vector<double>> lengths2d;  // per seam: one length per side (chain)
+  std::map<int, double> length3d;
+  for (std::size_t index = 0; index < json["pieces"].size(); ++index) {
+    const auto& piece = json["pieces"][index];
+    EXPECT_NE(dxf.str().find("\n1\n" + piece["id"].get<std::string>() + "\n"), std::string::npos) << piece["id"];
+    const Piece& source = set.pieces[index];
+    ASSERT_EQ(piece["outline"].size(), source.outline.size());
+    for (const sky::OutlineChain& chain : sky::outlineChains(source)) {
+      if (chain.seam < 0) continue;
+      double length = 0, spatial = 0;
+      for (int edge : chain.edges) {
+        const int next = (edge + 1) % static_cast<int>(source.outline.size());
+        const auto& a = piece["outline"][edge];
+        const auto& b = piece["outline"][next];
+        length += std::hypot(a[0].get<double>() - b[0].get<double>(), a[1].get<double>() - b[1].get<double>());
+        const auto& p = piece["vertices3d"][source.outline[edge]];
+        const auto& q = piece["vertices3d"][source.outline[next]];
+        spatial += std::sqrt(std::pow(p[0].get<double>() - q[0].get<double>(), 2) + std::pow(p[1].get<double>() - q[1].get<double>(), 2) +
+                             std::pow(p[2].get<double>() - q[2].get<double>(), 2));
+      }
+      lengths2d[chain.seam].push_back(length);
+      length3d[chain.seam] = spatial;
+    }
+  }
+  for (const auto& [seam, sides] : lengths2d) {
+    ASSERT_EQ(sides.size(), 2u) << "seam " << seam;
+    EXPECT_NEAR(sides[0], sides[1], 0.01) << "seam " << seam;  // mm (json rounds to the micrometre)
+    EXPECT_NEAR(sides[0], length3d[seam], 0.01) << "seam " << seam;
+  }
+}
+
+}  // namespace
+
+TEST(PatternFiles, SphereLanternTiledOnTissue) {
+  sky::LayoutParams params;
+  params.modelName = "sphere";
+  const PieceSet set = sphereLantern();
+  const Written written = writeAll(set, params, "sphere");
+  expectFilesAgree(written, set);
+  EXPECT_EQ(written.json["print"]["mode"], "tiled");
+  removeUnlessKept(written);
+}
+
+TEST(PatternFiles, FrustumLanternTiled) {
+  sky::LayoutParams params;
+  params.modelName = "frustum";
+  const PieceSet set = frustumLantern();
+  const Written written = writeAll(set, params, "frustum");
+  expectFilesAgree(written, set);
+  removeUnlessKept(written);
+}
+
+TEST(PatternFiles, CylinderLanternDirectOnA3) {
+  sky::LayoutParams params;
+  params.modelName = "cylinder";
+  params.sheetWidth = params.pageWidth = 0.297;
+  params.sheetHeight = params.pageHeight = 0.420;
+  const PieceSet set = cylinderLantern(12, 0.08, 0.3, 3);
+  const Written written = writeAll(set, params, "cylinder");
+  expectFilesAgree(written, set);
+  EXPECT_EQ(written.json["print"]["mode"], "direct");
+  removeUnlessKept(written);
+}
