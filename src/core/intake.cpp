@@ -519,30 +519,42 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
   for (std::size_t v = 0; v < fans.size(); ++v)
     if (fans[v] > 1 && !onNonManifoldEdge[v]) ++report.nonManifoldVertices;
 
-  // Boundary loops, walked along the boundary half-edges.
+  // Boundary loops: walks along boundary edges (either direction, so that a non-orientable strip's single
+  // boundary counts once); a vertex where two loops touch may join them into one walk or two.
   if (report.boundaryEdges > 0) {
-    std::vector<int> outStart(mesh.positions.size() + 1, 0), boundary;
+    std::vector<int> boundary, incidentStart(mesh.positions.size() + 1, 0);
+    auto endpoints = [&](int h) {
+      return std::pair<int, int>{from(h), mesh.triangles[h / 3][(h % 3 + 1) % 3]};
+    };
     for (int e = 0; e < edgeCount; ++e)
       if (topology.valence(e) == 1) {
         boundary.push_back(topology.halfedgesByEdge[topology.edgeStart[e]]);
-        ++outStart[from(boundary.back()) + 1];
+        auto [a, b] = endpoints(boundary.back());
+        ++incidentStart[a + 1];
+        ++incidentStart[b + 1];
       }
-    std::partial_sum(outStart.begin(), outStart.end(), outStart.begin());
-    std::vector<int> outgoing(boundary.size()), fill(outStart.begin(), outStart.end() - 1);
-    for (int h : boundary) outgoing[fill[from(h)]++] = h;
-    std::vector<char> walked(3 * triangleCount, 0);
-    for (int start : boundary) {
+    std::partial_sum(incidentStart.begin(), incidentStart.end(), incidentStart.begin());
+    std::vector<int> incident(2 * boundary.size()), fill(incidentStart.begin(), incidentStart.end() - 1);
+    for (int i = 0; i < static_cast<int>(boundary.size()); ++i) {
+      auto [a, b] = endpoints(boundary[i]);
+      incident[fill[a]++] = i;
+      incident[fill[b]++] = i;
+    }
+    std::vector<char> walked(boundary.size(), 0);
+    for (int start = 0; start < static_cast<int>(boundary.size()); ++start) {
       if (walked[start]) continue;
       ++report.boundaryLoops;
-      for (int h = start; h >= 0 && !walked[h];) {
-        walked[h] = 1;
-        const int next = mesh.triangles[h / 3][(h % 3 + 1) % 3];
-        h = -1;
-        for (int i = outStart[next]; i < outStart[next + 1]; ++i)
-          if (!walked[outgoing[i]]) {
-            h = outgoing[i];
-            break;
-          }
+      int edge = start, at = endpoints(boundary[start]).second;
+      while (edge >= 0) {
+        walked[edge] = 1;
+        int next = -1;
+        for (int i = incidentStart[at]; i < incidentStart[at + 1] && next < 0; ++i)
+          if (!walked[incident[i]]) next = incident[i];
+        if (next >= 0) {
+          auto [a, b] = endpoints(boundary[next]);
+          at = a == at ? b : a;
+        }
+        edge = next;
       }
     }
   }
