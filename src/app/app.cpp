@@ -19,6 +19,10 @@ namespace sky::app {
 void showModel(AppState& state, ShownModel model) {
   state.renderer.upload(model.mesh);
   state.model = std::move(model);
+  // A new model is seen from the usual three-quarter view; "Fit to view" later keeps the user's direction.
+  const OrbitCamera fresh;
+  state.camera.yaw = fresh.yaw;
+  state.camera.pitch = fresh.pitch;
   state.fitPending = true;
 }
 
@@ -38,10 +42,11 @@ void matchCanvasToPage(AppState& state) {
   surface.pixelRatio = static_cast<float>(std::max(emscripten_get_device_pixel_ratio(), 0.5));
   const int width = static_cast<int>(std::lround(surface.cssWidth * surface.pixelRatio));
   const int height = static_cast<int>(std::lround(surface.cssHeight * surface.pixelRatio));
+  // Not glfwSetWindowSize: emscripten's GLFW takes a size equal to the screen's as a request for fullscreen.
   int currentWidth = 0;
   int currentHeight = 0;
-  glfwGetWindowSize(state.window, &currentWidth, &currentHeight);
-  if (currentWidth != width || currentHeight != height) glfwSetWindowSize(state.window, width, height);
+  emscripten_get_canvas_element_size(kCanvas, &currentWidth, &currentHeight);
+  if (currentWidth != width || currentHeight != height) emscripten_set_canvas_element_size(kCanvas, width, height);
   surface.framebufferWidth = width;
   surface.framebufferHeight = height;
 }
@@ -60,7 +65,8 @@ void matchFontToPixelRatio(Surface& surface) {
   surface.fontPixelRatio = surface.pixelRatio;
 }
 
-// GLFW on emscripten reports sizes and the cursor in framebuffer pixels; ImGui works in CSS pixels.
+// GLFW on emscripten reports the cursor in canvas (framebuffer) pixels and keeps the window size it was
+// created with; ImGui works in CSS pixels at the real canvas size.
 void useCssPixelsInImGui(const Surface& surface) {
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(surface.cssWidth, surface.cssHeight);
@@ -116,6 +122,22 @@ EM_BOOL onTouch(int eventType, const EmscriptenTouchEvent* event, void* userData
   state.touch = now;
   return EM_TRUE;  // no page scroll, no pinch-zoom of the page, no emulated mouse events
 }
+
+// Emscripten 3.1.6's GLFW hands scroll callbacks the raw DOM deltas (down positive, in pixels or lines), so
+// the wheel is read from the DOM event itself, where the unit is known, and given to ImGui in notches.
+EM_BOOL onWheel(int eventType, const EmscriptenWheelEvent* event, void* userData) {
+  auto notches = [mode = event->deltaMode](double delta) {
+    if (mode == DOM_DELTA_PIXEL) return delta / 100.0;
+    if (mode == DOM_DELTA_LINE) return delta / 3.0;
+    return delta * 10.0;  // pages
+  };
+  ImGuiIO& io = ImGui::GetIO();
+  io.MouseWheel -= static_cast<float>(notches(event->deltaY));
+  io.MouseWheelH -= static_cast<float>(notches(event->deltaX));
+  return EM_TRUE;
+}
+
+void ignoreGlfwScroll(GLFWwindow*, double, double) {}
 
 void handlePanelRequests(AppState& state, const PanelRequests& requests) {
   if (requests.openFile) web::notifyPage("open-file");
@@ -195,7 +217,10 @@ int main() {
   io.IniFilename = nullptr;  // no file system to keep window positions in
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 4.0f;
+  // The browser owns the cursor's shape; GLFW's cursor modes would ask for pointer lock on every frame.
+  io.ConfigFlags |= ImGuiConfigFlags_NoMouseCursorChange;
   ImGui_ImplGlfw_InitForOpenGL(state->window, true);
+  glfwSetScrollCallback(state->window, ignoreGlfwScroll);
   ImGui_ImplOpenGL3_Init("#version 300 es");
 
   std::string message;
@@ -213,6 +238,7 @@ int main() {
   }
 
   sky::web::setPageHost(new AppPageHost(*state));
+  emscripten_set_wheel_callback(kCanvas, state, EM_TRUE, onWheel);
   emscripten_set_touchstart_callback(kCanvas, state, EM_TRUE, onTouch);
   emscripten_set_touchmove_callback(kCanvas, state, EM_TRUE, onTouch);
   emscripten_set_touchend_callback(kCanvas, state, EM_TRUE, onTouch);
