@@ -372,22 +372,18 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
   report.weldedAway = usedCount - distinctUsed;
   report.unusedVertices = inputVertices - usedCount;
 
-  // Faces that repeat another (same three vertices, either winding) share its edge 0: drop the later ones.
+  // Faces that repeat another (same three vertices, either winding) share its edge 0 and its third vertex:
+  // drop the later ones.
   Topology topology = buildTopology(mesh);
+  auto from = [&](int h) { return mesh.triangles[h / 3][h % 3]; };
   {
-    auto sorted = [&](int t) {
-      Triangle f = mesh.triangles[t];
-      std::sort(f.begin(), f.end());
-      return f;
-    };
     std::vector<char> duplicate(mesh.triangles.size(), 0);
     for (int t = 0; t < mesh.triangleCount(); ++t) {
       const int edge = topology.edgeOfHalfedge[3 * t];
-      if (topology.valence(edge) < 2) continue;
-      const Triangle mine = sorted(t);
       for (int i = topology.edgeStart[edge]; i < topology.edgeStart[edge + 1] && !duplicate[t]; ++i) {
-        const int other = topology.halfedgesByEdge[i] / 3;
-        if (other < t && !duplicate[other] && sorted(other) == mine) duplicate[t] = 1;
+        const int h = topology.halfedgesByEdge[i], other = h / 3;
+        if (other < t && !duplicate[other] && mesh.triangles[other][(h % 3 + 2) % 3] == mesh.triangles[t][2])
+          duplicate[t] = 1;
       }
     }
     report.duplicateFacesDropped = static_cast<int>(std::count(duplicate.begin(), duplicate.end(), 1));
@@ -400,9 +396,69 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
     }
   }
 
-  // Parts: keep the largest (by area) when asked.
+  // Orientation: a breadth-first walk over manifold edges; a neighbour must run the shared edge the other way.
+  // Each walk covers a patch; a contradiction inside one (a Möbius-like twist) makes it non-orientable.
+  std::vector<int> patchOf(mesh.triangles.size(), -1);
+  std::vector<char> turned(mesh.triangles.size(), 0), patchTwisted;
+  bool hasNonManifoldEdges = false;
+  for (int e = 0; e < topology.edgeCount() && !hasNonManifoldEdges; ++e) hasNonManifoldEdges = topology.valence(e) > 2;
+  {
+    std::vector<signed char> flip(mesh.triangles.size(), -1);
+    std::vector<int> queue, patchTriangles, patchFlipped;
+    for (int seed = 0; seed < mesh.triangleCount(); ++seed) {
+      if (flip[seed] >= 0) continue;
+      const int patch = static_cast<int>(patchTriangles.size());
+      patchTriangles.push_back(0);
+      patchFlipped.push_back(0);
+      patchTwisted.push_back(0);
+      flip[seed] = 0;
+      patchOf[seed] = patch;
+      queue.assign(1, seed);
+      for (std::size_t head = 0; head < queue.size(); ++head) {
+        const int t = queue[head];
+        ++patchTriangles[patch];
+        patchFlipped[patch] += flip[t];
+        for (int k = 0; k < 3; ++k) {
+          const int h = 3 * t + k, edge = topology.edgeOfHalfedge[h];
+          if (topology.valence(edge) != 2) continue;
+          const int first = topology.halfedgesByEdge[topology.edgeStart[edge]];
+          const int other = first == h ? topology.halfedgesByEdge[topology.edgeStart[edge] + 1] : first;
+          const int neighbour = other / 3;
+          if (neighbour == t) continue;
+          const signed char wanted = static_cast<signed char>(flip[t] ^ (from(h) == from(other) ? 1 : 0));
+          if (flip[neighbour] < 0) {
+            flip[neighbour] = wanted;
+            patchOf[neighbour] = patch;
+            queue.push_back(neighbour);
+          } else if (flip[neighbour] != wanted) {
+            patchTwisted[patch] = 1;
+          }
+        }
+      }
+    }
+    // Keep the orientation most of each patch already had; closed parts are turned outward further below.
+    for (int t = 0; t < mesh.triangleCount(); ++t) {
+      const int patch = patchOf[t];
+      const bool reverse = 2 * patchFlipped[patch] > patchTriangles[patch];
+      if (flip[t] != (reverse ? 1 : 0)) {
+        std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
+        turned[t] = 1;
+      }
+    }
+  }
+  bool rebuild = std::find(turned.begin(), turned.end(), 1) != turned.end();
+
+  // Parts (through any shared edge): without non-manifold edges they are the orientation patches.
   std::vector<int> componentOf;
-  report.components = labelComponents(mesh, topology, componentOf);
+  if (hasNonManifoldEdges) {
+    report.components = labelComponents(mesh, topology, componentOf);
+  } else {
+    componentOf = patchOf;
+    report.components = static_cast<int>(patchTwisted.size());
+  }
+  std::vector<char> componentTwisted(report.components, 0);
+  for (int t = 0; t < mesh.triangleCount(); ++t) componentTwisted[componentOf[t]] |= patchTwisted[patchOf[t]];
+  bool orientable = std::find(componentTwisted.begin(), componentTwisted.end(), 1) == componentTwisted.end();
   if (report.components > 1) {
     std::vector<double> componentArea(report.components, 0.0);
     std::vector<int> componentTriangles(report.components, 0);
@@ -416,11 +472,17 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
     if (params.keepLargestComponent) {
       const int droppedTriangles = mesh.triangleCount() - componentTriangles[largest];
       std::vector<int> keep;
+      std::vector<char> keptTurned;
       for (int t = 0; t < mesh.triangleCount(); ++t)
-        if (componentOf[t] == largest) keep.push_back(t);
+        if (componentOf[t] == largest) {
+          keep.push_back(t);
+          keptTurned.push_back(turned[t]);
+        }
       mesh = subMesh(mesh, keep);
-      topology = buildTopology(mesh);
+      turned = std::move(keptTurned);
       componentOf.assign(mesh.triangles.size(), 0);
+      orientable = !componentTwisted[largest];
+      rebuild = true;
       report.warnings.push_back("the model has " + std::to_string(report.components) + " separate parts; kept the largest (" +
                                 std::to_string(static_cast<int>(std::round(100 * componentArea[largest] / totalArea))) +
                                 "% of the surface, " + count(componentTriangles[largest], "triangle", "triangles") +
@@ -434,56 +496,8 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
     report.keptComponentTriangles = mesh.triangleCount();
   }
   const int outputComponents = params.keepLargestComponent ? 1 : report.components;
-
-  // Orientation: a breadth-first walk over manifold edges; a neighbour must run the shared edge the other way.
   const int triangleCount = mesh.triangleCount();
-  auto from = [&](int h) { return mesh.triangles[h / 3][h % 3]; };
-  std::vector<signed char> flip(triangleCount, -1);
-  std::vector<int> patchOf(triangleCount, -1), queue;
-  std::vector<int> patchTriangles, patchFlipped;
-  bool orientable = true;
-  std::vector<char> turned(triangleCount, 0);
-  for (int seed = 0; seed < triangleCount; ++seed) {
-    if (flip[seed] >= 0) continue;
-    const int patch = static_cast<int>(patchTriangles.size());
-    patchTriangles.push_back(0);
-    patchFlipped.push_back(0);
-    flip[seed] = 0;
-    patchOf[seed] = patch;
-    queue.assign(1, seed);
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const int t = queue[head];
-      ++patchTriangles[patch];
-      patchFlipped[patch] += flip[t];
-      for (int k = 0; k < 3; ++k) {
-        const int h = 3 * t + k, edge = topology.edgeOfHalfedge[h];
-        if (topology.valence(edge) != 2) continue;
-        const int first = topology.halfedgesByEdge[topology.edgeStart[edge]];
-        const int other = first == h ? topology.halfedgesByEdge[topology.edgeStart[edge] + 1] : first;
-        const int neighbour = other / 3;
-        if (neighbour == t) continue;
-        const bool sameDirection = from(h) == from(other);
-        const signed char wanted = static_cast<signed char>(flip[t] ^ (sameDirection ? 1 : 0));
-        if (flip[neighbour] < 0) {
-          flip[neighbour] = wanted;
-          patchOf[neighbour] = patch;
-          queue.push_back(neighbour);
-        } else if (flip[neighbour] != wanted) {
-          orientable = false;  // a Möbius-like twist: no consistent orientation exists
-        }
-      }
-    }
-  }
-  // Keep the orientation most of each patch already had; closed parts are then turned outward below.
-  for (int t = 0; t < triangleCount; ++t) {
-    const int patch = patchOf[t];
-    const bool reverse = 2 * patchFlipped[patch] > patchTriangles[patch];
-    if (flip[t] != (reverse ? 1 : 0)) {
-      std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
-      turned[t] = 1;
-    }
-  }
-  if (std::find(turned.begin(), turned.end(), 1) != turned.end()) topology = buildTopology(mesh);  // corners moved; edges are the same but rebuilt
+  if (rebuild) topology = buildTopology(mesh);  // faces were turned or dropped: rebuild the half-edges
 
   // Boundary, non-manifold edges and vertices.
   const int edgeCount = topology.edgeCount();
