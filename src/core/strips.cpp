@@ -78,8 +78,29 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
     if (it != levels.begin() && v - *(it - 1) < snap) return *(it - 1);
     return v;
   };
-  if (!periodic)
+  if (!periodic) {
     for (double& v : out.value) v = snapValue(v);
+    // Also snap a vertex onto a level that would cross one of its edges within 5% of the edge from it:
+    // the contour then runs through the vertex instead of leaving a sliver triangle beside it.
+    for (int v = 0; v < vertexCount; ++v) {
+      double value = out.value[v];
+      auto it = std::lower_bound(levels.begin(), levels.end(), value);
+      for (auto candidate : {it, it == levels.begin() ? levels.end() : it - 1}) {
+        if (candidate == levels.end() || *candidate == value) continue;
+        double level = *candidate;
+        bool near = false;
+        for (const auto& [other, edge] : topology.vertexEdges[v]) {
+          double otherValue = out.value[other];
+          if ((level - value) * (otherValue - level) <= 0) continue;  // the level does not cross this edge
+          if (std::abs(level - value) < 0.05 * std::abs(otherValue - value)) near = true;
+        }
+        if (near) {
+          out.value[v] = level;
+          break;
+        }
+      }
+    }
+  }
   // Crossing points per edge: (level value, vertex id), created once so both triangles share them.
   std::unordered_map<long long, int> crossing;  // key: edge * (levels+1) + level index (periodic: modulo)
   auto crossingPoint = [&](int edge, int a, int b, double va, double vb, double level, int levelKey) {
@@ -205,13 +226,22 @@ struct LoftContext {
 };
 
 // Minimum-twist loft between chains P and Q (running the same way): triangles (P_i, P_i+1, Q_j) and
-// (P_i, Q_j+1, Q_j); a dynamic program over the (|P|)×(|Q|) grid minimizing the dihedral angles between
-// consecutive triangles plus a small rung-length term, so flat bands get their shortest rungs.
+// (P_i, Q_j+1, Q_j); a dynamic program over the |P|×|Q| grid minimizing the bending between consecutive
+// triangles (1 − cos of the dihedral angle) plus a small rung-length term, so flat bands get their shortest
+// rungs. Only rungs whose arc-length positions along P and Q are within a corridor are considered: the two
+// borders of a band run side by side, and the corridor keeps the cost near linear in the chain lengths.
 std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::vector<int>& P,
                                  const std::vector<int>& Q) {
   const int n = static_cast<int>(P.size()) - 1, m = static_cast<int>(Q.size()) - 1;
   std::vector<Triangle> result;
   if (n < 0 || m < 0 || n + m == 0) return result;
+  auto arcFractions = [&](const std::vector<int>& chain) {
+    std::vector<double> arc(chain.size(), 0);
+    for (size_t i = 1; i < chain.size(); ++i) arc[i] = arc[i - 1] + (positions[chain[i]] - positions[chain[i - 1]]).norm();
+    for (double& a : arc) a = arc.back() > 0 ? a / arc.back() : 0;
+    return arc;
+  };
+  std::vector<double> arcP = arcFractions(P), arcQ = arcFractions(Q);
   double meanRung = 0;
   {
     int samples = 0;
@@ -222,66 +252,87 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     }
     meanRung = std::max(meanRung / samples, 1e-12);
   }
-  const int columns = m + 1;
+  // Corridor per row i: the columns j with |arcP[i] − arcQ[j]| ≤ width (always at least a few cells).
+  const double width = 0.25;
+  std::vector<int> firstColumn(n + 1), lastColumn(n + 1);
+  for (int i = 0; i <= n; ++i) {
+    int lowJ = static_cast<int>(std::lower_bound(arcQ.begin(), arcQ.end(), arcP[i] - width) - arcQ.begin());
+    int highJ = static_cast<int>(std::upper_bound(arcQ.begin(), arcQ.end(), arcP[i] + width) - arcQ.begin()) - 1;
+    firstColumn[i] = std::max(0, std::min(lowJ, m) - 2);
+    lastColumn[i] = std::min(m, std::max(highJ, 0) + 2);
+  }
+  // Keep the corridor monotone and connected so (0,0) reaches (n,m).
+  firstColumn[0] = 0;
+  lastColumn[n] = m;
+  for (int i = 1; i <= n; ++i) firstColumn[i] = std::max(firstColumn[i], 0), firstColumn[i] = std::min(firstColumn[i], lastColumn[i - 1]);
+  for (int i = n - 1; i >= 0; --i) lastColumn[i] = std::max(lastColumn[i], firstColumn[i + 1]);
+  for (int i = 1; i <= n; ++i) firstColumn[i] = std::max(firstColumn[i - 1], firstColumn[i]);
+  for (int i = n - 1; i >= 0; --i) lastColumn[i] = std::min(lastColumn[i + 1], lastColumn[i]);
+  for (int i = 0; i <= n; ++i) lastColumn[i] = std::max(lastColumn[i], firstColumn[i]);
+  // Row storage offsets.
+  std::vector<size_t> rowStart(n + 2, 0);
+  for (int i = 0; i <= n; ++i) rowStart[i + 1] = rowStart[i] + (lastColumn[i] - firstColumn[i] + 1);
+  const size_t cells = rowStart[n + 1];
   const double infinity = std::numeric_limits<double>::infinity();
-  // cost[(i*columns + j)*2 + last]: best cost reaching rung (i, j) with the last move along P (0) or Q (1).
-  std::vector<double> cost(static_cast<size_t>(n + 1) * columns * 2, infinity);
-  std::vector<unsigned char> from(cost.size(), 0);
-  auto index = [&](int i, int j, int last) { return (static_cast<size_t>(i) * columns + j) * 2 + last; };
-  auto normalOf = [&](int a, int b, int c) {
-    return Vec3((positions[b] - positions[a]).cross(positions[c] - positions[a]));
-  };
+  auto inside = [&](int i, int j) { return i >= 0 && i <= n && j >= firstColumn[i] && j <= lastColumn[i]; };
+  auto cell = [&](int i, int j) { return rowStart[i] + (j - firstColumn[i]); };
+  std::vector<double> cost(2 * cells, infinity);
+  std::vector<unsigned char> from(2 * cells, 0);
   auto triangleFor = [&](int i, int j, int move) {
     return move == 0 ? Triangle{P[i], P[i + 1], Q[j]} : Triangle{P[i], Q[j + 1], Q[j]};
   };
-  auto stepCost = [&](int i, int j, int move, int previousMove, bool hasPrevious) {
+  auto unitNormal = [&](int i, int j, int move, double* area) {
     Triangle t = triangleFor(i, j, move);
-    Vec3 normal = normalOf(t[0], t[1], t[2]);
-    double area = normal.norm();
-    int ni = move == 0 ? i + 1 : i, nj = move == 0 ? j : j + 1;
-    double rung = (positions[P[ni]] - positions[Q[nj]]).norm() / meanRung;
-    double value = 0.2 * rung;
-    if (area < 1e-14 * meanRung * meanRung) value += 10;  // a degenerate triangle
-    if (hasPrevious) {
-      int pi = previousMove == 0 ? i - 1 : i, pj = previousMove == 0 ? j : j - 1;
-      Triangle p = triangleFor(pi, pj, previousMove);
-      Vec3 previousNormal = normalOf(p[0], p[1], p[2]);
-      value += std::atan2(previousNormal.cross(normal).norm(), previousNormal.dot(normal));
-    }
-    return value;
+    Vec3 normal = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    *area = normal.norm();
+    return *area > 0 ? Vec3(normal / *area) : Vec3(Vec3::Zero());
   };
-  // Start: the first move from (0,0) has no previous triangle.
-  if (n > 0) {
-    cost[index(1, 0, 0)] = stepCost(0, 0, 0, 0, false);
-  }
-  if (m > 0) {
-    cost[index(0, 1, 1)] = stepCost(0, 0, 1, 0, false);
-  }
+  // Per cell and move: the unit normal of the triangle that the move adds (reused by the next step).
+  std::vector<Vec3> normal(2 * cells, Vec3::Zero());
+  std::vector<double> stepBase(2 * cells, 0);
   for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= m; ++j)
-      for (int last = 0; last < 2; ++last) {
-        double here = cost[index(i, j, last)];
-        if (here == infinity) continue;
-        if (i < n) {
-          double c = here + stepCost(i, j, 0, last, true);
-          if (c < cost[index(i + 1, j, 0)]) {
-            cost[index(i + 1, j, 0)] = c;
-            from[index(i + 1, j, 0)] = static_cast<unsigned char>(last);
-          }
-        }
-        if (j < m) {
-          double c = here + stepCost(i, j, 1, last, true);
-          if (c < cost[index(i, j + 1, 1)]) {
-            cost[index(i, j + 1, 1)] = c;
-            from[index(i, j + 1, 1)] = static_cast<unsigned char>(last);
-          }
-        }
+    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j)
+      for (int move = 0; move < 2; ++move) {
+        if ((move == 0 && i == n) || (move == 1 && j == m)) continue;
+        double area;
+        size_t c = 2 * cell(i, j) + move;
+        normal[c] = unitNormal(i, j, move, &area);
+        int ni = move == 0 ? i + 1 : i, nj = move == 0 ? j : j + 1;
+        double rung = (positions[P[ni]] - positions[Q[nj]]).norm() / meanRung;
+        stepBase[c] = 0.05 * rung + (area < 1e-12 * meanRung * meanRung ? 10.0 : 0.0);
       }
-  int last = cost[index(n, m, 0)] <= cost[index(n, m, 1)] ? 0 : 1;
+  // cost[2*cell(i,j) + last]: best cost reaching rung (i, j) with the last move along P (0) or Q (1).
+  auto relax = [&](int i, int j, int move, int last, double here, bool hasPrevious) {
+    int ni = move == 0 ? i + 1 : i, nj = move == 0 ? j : j + 1;
+    if (!inside(ni, nj)) return;
+    size_t c = 2 * cell(i, j) + move;
+    double value = here + stepBase[c];
+    if (hasPrevious) {
+      int pi = last == 0 ? i - 1 : i, pj = last == 0 ? j : j - 1;
+      value += 1.0 - normal[2 * cell(pi, pj) + last].dot(normal[c]);
+    }
+    size_t target = 2 * cell(ni, nj) + move;
+    if (value < cost[target]) {
+      cost[target] = value;
+      from[target] = static_cast<unsigned char>(last);
+    }
+  };
+  if (n > 0) relax(0, 0, 0, 0, 0.0, false);
+  if (m > 0) relax(0, 0, 1, 0, 0.0, false);
+  for (int i = 0; i <= n; ++i)
+    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j)
+      for (int last = 0; last < 2; ++last) {
+        double here = cost[2 * cell(i, j) + last];
+        if (here == infinity) continue;
+        if (i < n) relax(i, j, 0, last, here, true);
+        if (j < m) relax(i, j, 1, last, here, true);
+      }
+  int last = cost[2 * cell(n, m)] <= cost[2 * cell(n, m) + 1] ? 0 : 1;
+  if (cost[2 * cell(n, m) + last] == infinity) return result;  // cannot happen: the corridor is connected
   int i = n, j = m;
   std::vector<Triangle> reversed;
   while (i > 0 || j > 0) {
-    int previous = from[index(i, j, last)];
+    int previous = from[2 * cell(i, j) + last];
     if (last == 0) {
       reversed.push_back(triangleFor(i - 1, j, 0));
       --i;
@@ -320,7 +371,7 @@ struct PartBuild {
 };
 
 // Turns every part (connected triangles of one band and region) into a strip.
-PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegion) {
+PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegion, double maxEdgeLength) {
   PartBuild build;
   Mesh mesh;
   mesh.positions = refined.positions;
@@ -371,6 +422,21 @@ PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegio
       if (isFallback) ++build.fallbackParts;
       build.strips.push_back(strip);
     };
+    // A loft or fan is used only when it is a proper triangulation of the part with no paper triangle too
+    // long for the sheet; otherwise the part keeps its own triangles.
+    auto emit = [&]() {
+      bool good = !strip.triangles.empty();
+      for (const Triangle& t : strip.triangles)
+        for (int k = 0; k < 3 && good; ++k)
+          if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) good = false;
+      if (!good) {
+        strip.triangles.clear();
+        strip.forcedCuts.clear();
+        keep(true);
+        return;
+      }
+      build.strips.push_back(strip);
+    };
     if (interior.empty() || flat || cycles.empty()) {
       keep(false);
       continue;
@@ -413,7 +479,7 @@ PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegio
         Q.push_back(reversedUpper[(startUpper + j) % reversedUpper.size()]);
       strip.triangles = loftChains(refined.positions, P, Q);
       strip.forcedCuts.push_back({P[0], Q[0]});
-      build.strips.push_back(strip);
+      emit();
       continue;
     }
     if (cycles.size() == 1) {
@@ -432,7 +498,7 @@ PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegio
             apex = v;
         for (int i = 0; i < n; ++i) strip.triangles.push_back({cycle[i], cycle[(i + 1) % n], apex});
         strip.forcedCuts.push_back({apex, cycle[backMost(refined.positions, cycle)]});
-        build.strips.push_back(strip);
+        emit();
         continue;
       }
       if (transitions == 2) {
@@ -452,7 +518,7 @@ PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegio
           j = (j + n - 1) % n;
         }
         strip.triangles = loftChains(refined.positions, P, Q);
-        build.strips.push_back(strip);
+        emit();
         continue;
       }
     }
@@ -582,8 +648,15 @@ Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>
       };
       int ku = cornerIndex(t, link.u), kv = cornerIndex(t, link.v);
       int ou = cornerIndex(other, link.u), ov = cornerIndex(other, link.v);
-      if ((work.corners[local][ku] - work.corners[otherLocal][ou]).norm() > tolerance) continue;
-      if ((work.corners[local][kv] - work.corners[otherLocal][ov]).norm() > tolerance) continue;
+      // Two sides join only when they landed on each other to rounding, relative to the shortest edge
+      // that would share the joined vertices (so the isometry stays within 1e-9 on every edge).
+      double shortest = std::numeric_limits<double>::infinity();
+      for (int tri : {t, other})
+        for (int k = 0; k < 3; ++k)
+          shortest = std::min(shortest, (positions[triangles[tri][k]] - positions[triangles[tri][(k + 1) % 3]]).norm());
+      double limit = std::min(tolerance, 1e-11 * shortest);
+      if ((work.corners[local][ku] - work.corners[otherLocal][ou]).norm() > limit) continue;
+      if ((work.corners[local][kv] - work.corners[otherLocal][ov]).norm() > limit) continue;
       corners.unite(3 * local + ku, 3 * otherLocal + ou);
       corners.unite(3 * local + kv, 3 * otherLocal + ov);
       out.joinedLinks.push_back(linkId);
@@ -617,7 +690,10 @@ bool overlapsOrLeaks(const Assembled& piece) {
   for (const Triangle& t : piece.triangles) {
     Vec2 a = piece.positions2d[t[0]], b = piece.positions2d[t[1]], c = piece.positions2d[t[2]];
     Vec2 u = b - a, v = c - a;
-    if (!(u.x() * v.y() - u.y() * v.x() > 0)) return true;
+    double longest = std::max({u.squaredNorm(), v.squaredNorm(), (c - b).squaredNorm()});
+    if (!(u.x() * v.y() - u.y() * v.x() > 0) && u.cwiseAbs().sum() > 0 &&
+        std::abs(u.x() * v.y() - u.y() * v.x()) > 2e-9 * longest)
+      return true;  // flipped (a zero-area sliver is not)
   }
   std::vector<std::array<int, 2>> segments;
   const auto& loop = piece.boundary[0];
@@ -735,14 +811,15 @@ struct Inputs {
   const std::vector<Vec3>& surfaceSamples;
   const std::vector<double>& sampleValue;  // field value of each surface sample
   Vec3 axis;                               // a point on the ring's axis (ring centre)
+  double maxEdgeLength;                    // no paper triangle edge longer than this
 };
 
 // Builds strips and pieces for one set of levels and measures them.
-Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params) {
+Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces) {
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
-  PartBuild parts = buildStrips(refined, in.flatRegion);
+  PartBuild parts = buildStrips(refined, in.flatRegion, in.maxEdgeLength);
   result.fallbackParts = parts.fallbackParts;
   result.stripCount = static_cast<int>(parts.strips.size());
   // The developable mesh over the refined vertices.
@@ -754,6 +831,41 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       stripOfTriangle.push_back(static_cast<int>(s));
     }
   const std::vector<Vec3>& positions = refined.positions;
+  // Measured error per band, both directions.
+  const int bandCount = static_cast<int>(field.levels.size()) - 1;
+  attempt.bandError.assign(std::max(bandCount, 1), 0);
+  TriangleTree developableTree(positions, triangles);
+  double sumSquares = 0;
+  long samples = 0;
+  for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
+    double d = developableTree.distance(in.surfaceSamples[i]);
+    double v = in.sampleValue[i];
+    if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
+    int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
+    band = std::max(0, std::min(bandCount - 1, band));
+    attempt.bandError[band] = std::max(attempt.bandError[band], d);
+    result.hausdorff = std::max(result.hausdorff, d);
+    sumSquares += d * d;
+    ++samples;
+  }
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const Triangle& tri = triangles[t];
+    const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+    int band = parts.strips[stripOfTriangle[t]].band;
+    for (const Vec3& p : {Vec3((a + b + c) / 3), Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2)}) {
+      double d = in.surfaceTree.distance(p);
+      attempt.bandError[band] = std::max(attempt.bandError[band], d);
+      result.hausdorff = std::max(result.hausdorff, d);
+      sumSquares += d * d;
+      ++samples;
+    }
+  }
+  result.rms = samples > 0 ? std::sqrt(sumSquares / samples) : 0;
+  result.levels = bandCount;
+  if (!withPieces) {
+    attempt.ok = true;
+    return attempt;
+  }
   Mesh developable;
   developable.positions = positions;
   developable.triangles = triangles;
@@ -828,8 +940,10 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       Work work = std::move(pending.back());
       pending.pop_back();
       if (builder.acceptable(work) || work.triangles.size() <= 1) {
-        if (work.triangles.size() == 1 && !builder.acceptable(work)) {
-          attempt.error = cannotBuild("a single paper triangle does not fit the sheet; use a larger sheet or a "
+        Assembled single;
+        if (work.triangles.size() == 1 && !builder.acceptable(work, &single)) {
+          std::string why = overlapsOrLeaks(single) ? " (it is degenerate)" : "";
+          attempt.error = cannotBuild("a single paper triangle does not fit the sheet" + why + "; use a larger sheet or a "
                                       "finer working resolution");
           return attempt;
         }
@@ -1085,37 +1199,6 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     result.featureEdgesOnSeams = total > 0 ? onSeams / total : 1.0;
   }
   result.pieceCount = static_cast<int>(result.pieces.pieces.size());
-  // Measured error per band, both directions.
-  const int bandCount = static_cast<int>(field.levels.size()) - 1;
-  attempt.bandError.assign(std::max(bandCount, 1), 0);
-  TriangleTree developableTree(positions, triangles);
-  double sumSquares = 0;
-  long samples = 0;
-  for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
-    double d = developableTree.distance(in.surfaceSamples[i]);
-    double v = in.sampleValue[i];
-    if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
-    int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
-    band = std::max(0, std::min(bandCount - 1, band));
-    attempt.bandError[band] = std::max(attempt.bandError[band], d);
-    result.hausdorff = std::max(result.hausdorff, d);
-    sumSquares += d * d;
-    ++samples;
-  }
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    const Triangle& tri = triangles[t];
-    const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-    int band = parts.strips[stripOfTriangle[t]].band;
-    for (const Vec3& p : {Vec3((a + b + c) / 3), Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2)}) {
-      double d = in.surfaceTree.distance(p);
-      attempt.bandError[band] = std::max(attempt.bandError[band], d);
-      result.hausdorff = std::max(result.hausdorff, d);
-      sumSquares += d * d;
-      ++samples;
-    }
-  }
-  result.rms = samples > 0 ? std::sqrt(sumSquares / samples) : 0;
-  result.levels = bandCount;
   attempt.ok = true;
   return attempt;
 }
@@ -1168,15 +1251,135 @@ std::vector<double> evenLevels(const Mesh& surface, const std::vector<double>& v
 
 }  // namespace
 
-Result<StripsResult> developablePieces(const Mesh& surface, const std::vector<int>& opening,
+namespace {
+
+// Splits edges longer than `maxLength` at their midpoints (each triangle into 2, 3 or 4) until none is left,
+// so every paper triangle fits well inside the sheet. The surface does not move: new points lie on its
+// triangles. Feature flags follow the halves of split feature edges; the opening gains the midpoints of its
+// edges.
+struct Subdivided {
+  Mesh mesh;
+  std::vector<char> featureEdge;
+  std::vector<int> opening;
+};
+Subdivided subdivideLongEdges(const Mesh& surface, const std::vector<char>& featureEdge,
+                              const std::vector<int>& opening, double maxLength) {
+  Subdivided out{surface, featureEdge, opening};
+  for (int pass = 0; pass < 32; ++pass) {
+    EdgeTopology topology = edgeTopology(out.mesh);
+    std::vector<int> midpoint(topology.edges.size(), -1);
+    bool any = false;
+    for (int t = 0; t < out.mesh.triangleCount(); ++t) {
+      int longest = -1;
+      double longestLength = maxLength;
+      for (int k = 0; k < 3; ++k) {
+        int e = topology.triangleEdges[t][k];
+        double length = (out.mesh.positions[topology.edges[e][0]] - out.mesh.positions[topology.edges[e][1]]).norm();
+        if (length > longestLength) {
+          longestLength = length;
+          longest = e;
+        }
+      }
+      if (longest >= 0 && midpoint[longest] < 0) {
+        midpoint[longest] = out.mesh.vertexCount();
+        out.mesh.positions.push_back(0.5 * (out.mesh.positions[topology.edges[longest][0]] +
+                                            out.mesh.positions[topology.edges[longest][1]]));
+        any = true;
+      }
+    }
+    if (!any) break;
+    // Feature flags by vertex pair, carried to the halves.
+    std::map<std::pair<int, int>, char> feature;
+    for (size_t e = 0; e < topology.edges.size(); ++e)
+      if (e < out.featureEdge.size() && out.featureEdge[e]) {
+        int a = topology.edges[e][0], b = topology.edges[e][1];
+        if (midpoint[e] >= 0) {
+          feature[{std::min(a, midpoint[e]), std::max(a, midpoint[e])}] = 1;
+          feature[{std::min(b, midpoint[e]), std::max(b, midpoint[e])}] = 1;
+        } else {
+          feature[{a, b}] = 1;
+        }
+      }
+    std::vector<Triangle> triangles;
+    for (int t = 0; t < out.mesh.triangleCount(); ++t) {
+      const Triangle& tri = out.mesh.triangles[t];
+      int mid[3];
+      int count = 0;
+      for (int k = 0; k < 3; ++k) {
+        mid[k] = midpoint[topology.triangleEdges[t][k]];
+        count += mid[k] >= 0;
+      }
+      if (count == 0) {
+        triangles.push_back(tri);
+        continue;
+      }
+      if (count == 3) {
+        triangles.push_back({tri[0], mid[0], mid[2]});
+        triangles.push_back({mid[0], tri[1], mid[1]});
+        triangles.push_back({mid[2], mid[1], tri[2]});
+        triangles.push_back({mid[0], mid[1], mid[2]});
+        continue;
+      }
+      // Rotate so the first split edge is edge 0 (tri[0] → tri[1]).
+      int r = 0;
+      while (mid[r] < 0) ++r;
+      int a = tri[r], b = tri[(r + 1) % 3], c = tri[(r + 2) % 3];
+      int mab = mid[r], mbc = mid[(r + 1) % 3], mca = mid[(r + 2) % 3];
+      if (count == 1) {
+        triangles.push_back({a, mab, c});
+        triangles.push_back({mab, b, c});
+      } else if (mbc >= 0) {
+        triangles.push_back({a, mab, c});
+        triangles.push_back({mab, b, mbc});
+        triangles.push_back({mab, mbc, c});
+      } else {  // ab and ca split
+        triangles.push_back({a, mab, mca});
+        triangles.push_back({mab, b, c});
+        triangles.push_back({mab, c, mca});
+      }
+    }
+    // The opening: insert midpoints of its edges.
+    std::vector<int> opening;
+    for (size_t i = 0; i < out.opening.size(); ++i) {
+      int a = out.opening[i], b = out.opening[(i + 1) % out.opening.size()];
+      opening.push_back(a);
+      int e = topology.edgeIndex(a, b);
+      if (e >= 0 && midpoint[e] >= 0) opening.push_back(midpoint[e]);
+    }
+    out.opening = opening;
+    out.mesh.triangles = triangles;
+    EdgeTopology next = edgeTopology(out.mesh);
+    out.featureEdge.assign(next.edges.size(), 0);
+    for (size_t e = 0; e < next.edges.size(); ++e)
+      if (feature.count({next.edges[e][0], next.edges[e][1]})) out.featureEdge[e] = 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vector<int>& inputOpening,
                                        const std::vector<char>& featureEdgeIn, const StripParams& params) {
-  if (surface.triangles.empty()) return invalidInput("the surface has no triangles: nothing to make pieces from");
+  if (inputSurface.triangles.empty()) return invalidInput("the surface has no triangles: nothing to make pieces from");
   if (!(params.tolerance > 0)) return badArgument("the tolerance must be positive (for example 2 mm)");
+  std::vector<char> inputFeatures = featureEdgeIn;
+  {
+    EdgeTopology inputTopology = edgeTopology(inputSurface);
+    if (inputFeatures.size() != inputTopology.edges.size())
+      inputFeatures = featureEdges(inputSurface, inputTopology, params.featureAngle);
+  }
+  // No paper triangle longer than a quarter of the usable sheet: pieces can then always be split to fit.
+  double usable = std::min(params.sheetWidth, params.sheetHeight) - 2 * (params.sheetMargin + params.tabWidth);
+  if (!(usable > 0))
+    return badArgument("the sheet is smaller than its margins and tabs; use a larger sheet or a smaller tab width");
+  Subdivided subdivided = subdivideLongEdges(inputSurface, inputFeatures, inputOpening, usable / 4);
+  const Mesh& surface = subdivided.mesh;
+  const std::vector<int>& opening = subdivided.opening;
   EdgeTopology topology = edgeTopology(surface);
-  std::vector<char> featureEdge = featureEdgeIn;
-  if (featureEdge.size() != topology.edges.size()) featureEdge = featureEdges(surface, topology, params.featureAngle);
+  std::vector<char> featureEdge = subdivided.featureEdge;
   SegmentParams segmentParams;
   segmentParams.featureAngle = params.featureAngle;
+  segmentParams.minRegionFraction = params.minRegionFraction;
   Segmentation segmentation = segmentSurface(surface, opening, featureEdge, segmentParams);
   // Intrinsically flat regions are developable as they are.
   std::vector<char> flatRegion(segmentation.regions, 1);
@@ -1210,7 +1413,7 @@ Result<StripsResult> developablePieces(const Mesh& surface, const std::vector<in
   std::vector<double> sampleValue;
   for (int v = 0; v < surface.vertexCount(); ++v) sampleValue.push_back(height[v]);
   for (const Triangle& tri : surface.triangles) sampleValue.push_back((height[tri[0]] + height[tri[1]] + height[tri[2]]) / 3);
-  Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValue, axis};
+  Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValue, axis, usable / 2};
 
   double low = *std::min_element(height.begin(), height.end());
   double high = *std::max_element(height.begin(), height.end());
@@ -1233,7 +1436,7 @@ Result<StripsResult> developablePieces(const Mesh& surface, const std::vector<in
     }
     Attempt attempt;
     for (int round = 0; round <= params.maxRefinements; ++round) {
-      attempt = buildOnce(inputs, field, params);
+      attempt = buildOnce(inputs, field, params, false);
       if (!attempt.ok) return attempt.error;
       // Split every band whose measured error is above the tolerance (aiming a little inside it).
       std::vector<double> next{field.levels[0]};
@@ -1248,6 +1451,8 @@ Result<StripsResult> developablePieces(const Mesh& surface, const std::vector<in
       if (!split || round == params.maxRefinements) break;
       field.levels = next;
     }
+    attempt = buildOnce(inputs, field, params, true);  // the pieces, once, for the levels kept
+    if (!attempt.ok) return attempt.error;
     attempt.result.modeUsed = "bands";
     attempt.result.tolerance = tolerance;
     if (!haveBest || attempt.result.pieceCount < best.pieceCount) {

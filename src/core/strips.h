@@ -42,6 +42,8 @@ struct StripParams {
   int pieceBudget = 0;        // 0: no budget; otherwise the tolerance is relaxed until the count fits
   double sheetWidth = 0.5, sheetHeight = 0.75, sheetMargin = 0.01, tabWidth = 0.008;  // metres
   double featureAngle = 35;   // degrees, used only when no feature edges are given
+  double minRegionFraction = 0.002;  // feature-bounded regions smaller than this share of the area join a
+                                     // neighbour (their border then is no seam)
   int maxRefinements = 8;     // rounds of band splitting while the measured error is above tolerance
 };
 

@@ -13,14 +13,21 @@ namespace {
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Third corner r of a triangle whose edge q→p is already placed, r to the left of q→p (counter-clockwise).
-Vec2 placeThirdCorner(const Vec2& q, const Vec2& p, double lengthQR, double lengthPR) {
+// The offsets along and across the edge are taken from the 3D triangle directly (a projection), which is the
+// two-circle intersection a = (ℓqr² − ℓpr² + |e|²)/(2|e|), h = √(ℓqr² − a²) without its cancellation on
+// slivers.
+Vec2 placeThirdCorner(const Vec2& q, const Vec2& p, const Vec3& q3, const Vec3& p3, const Vec3& r3) {
   Vec2 edge = p - q;
   double length = edge.norm();
-  if (!(length > 0)) return q;
+  Vec3 edge3 = p3 - q3;
+  double length3 = edge3.norm();
+  if (!(length > 0) || !(length3 > 0)) return q;
   Vec2 direction = edge / length;
   Vec2 left(-direction.y(), direction.x());
-  double along = (lengthQR * lengthQR - lengthPR * lengthPR + length * length) / (2 * length);
-  double height = std::sqrt(std::max(0.0, lengthQR * lengthQR - along * along));
+  Vec3 unit3 = edge3 / length3;
+  Vec3 offset = r3 - q3;
+  double along = offset.dot(unit3);
+  double height = (offset - along * unit3).norm();
   return q + along * direction + height * left;
 }
 
@@ -43,11 +50,10 @@ std::vector<std::array<Vec2, 3>> unfoldAcrossHinges(const std::vector<Vec3>& pos
     if (placed[root]) continue;
     const Triangle& t = triangles[root];
     double ab = (positions[t[1]] - positions[t[0]]).norm();
-    double ac = (positions[t[2]] - positions[t[0]]).norm();
-    double bc = (positions[t[2]] - positions[t[1]]).norm();
     corners[root][0] = Vec2(0, 0);
     corners[root][1] = Vec2(ab, 0);
-    corners[root][2] = placeThirdCorner(corners[root][0], corners[root][1], ac, bc);
+    corners[root][2] =
+        placeThirdCorner(corners[root][0], corners[root][1], positions[t[0]], positions[t[1]], positions[t[2]]);
     placed[root] = 1;
     queue.push(root);
     while (!queue.empty()) {
@@ -75,11 +81,9 @@ std::vector<std::array<Vec2, 3>> unfoldAcrossHinges(const std::vector<Vec3>& pos
           return Vec2(0, 0);
         };
         Vec2 q2 = cornerOf(q), p2 = cornerOf(p);
-        double qr = (positions[r] - positions[q]).norm();
-        double pr = (positions[r] - positions[p]).norm();
         corners[next][shared] = q2;
         corners[next][(shared + 1) % 3] = p2;
-        corners[next][(shared + 2) % 3] = placeThirdCorner(q2, p2, qr, pr);
+        corners[next][(shared + 2) % 3] = placeThirdCorner(q2, p2, positions[q], positions[p], positions[r]);
         placed[next] = 1;
         queue.push(next);
       }
@@ -152,38 +156,41 @@ Result<std::vector<Vec2>> unfoldPatch(const std::vector<Vec3>& positions, const 
 }
 
 std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangles, int vertexCount) {
-  std::map<std::pair<int, int>, int> directed;  // count of each directed edge
+  // Directed edges sorted; an edge is on the boundary when its reverse is not there.
+  std::vector<std::pair<int, int>> directed;
+  directed.reserve(3 * triangles.size());
   for (const Triangle& t : triangles)
-    for (int k = 0; k < 3; ++k) directed[{t[k], t[(k + 1) % 3]}]++;
-  std::unordered_multimap<int, int> next;
-  for (const auto& [edge, uses] : directed) {
-    auto reverse = directed.find({edge.second, edge.first});
-    if (reverse == directed.end()) next.insert({edge.first, edge.second});
-  }
-  std::map<std::pair<int, int>, char> used;
+    for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+  std::sort(directed.begin(), directed.end());
+  directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
+  std::vector<std::pair<int, int>> boundary;
+  for (const auto& edge : directed)
+    if (!std::binary_search(directed.begin(), directed.end(), std::make_pair(edge.second, edge.first)))
+      boundary.push_back(edge);
+  // `boundary` is sorted by its first vertex: walk each loop, taking an unused outgoing edge each time.
+  std::vector<char> used(boundary.size(), 0);
+  auto outgoing = [&](int vertex) {
+    auto it = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(vertex, -1));
+    for (; it != boundary.end() && it->first == vertex; ++it)
+      if (!used[it - boundary.begin()]) return static_cast<int>(it - boundary.begin());
+    return -1;
+  };
   std::vector<std::vector<int>> loops;
-  for (const auto& [edge, uses] : directed) {
-    if (directed.count({edge.second, edge.first})) continue;
-    if (used[edge]) continue;
-    std::vector<int> loop{edge.first};
-    used[edge] = 1;
-    int current = edge.second;
-    int guard = 0;
-    while (current != edge.first && guard++ < vertexCount + 8) {
+  for (size_t start = 0; start < boundary.size(); ++start) {
+    if (used[start]) continue;
+    used[start] = 1;
+    std::vector<int> loop{boundary[start].first};
+    int current = boundary[start].second;
+    while (current != boundary[start].first) {
       loop.push_back(current);
-      int following = -1;
-      auto range = next.equal_range(current);
-      for (auto it = range.first; it != range.second; ++it)
-        if (!used[{current, it->second}]) {
-          following = it->second;
-          break;
-        }
-      if (following < 0) break;
-      used[{current, following}] = 1;
-      current = following;
+      int next = outgoing(current);
+      if (next < 0) break;  // an open chain (a non-manifold patch): keep what was walked
+      used[next] = 1;
+      current = boundary[next].second;
     }
     loops.push_back(std::move(loop));
   }
+  (void)vertexCount;
   std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return loops;
 }
@@ -236,6 +243,15 @@ bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array
   return false;
 }
 
+namespace {
+double longestEdgeSquared(const Piece& piece, const Triangle& t) {
+  double longest = 0;
+  for (int k = 0; k < 3; ++k)
+    longest = std::max(longest, (piece.positions3d[t[k]] - piece.positions3d[t[(k + 1) % 3]]).squaredNorm());
+  return longest;
+}
+}  // namespace
+
 UnfoldCheck checkUnfolding(const Piece& piece) {
   UnfoldCheck check;
   double area3 = 0, area2 = 0;
@@ -248,11 +264,13 @@ UnfoldCheck checkUnfolding(const Piece& piece) {
     }
     const Vec2 &a = piece.positions2d[t[0]], &b = piece.positions2d[t[1]], &c = piece.positions2d[t[2]];
     double signedArea = 0.5 * cross2(b - a, c - a);
-    if (!(signedArea > 0)) check.flipped = true;
+    double area = 0.5 * (piece.positions3d[t[1]] - piece.positions3d[t[0]])
+                            .cross(piece.positions3d[t[2]] - piece.positions3d[t[0]])
+                            .norm();
+    // A zero-area sliver (three points on a line, as level sets can make) has no orientation to lose.
+    if (!(signedArea > 0) && area > 1e-9 * longestEdgeSquared(piece, t)) check.flipped = true;
     area2 += signedArea;
-    area3 += 0.5 * (piece.positions3d[t[1]] - piece.positions3d[t[0]])
-                       .cross(piece.positions3d[t[2]] - piece.positions3d[t[0]])
-                       .norm();
+    area3 += area;
   }
   if (area3 > 0) check.areaError = std::abs(area2 - area3) / area3;
   // The boundary of the 2D patch (all of it, not only the stored outline, so holes count too).

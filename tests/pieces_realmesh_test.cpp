@@ -1,0 +1,167 @@
+// Developable pieces on real meshes from ../shared/testdata, cut open with a plane (a stand-in for the shape
+// stages: the triangles above the plane, the largest connected part) and scaled to a lantern size.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "core/segment.h"
+#include "core/strips.h"
+#include "core/unfold.h"
+#include "support/test_support.h"
+
+namespace {
+
+using sky::Mesh;
+using sky::Vec2;
+using sky::Vec3;
+
+// A tiny OBJ reader: `v x y z` and `f a b c ...` (slashes, negative indices, polygons fanned).
+Mesh readObj(const std::string& path) {
+  Mesh mesh;
+  auto bytes = skytest::readFile(path);
+  if (!bytes) return mesh;
+  std::string text(bytes->begin(), bytes->end());
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string kind;
+    words >> kind;
+    if (kind == "v") {
+      double x, y, z;
+      words >> x >> y >> z;
+      mesh.positions.emplace_back(x, y, z);
+    } else if (kind == "f") {
+      std::vector<int> face;
+      std::string word;
+      while (words >> word) {
+        int index = std::stoi(word.substr(0, word.find('/')));
+        face.push_back(index < 0 ? mesh.vertexCount() + index : index - 1);
+      }
+      for (size_t i = 1; i + 1 < face.size(); ++i) mesh.triangles.push_back({face[0], face[i], face[i + 1]});
+    }
+  }
+  return mesh;
+}
+
+// Up axis to +Z, lowest point at z = 0, height `height` metres; then keep the triangles above `cutFraction`
+// of the height (largest connected part) and report its boundary loops as the opening.
+struct Lantern {
+  Mesh surface;
+  std::vector<int> opening;
+};
+Lantern makeLantern(Mesh mesh, char up, double cutFraction, double height) {
+  for (Vec3& p : mesh.positions) {
+    if (up == 'y') p = Vec3(p.x(), -p.z(), p.y());
+  }
+  auto box = sky::boundingBox(mesh);
+  double scale = height / box.extent().z();
+  Vec3 centre(0.5 * (box.min.x() + box.max.x()), 0.5 * (box.min.y() + box.max.y()), box.min.z());
+  for (Vec3& p : mesh.positions) p = (p - centre) * scale;
+  std::vector<int> kept;
+  for (int t = 0; t < mesh.triangleCount(); ++t) {
+    bool above = true;
+    for (int v : mesh.triangles[t]) above = above && mesh.positions[v].z() >= cutFraction * height;
+    if (above) kept.push_back(t);
+  }
+  Mesh cut = sky::subMesh(mesh, kept);
+  auto topology = sky::edgeTopology(cut);
+  std::vector<int> component;
+  int count = sky::connectedComponents(cut, topology, component);
+  std::vector<int> size(count, 0);
+  for (int c : component) ++size[c];
+  int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<int> part;
+  for (int t = 0; t < cut.triangleCount(); ++t)
+    if (component[t] == largest) part.push_back(t);
+  Lantern lantern;
+  lantern.surface = sky::subMesh(cut, part);
+  auto loops = sky::boundaryLoops(lantern.surface, sky::edgeTopology(lantern.surface));
+  for (const auto& loop : loops) lantern.opening.insert(lantern.opening.end(), loop.begin(), loop.end());
+  return lantern;
+}
+
+void expectValidPieces(const sky::StripsResult& result, const sky::StripParams& params) {
+  double usableWidth = params.sheetWidth - 2 * (params.sheetMargin + params.tabWidth);
+  double usableHeight = params.sheetHeight - 2 * (params.sheetMargin + params.tabWidth);
+  int bad = 0;
+  for (const auto& piece : result.pieces.pieces) {
+    auto check = sky::checkUnfolding(piece);
+    Eigen::AlignedBox2d box;
+    for (const Vec2& p : piece.positions2d) box.extend(p);
+    bool ok = check.maxEdgeError < 1e-9 && !check.flipped && !check.overlaps &&
+              box.sizes().x() <= usableWidth + 1e-9 && box.sizes().y() <= usableHeight + 1e-9 &&
+              piece.outline.size() == piece.outlineSeam.size();
+    if (!ok && bad++ < 5)
+      ADD_FAILURE() << piece.name << ": edge error " << check.maxEdgeError << " flipped " << check.flipped
+                    << " overlaps " << check.overlaps << " size " << box.sizes().transpose();
+  }
+  EXPECT_EQ(bad, 0);
+  // Conforming seams: every seam edge (by its 3D endpoints) appears on exactly two piece sides.
+  std::map<std::pair<std::array<long long, 3>, std::array<long long, 3>>, int> uses;
+  auto key = [](const Vec3& p) {
+    return std::array<long long, 3>{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9), std::llround(p.z() * 1e9)};
+  };
+  for (const auto& piece : result.pieces.pieces)
+    for (size_t i = 0; i < piece.outline.size(); ++i) {
+      if (piece.outlineSeam[i] < 0) continue;
+      auto a = key(piece.positions3d[piece.outline[i]]);
+      auto b = key(piece.positions3d[piece.outline[(i + 1) % piece.outline.size()]]);
+      uses[std::min(a, b) == a ? std::make_pair(a, b) : std::make_pair(b, a)]++;
+    }
+  int unmatched = 0;
+  for (const auto& [edge, count] : uses) unmatched += count != 2;
+  EXPECT_EQ(unmatched, 0);
+}
+
+sky::StripsResult run(const Lantern& lantern, const std::vector<char>& features, const sky::StripParams& params,
+                      const char* name) {
+  auto start = std::chrono::steady_clock::now();
+  auto result = sky::developablePieces(lantern.surface, lantern.opening, features, params);
+  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(result.ok()) << (result.ok() ? "" : result.error().message);
+  if (!result.ok()) return {};
+  std::printf("%s: %d triangles -> %d pieces (%d strips, %d levels, %d fallback parts), H %.2f mm, rms %.2f mm, "
+              "features on seams %.1f%%, %.0f ms\n",
+              name, lantern.surface.triangleCount(), result->pieceCount, result->stripCount, result->levels,
+              result->fallbackParts, result->hausdorff * 1000, result->rms * 1000,
+              result->featureEdgesOnSeams * 100, ms);
+  for (const auto& note : result->notes) std::printf("  note: %s\n", note.c_str());
+  return *result;
+}
+
+TEST(PiecesRealMesh, FandiskFeaturesLieOnSeams) {
+  SKY_REQUIRE_TESTDATA();
+  Mesh mesh = readObj(skytest::testdataPath("good/common-3d-test-models/fandisk.obj"));
+  ASSERT_GT(mesh.triangleCount(), 10000);
+  Lantern lantern = makeLantern(mesh, 'z', 0.2, 0.5);
+  auto topology = sky::edgeTopology(lantern.surface);
+  auto features = sky::featureEdges(lantern.surface, topology, 35);
+  int featureCount = 0;
+  for (char f : features) featureCount += f;
+  ASSERT_GT(featureCount, 100);
+  sky::StripParams params;
+  auto result = run(lantern, features, params, "fandisk");
+  expectValidPieces(result, params);
+  EXPECT_GE(result.featureEdgesOnSeams, 0.9);
+  EXPECT_LE(result.hausdorff, params.tolerance * 1.05);
+}
+
+TEST(PiecesRealMesh, SpotCowAboveItsLegs) {
+  SKY_REQUIRE_TESTDATA();
+  Mesh mesh = readObj(skytest::testdataPath("good/odedstein-meshes/spot.obj"));
+  ASSERT_GT(mesh.triangleCount(), 20000);
+  Lantern lantern = makeLantern(mesh, 'y', 0.25, 0.6);
+  sky::StripParams params;
+  auto result = run(lantern, {}, params, "spot");
+  expectValidPieces(result, params);
+  EXPECT_LE(result.hausdorff, params.tolerance * 1.05);
+}
+
+}  // namespace
