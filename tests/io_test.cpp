@@ -487,6 +487,10 @@ TEST(Gltf, ValidatesRangesIndicesAndHierarchy) {
   EXPECT_NE(mustFail("t.gltf", variant("\"count\":4", "\"count\":5")).find("accessor 0"), std::string::npos);
   EXPECT_NE(mustFail("t.gltf", variant("\"byteOffset\":48,\"byteLength\":24", "\"byteOffset\":56,\"byteLength\":24"))
                 .find("bufferView 1"), std::string::npos);
+  // An accessor with no data behind it may not claim more elements than the file has bytes.
+  EXPECT_NE(mustFail("t.gltf", variant("{\"bufferView\":0,\"componentType\":5126,\"count\":4",
+                                       "{\"componentType\":5126,\"count\":100000000"))
+                .find("no data behind them"), std::string::npos);
   // An index past the vertices: corner 3 of the last face becomes 9.
   Bytes buffer = tetrahedronBuffer();
   buffer[48 + 22] = 9;

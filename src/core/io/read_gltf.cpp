@@ -224,8 +224,16 @@ class GltfReader {
     };
     if (accessor.count > static_cast<std::size_t>(3 * kMaximumTriangles))
       return invalidInput(what + " has " + std::to_string(accessor.count) + " elements, more than skylantern handles");
-    if (accessor.bufferView >= 0)
+    if (accessor.bufferView >= 0) {
       if (auto error = checkRange(accessor.bufferView, accessor.byteOffset, accessor.count, elementSize, "")) return error;
+    } else {
+      // No data behind it (zeros, or sparse values on zeros): more elements than the file has bytes is absurd.
+      std::uint64_t bytes = 0;
+      for (const tinygltf::Buffer& buffer : gltf_.buffers) bytes += buffer.data.size();
+      if (accessor.count > bytes + 16)
+        return invalidInput(what + " declares " + std::to_string(accessor.count) + " elements with no data behind them" +
+                            corrupt);
+    }
     if (accessor.sparse.isSparse) {
       const auto& sparse = accessor.sparse;
       if (sparse.count < 0 || static_cast<std::size_t>(sparse.count) > accessor.count)
