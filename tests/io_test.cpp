@@ -489,7 +489,7 @@ TEST(Gltf, ValidatesRangesIndicesAndHierarchy) {
                 .find("bufferView 1"), std::string::npos);
   // An accessor with no data behind it may not claim more elements than the file has bytes.
   EXPECT_NE(mustFail("t.gltf", variant("{\"bufferView\":0,\"componentType\":5126,\"count\":4",
-                                       "{\"componentType\":5126,\"count\":100000000"))
+                                       "{\"componentType\":5126,\"count\":1000000"))
                 .find("no data behind them"), std::string::npos);
   // An index past the vertices: corner 3 of the last face becomes 9.
   Bytes buffer = tetrahedronBuffer();
