@@ -2,8 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <functional>
+#include <limits>
 #include <cmath>
 #include <map>
+#include <queue>
 
 namespace sky {
 
@@ -35,11 +38,106 @@ std::vector<double> angleDefects(const Mesh& surface, const EdgeTopology& topolo
   return defect;
 }
 
+namespace {
+
+// Extends loose ends of feature lines (see SegmentParams) and returns the edges that bound regions.
+std::vector<char> closeFeatureLines(const Mesh& surface, const EdgeTopology& topology,
+                                    const std::vector<char>& featureEdge, const SegmentParams& params,
+                                    int* extended) {
+  const int vertexCount = surface.vertexCount();
+  const int edgeCount = static_cast<int>(topology.edges.size());
+  std::vector<char> border(edgeCount, 0);
+  for (int e = 0; e < edgeCount; ++e) border[e] = e < static_cast<int>(featureEdge.size()) && featureEdge[e];
+  auto edgeLength = [&](int e) {
+    return (surface.positions[topology.edges[e][0]] - surface.positions[topology.edges[e][1]]).norm();
+  };
+  std::vector<char> onRing(vertexCount, 0);
+  for (int e = 0; e < edgeCount; ++e)
+    if (topology.edgeTriangles[e].size() != 2) onRing[topology.edges[e][0]] = onRing[topology.edges[e][1]] = 1;
+  // Feature lines: connected sets of feature edges (joined at shared vertices).
+  std::vector<int> parent(vertexCount);
+  for (int v = 0; v < vertexCount; ++v) parent[v] = v;
+  std::function<int(int)> find = [&](int v) { return parent[v] == v ? v : parent[v] = find(parent[v]); };
+  std::vector<int> degree(vertexCount, 0);
+  for (int e = 0; e < edgeCount; ++e)
+    if (border[e]) {
+      ++degree[topology.edges[e][0]];
+      ++degree[topology.edges[e][1]];
+      parent[find(topology.edges[e][0])] = find(topology.edges[e][1]);
+    }
+  std::map<int, double> lineLength;
+  for (int e = 0; e < edgeCount; ++e)
+    if (border[e]) lineLength[find(topology.edges[e][0])] += edgeLength(e);
+  double diagonal = boundingBox(surface).diagonal();
+  // Dihedral angle per edge: paths prefer sharp edges (they hide the seam best).
+  std::vector<double> dihedral(edgeCount, 0);
+  for (int e = 0; e < edgeCount; ++e)
+    if (topology.edgeTriangles[e].size() == 2) {
+      Vec3 a = triangleNormal(surface, topology.edgeTriangles[e][0]);
+      Vec3 b = triangleNormal(surface, topology.edgeTriangles[e][1]);
+      dihedral[e] = std::acos(std::max(-1.0, std::min(1.0, a.dot(b))));
+    }
+  std::vector<double> distance(vertexCount);
+  std::vector<int> via(vertexCount);
+  for (int start = 0; start < vertexCount; ++start) {
+    if (degree[start] != 1 || onRing[start]) continue;
+    int line = find(start);
+    double length = lineLength[line];
+    if (length < params.minDanglingFraction * diagonal) continue;
+    // Dijkstra from the loose end to the ring or another line (or a far part of its own line).
+    std::fill(distance.begin(), distance.end(), std::numeric_limits<double>::infinity());
+    std::fill(via.begin(), via.end(), -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    distance[start] = 0;
+    queue.push({0, start});
+    int target = -1;
+    double limit = params.extensionRatio * length;
+    std::vector<double> travelled(vertexCount, 0);
+    while (!queue.empty()) {
+      auto [d, v] = queue.top();
+      queue.pop();
+      if (d > distance[v]) continue;
+      if (v != start && (onRing[v] || (degree[v] > 0 && find(v) != line))) {
+        target = v;
+        break;
+      }
+      for (const auto& [w, e] : topology.vertexEdges[v]) {
+        if (border[e] || topology.edgeTriangles[e].size() != 2) continue;
+        double step = edgeLength(e);
+        if (travelled[v] + step > limit) continue;
+        double cost = step * (1.0 + 2.0 * (1.0 - std::min(1.0, dihedral[e] / (M_PI / 4))));
+        if (d + cost < distance[w]) {
+          distance[w] = d + cost;
+          travelled[w] = travelled[v] + step;
+          via[w] = e;
+          queue.push({distance[w], w});
+        }
+      }
+    }
+    if (target < 0) continue;
+    for (int v = target; v != start;) {
+      int e = via[v];
+      border[e] = 1;
+      int other = topology.edges[e][0] == v ? topology.edges[e][1] : topology.edges[e][0];
+      ++degree[v];
+      ++degree[other];
+      v = other;
+    }
+    parent[find(start)] = find(target);
+    ++*extended;
+  }
+  return border;
+}
+
+}  // namespace
+
 Segmentation segmentSurface(const Mesh& surface, const std::vector<int>& opening,
-                            const std::vector<char>& featureEdge, const SegmentParams& params) {
+                            const std::vector<char>& featureEdgeIn, const SegmentParams& params) {
   Segmentation result;
   EdgeTopology topology = edgeTopology(surface);
   const int triangles = surface.triangleCount();
+  std::vector<char> featureEdge = closeFeatureLines(surface, topology, featureEdgeIn, params, &result.extendedLines);
   auto isFeature = [&](int e) { return e < static_cast<int>(featureEdge.size()) && featureEdge[e]; };
   // Flood fill across manifold, non-feature edges.
   std::vector<int> region(triangles, -1);

@@ -13,6 +13,12 @@ namespace sky {
 struct SegmentParams {
   double featureAngle = 35;          // degrees; used by featureEdges() when the caller has none
   double minRegionFraction = 0.02;   // regions below this share of the total area join a neighbour
+  // A feature line that ends inside the surface bounds no region. Such a line, if at least this long (as a
+  // share of the bounding-box diagonal), is extended from each loose end along the shortest, sharpest path
+  // to another feature line or the ring (at most `extensionRatio` times its own length), so it becomes a
+  // region border and so a seam.
+  double minDanglingFraction = 0.01;
+  double extensionRatio = 1.5;
 };
 
 struct Segmentation {
@@ -22,6 +28,7 @@ struct Segmentation {
   std::vector<double> regionArea;        // m²
   std::vector<double> regionCurvature;   // ∫K over the region (angle defects of its interior vertices), sr
   int mergedRegions = 0;                 // tiny regions that were joined to a neighbour
+  int extendedLines = 0;                 // loose feature ends extended to close a region
 };
 
 // Edges whose dihedral angle (between the two triangle normals) exceeds `angleDegrees`.
