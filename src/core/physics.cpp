@@ -243,12 +243,23 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
   // pipeline can still draw the pattern while the verdict explains.
   bool buildableOptimum = flight.optimalScale && *flight.optimalScale > 0 &&
                           *flight.optimalScale * shape.height <= params.maxBuildableHeight;
-  if (params.fixedHeight)
+  // Beyond the paper: when the heat balance allows a range of sizes and the paper's optimum lies outside it
+  // (the flame cannot keep that much paper at t_hot), the automatic size moves to the nearest size of the
+  // range, so the default design flies by both models.
+  const auto scaleRange = flyableScaleRange(shape, m);
+  bool movedIntoRange = false;
+  if (params.fixedHeight) {
     flight.scale = *params.fixedHeight / shape.height;
-  else if (buildableOptimum)
+  } else if (buildableOptimum) {
     flight.scale = *flight.optimalScale;
-  else
+    if (scaleRange && (flight.scale < scaleRange->first || flight.scale > scaleRange->second)) {
+      flight.scale = std::clamp(flight.scale, scaleRange->first, scaleRange->second);
+      movedIntoRange = flight.scale * shape.height <= params.maxBuildableHeight;
+      if (!movedIntoRange) flight.scale = *flight.optimalScale;
+    }
+  } else {
     flight.scale = 1 / shape.height;
+  }
   const double s = flight.scale;
 
   flight.heightM = s * shape.height;
@@ -267,8 +278,8 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
 
   flight.fuelPowerW = fuelPower(m);
   flight.reachableTHotK = reachableHotK(shape, m, s);
-  if (auto range = flyableScaleRange(shape, m))
-    flight.flyableHeightRangeM = std::make_pair(range->first * shape.height, range->second * shape.height);
+  if (scaleRange)
+    flight.flyableHeightRangeM = std::make_pair(scaleRange->first * shape.height, scaleRange->second * shape.height);
   const double reachableLift = liftGrams(flight.volumeM3, flight.reachableTHotK, m.tAmbientK, m.pressurePa);
   flight.fliesWithHeatBalance = reachableLift > flight.weightG;
   // The flame's power is constant while the fuel burns off linearly, so the lantern lifts off once the
@@ -301,10 +312,17 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
   } else {
     flight.verdict = "flies with " + percent(flight.spareLift) + " spare lift at " + metres(flight.heightM) +
                      " tall";
-    if (flight.spareLift < m.margin - 1e-9)
+    if (movedIntoRange)
+      flight.verdict += format(", for about %.0f minutes", flight.flightTimeS / 60) +
+                        " (taller than the paper's optimum of " + metres(*flight.optimalScale * shape.height) +
+                        ": the " + grams(m.fuelG) + " fuel cell heats the air enough only from " +
+                        metres(flight.flyableHeightRangeM->first) + " to " +
+                        metres(flight.flyableHeightRangeM->second) + ")";
+    else if (flight.spareLift < m.margin - 1e-9)
       flight.verdict += " (less than the " + percent(m.margin) + " margin: at " +
                         metres(*flight.optimalScale * shape.height) + " it would have it)";
-    if (flight.reachableTHotK + 1e-9 < m.tHotK) {
+    if (movedIntoRange) {
+    } else if (flight.reachableTHotK + 1e-9 < m.tHotK) {
       flight.verdict += " if the air reaches " + kelvin(m.tHotK) + ", but the " + grams(m.fuelG) +
                         " fuel cell can only heat it to about " + kelvin(flight.reachableTHotK) + " at that size";
       if (flight.flyableHeightRangeM)

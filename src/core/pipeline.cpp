@@ -70,16 +70,41 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
                          }))
     return *error;
   design->intake = *intake_.value;
-  PrepareParams prepareParams = params.prepare;
-  if (prepareParams.up == "auto") prepareParams.up = design->intake.report.upGuess;
-  design->upAxis = prepareParams.up;
-  if (auto error = stage("prepare", 0.15, nlohmann::json{prepareParams.up, all["resolution"]}.dump(), prepared_,
-                         [&]() { return prepareMesh(intake_.value->mesh, prepareParams); }))
-    return *error;
+  // With up = auto the intake's guess comes first; when no cut works along it (a knot standing on its side),
+  // the other axes are tried in turn, and the report says which was used.
+  std::vector<std::string> axes{params.prepare.up};
+  if (params.prepare.up == "auto") {
+    axes = {design->intake.report.upGuess};
+    for (const char* axis : {"+z", "+y", "-z", "-y", "+x", "-x"})
+      if (axis != axes.front()) axes.push_back(axis);
+  }
+  const std::string keyBeforeShape = key;
+  const size_t timingsBeforeShape = design->timings.size();
+  const double fractionBeforeShape = fraction;
+  std::optional<Error> firstError;
+  std::string axisNote;
+  for (size_t i = 0; i < axes.size(); ++i) {
+    key = keyBeforeShape;
+    design->timings.resize(timingsBeforeShape);
+    fraction = fractionBeforeShape;
+    PrepareParams prepareParams = params.prepare;
+    prepareParams.up = axes[i];
+    auto error = stage("prepare", 0.15, nlohmann::json{prepareParams.up, all["resolution"]}.dump(), prepared_,
+                       [&]() { return prepareMesh(intake_.value->mesh, prepareParams); });
+    if (!error)
+      error = stage("cut", 0.1, nlohmann::json{all["cut"], all["tilt"]}.dump(), cut_,
+                    [&]() { return cutOpen(prepared_.value->mesh, params.cut); });
+    if (!error) {
+      design->upAxis = axes[i];
+      if (i > 0)
+        axisNote = ("no cut works with the guessed up axis " + axes.front() + ", so the model stands on " +
+                                   axes[i] + " (choose another with --up)");
+      break;
+    }
+    if (!firstError) firstError = error;
+    if (error->kind != Error::Kind::CannotBuild || i + 1 == axes.size()) return *firstError;
+  }
   design->prepared = *prepared_.value;
-  if (auto error = stage("cut", 0.1, nlohmann::json{all["cut"], all["tilt"]}.dump(), cut_,
-                         [&]() { return cutOpen(prepared_.value->mesh, params.cut); }))
-    return *error;
   design->cut = *cut_.value;
   if (auto error = stage("ring", 0.02, params.ring.fixedRadius ? std::to_string(*params.ring.fixedRadius) : "fit", ring_,
                          [&]() { return fitRing(cut_.value->surface, cut_.value->opening, params.ring); }))
@@ -102,6 +127,7 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
     return *error;
   design->flight = *flight_.value;
   for (const std::string& warning : design->intake.report.warnings) design->warnings.push_back(warning);
+  if (!axisNote.empty()) design->warnings.push_back(axisNote);
   for (const std::string& warning : design->cut.warnings) design->warnings.push_back(warning);
   if (progress) progress("done", 1.0);
   return std::shared_ptr<const Design>(design);
