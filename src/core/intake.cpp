@@ -267,11 +267,15 @@ std::string guessUp(const Mesh& mesh, const std::string& format, bool closed, co
       best = &direction;
     }
   }
-  std::string guess = best ? best->name : convention;
-  if (conventionScore > 0 && conventionScore >= 0.8 * bestScore) guess = convention;
-  warnings.push_back("up axis guessed as " + guess + " from how the model stands (the file does not say); "
-                     "choose another with --up if it lies on its side");
-  return guess;
+  if (!best || bestScore <= 0 || (conventionScore > 0 && conventionScore >= 0.8 * bestScore)) {
+    warnings.push_back("up axis guessed as " + convention + ": the usual one for ." + format +
+                       " files (the shape does not stand clearly on one side); choose another with --up if it "
+                       "lies on its side");
+    return convention;
+  }
+  warnings.push_back(std::string("up axis guessed as ") + best->name +
+                     " from how the model stands (the file does not say); choose another with --up if that is wrong");
+  return best->name;
 }
 
 std::string count(int n, const char* singular, const char* plural) {
