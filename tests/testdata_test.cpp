@@ -252,11 +252,18 @@ TEST(Testdata, UpGuess) {
       {"good/odedstein-meshes/spot.obj", "+y"},
       {"good/odedstein-meshes/penguin.obj", "+y"},
       {"good/odedstein-meshes/koala.obj", "+y"},
+      {"good/trimesh/capsule.obj", "+z"},  // no flat base: its round ends stand a little steadier than its sides
+      {"bad/common-3d-test-models/stanford-bunny.obj", "+y"},
   };
   for (const auto& [file, up] : cases) {
     Outcome outcome = run(file);
     ASSERT_TRUE(outcome.intook) << file << ": " << outcome.error;
     EXPECT_EQ(outcome.result.report.upGuess, up) << file;
+    // The shape decided these, not the format's habit.
+    bool fromShape = false;
+    for (const std::string& warning : outcome.result.report.warnings)
+      fromShape = fromShape || warning.find("from how the model stands") != std::string::npos;
+    EXPECT_TRUE(fromShape) << file;
   }
 }
 

@@ -267,7 +267,9 @@ std::string guessUp(const Mesh& mesh, const std::string& format, bool closed, co
       best = &direction;
     }
   }
-  if (!best || bestScore <= 0 || (conventionScore > 0 && conventionScore >= 0.8 * bestScore)) {
+  // Within 10% of the best, the convention wins (a cube stands equally on every face).
+  const bool shapeDecides = best && bestScore > 0 && (best->name == convention || conventionScore < 0.9 * bestScore);
+  if (!shapeDecides) {
     warnings.push_back("up axis guessed as " + convention + ": the usual one for ." + format +
                        " files (the shape does not stand clearly on one side); choose another with --up if it "
                        "lies on its side");
