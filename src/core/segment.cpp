@@ -10,18 +10,6 @@
 
 namespace sky {
 
-std::vector<char> featureEdges(const Mesh& surface, const EdgeTopology& topology, double angleDegrees) {
-  std::vector<char> feature(topology.edges.size(), 0);
-  double threshold = std::cos(angleDegrees * M_PI / 180.0);
-  for (size_t e = 0; e < topology.edges.size(); ++e) {
-    if (topology.edgeTriangles[e].size() != 2) continue;
-    Vec3 a = triangleNormal(surface, topology.edgeTriangles[e][0]);
-    Vec3 b = triangleNormal(surface, topology.edgeTriangles[e][1]);
-    if (a.dot(b) < threshold) feature[e] = 1;
-  }
-  return feature;
-}
-
 std::vector<double> angleDefects(const Mesh& surface, const EdgeTopology& topology) {
   std::vector<double> defect(surface.positions.size(), 2 * M_PI);
   std::vector<char> boundary(surface.positions.size(), 0);

@@ -6,6 +6,7 @@
 #pragma once
 #include <vector>
 
+#include "core/features.h"
 #include "core/mesh.h"
 
 namespace sky {
@@ -31,8 +32,7 @@ struct Segmentation {
   int extendedLines = 0;                 // loose feature ends extended to close a region
 };
 
-// Edges whose dihedral angle (between the two triangle normals) exceeds `angleDegrees`.
-std::vector<char> featureEdges(const Mesh& surface, const EdgeTopology& topology, double angleDegrees);
+// featureEdges() (edges whose dihedral angle exceeds a threshold) lives in features.h.
 
 // Regions bounded by `featureEdge` (may be empty: one region per connected component).
 Segmentation segmentSurface(const Mesh& surface, const std::vector<int>& opening,
