@@ -8,6 +8,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 #include "app/app_state.h"
@@ -67,16 +68,27 @@ void matchFontToPixelRatio(Surface& surface) {
 
 // GLFW on emscripten reports the cursor in canvas (framebuffer) pixels and keeps the window size it was
 // created with; ImGui works in CSS pixels at the real canvas size.
-void useCssPixelsInImGui(const Surface& surface) {
+void useCssPixelsInImGui(AppState& state) {
+  const Surface& surface = state.surface;
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(surface.cssWidth, surface.cssHeight);
   io.DisplayFramebufferScale = ImVec2(surface.pixelRatio, surface.pixelRatio);
   if (io.MousePos.x != -FLT_MAX) io.MousePos = ImVec2(io.MousePos.x / surface.pixelRatio, io.MousePos.y / surface.pixelRatio);
+  TouchPointer& touch = state.touchPointer;
+  if (!touch.active) return;
+  double cursorX = 0.0;
+  double cursorY = 0.0;
+  glfwGetCursorPos(state.window, &cursorX, &cursorY);
+  if (cursorX != touch.cursorX || cursorY != touch.cursorY) {
+    touch.active = false;  // a real mouse took over
+    return;
+  }
+  io.MousePos = ImVec2(touch.x, touch.y);
 }
 
 void handleMouse(AppState& state) {
   const ImGuiIO& io = ImGui::GetIO();
-  if (io.WantCaptureMouse) return;
+  if (io.WantCaptureMouse || state.touchPointer.active) return;  // touches move the camera in onTouch
   const bool panning = io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift);
   if (panning) {
     pan(state.camera, io.MouseDelta.x, io.MouseDelta.y, state.surface.cssHeight);
@@ -84,6 +96,17 @@ void handleMouse(AppState& state) {
     orbit(state.camera, io.MouseDelta.x, io.MouseDelta.y);
   }
   if (io.MouseWheel != 0.0f) zoom(state.camera, std::pow(0.88f, io.MouseWheel));
+}
+
+bool overPanel(const PanelTrace& trace, float x, float y) {
+  for (const auto& panel : trace.panels) {
+    const auto rect = panel.find("rect");
+    if (rect == panel.end()) continue;
+    const float left = (*rect)[0].get<float>();
+    const float top = (*rect)[1].get<float>();
+    if (x >= left && y >= top && x <= left + (*rect)[2].get<float>() && y <= top + (*rect)[3].get<float>()) return true;
+  }
+  return false;
 }
 
 // The fingers still down, at most two: touchend lists the lifted finger too, marked as changed.
@@ -110,8 +133,16 @@ EM_BOOL onTouch(int eventType, const EmscriptenTouchEvent* event, void* userData
   AppState& state = *static_cast<AppState*>(userData);
   const TouchGesture now = gestureOf(eventType, *event);
   const TouchGesture& before = state.touch;
+  TouchPointer& pointer = state.touchPointer;
+  if (before.fingers == 0 && now.fingers > 0) pointer.onPanel = overPanel(state.lastFrame, now.centreX, now.centreY);
+  if (now.fingers > 0) {
+    pointer.x = now.centreX;
+    pointer.y = now.centreY;
+  }
+  pointer.active = true;
+  glfwGetCursorPos(state.window, &pointer.cursorX, &pointer.cursorY);
   // A change in the number of fingers starts a new gesture rather than jumping by the difference.
-  if (eventType == EMSCRIPTEN_EVENT_TOUCHMOVE && before.fingers == now.fingers) {
+  if (eventType == EMSCRIPTEN_EVENT_TOUCHMOVE && before.fingers == now.fingers && !pointer.onPanel) {
     if (now.fingers == 1) {
       orbit(state.camera, now.centreX - before.centreX, now.centreY - before.centreY);
     } else if (now.fingers == 2) {
@@ -156,7 +187,7 @@ void frame(void* userData) {
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
-  useCssPixelsInImGui(state.surface);
+  useCssPixelsInImGui(state);
   ImGui::NewFrame();
 
   PanelRequests requests;

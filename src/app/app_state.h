@@ -32,6 +32,17 @@ struct TouchGesture {
   float spread = 0.0f;
 };
 
+// Where the last touch was, for ImGui: emscripten's GLFW presses its mouse button on a touch but leaves the
+// cursor where the mouse last was, so taps on the panels would land elsewhere. Active until the mouse moves.
+struct TouchPointer {
+  bool active = false;
+  bool onPanel = false;  // the gesture began on a panel: it drives the panel, not the camera
+  float x = 0.0f;        // CSS pixels
+  float y = 0.0f;
+  double cursorX = 0.0;  // GLFW's cursor when the touch happened
+  double cursorY = 0.0;
+};
+
 // The canvas in CSS pixels and in device pixels (the framebuffer), for a sharp picture on high-DPI screens.
 struct Surface {
   float cssWidth = 0.0f;
@@ -59,6 +70,7 @@ struct AppState {
   Surface surface;
   PanelTrace lastFrame;
   TouchGesture touch;
+  TouchPointer touchPointer;
   bool errorBoxOpen = false;
   bool fitPending = false;       // frame the model on the next frame, once the canvas size is known
   bool readyAnnounced = false;   // the page's skylantern.ready resolves after the first frame with a model

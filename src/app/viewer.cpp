@@ -140,7 +140,7 @@ void pan(OrbitCamera& camera, float deltaX, float deltaY, float viewportHeight) 
 }
 
 void zoom(OrbitCamera& camera, float factor) {
-  camera.distance = std::clamp(camera.distance * factor, 0.05f * camera.sceneRadius, 50.0f * camera.sceneRadius);
+  camera.distance = std::clamp(camera.distance * factor, 0.2f * camera.sceneRadius, 50.0f * camera.sceneRadius);
 }
 
 MeshRenderer::~MeshRenderer() {

@@ -393,6 +393,61 @@ describe('skylantern web app', () => {
     await context.close();
   });
 
+  test('touch: one finger orbits, two fingers pinch to zoom, a tap works the panels', async () => {
+    const context = await browser.newContext({ viewport: { width: 800, height: 600 }, hasTouch: true });
+    const phone = await context.newPage();
+    phone.on('console', (message) => {
+      if (message.type() === 'error') consoleErrors.push(message.text());
+    });
+    phone.on('pageerror', (error) => consoleErrors.push(`uncaught: ${error.message}`));
+    phone.on('request', (request) => requests.push(request.url()));
+    await phone.goto(baseUrl);
+    await phone.evaluate(() => window.skylantern.ready);
+    await settle(phone);
+    const touch = await context.newCDPSession(phone);
+    const gesture = async (steps) => {
+      for (const [type, points] of steps) {
+        await touch.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+        await settle(phone);
+      }
+    };
+
+    const start = await screenshot(phone, 'touch-start.png');
+    const swipe = [['touchStart', [[500, 300]]]];
+    for (let step = 1; step <= 8; ++step) swipe.push(['touchMove', [[500 + 20 * step, 300]]]);
+    swipe.push(['touchEnd', []]);
+    await gesture(swipe);
+    const orbited = await screenshot(phone, 'touch-orbit.png');
+    let changed = 0;
+    for (let y = 100; y < 500; y += 5) {
+      for (let x = 350; x < 750; x += 5) if (start.pixel(x, y).join() !== orbited.pixel(x, y).join()) changed += 1;
+    }
+    assert.ok(changed > 300, `a one-finger swipe changed only ${changed} sampled pixels`);
+
+    // Fingers 100 px apart spread to 160 px: the lantern should grow by about that ratio.
+    const pinch = [['touchStart', [[460, 300], [560, 300]]]];
+    for (let step = 1; step <= 6; ++step) pinch.push(['touchMove', [[460 - 5 * step, 300], [560 + 5 * step, 300]]]);
+    pinch.push(['touchEnd', []]);
+    await gesture(pinch);
+    const zoomed = await screenshot(phone, 'touch-pinch.png');
+    assert.ok(paperPixels(zoomed) > 1.2 * paperPixels(orbited),
+      `spreading two fingers did not zoom in (${paperPixels(zoomed)} vs ${paperPixels(orbited)} lantern pixels)`);
+
+    // A tap on the View panel's "Edges" check box toggles it, and does not move the camera.
+    const view = (await phone.evaluate(() => window.skylantern.panels())).View;
+    assert.equal(view.rows.edges, 'yes');
+    const beforeTap = await screenshot(phone, 'touch-before-tap.png');
+    const [left, top] = view.rect;
+    const box = [left + 18, top + 36];  // the check box: first widget under the title bar
+    await gesture([['touchStart', [box]], ['touchEnd', []]]);
+    await settle(phone);
+    const tapped = (await phone.evaluate(() => window.skylantern.panels())).View;
+    assert.equal(tapped.rows.edges, 'no', 'tapping the Edges check box did not toggle it');
+    const afterTap = await screenshot(phone, 'touch-after-tap.png');
+    assert.ok(paperPixels(afterTap) > 0.9 * paperPixels(beforeTap), 'the tap moved the camera');
+    await context.close();
+  });
+
   test('no console errors, no request to another host', () => {
     assert.deepEqual(consoleErrors, []);
     assert.ok(requests.length > 0);
