@@ -2,7 +2,11 @@
 
 #include <chrono>
 
+#include "core/export/dxf.h"
 #include "core/export/obj.h"
+#include "core/export/pattern_json.h"
+#include "core/export/pdf.h"
+#include "core/export/svg.h"
 #include "core/measure.h"
 
 namespace sky {
@@ -19,6 +23,65 @@ Mesh finalSizeMillimetres(const Mesh& surface, double scale) {
   Mesh out = surface;
   for (Vec3& p : out.positions) p *= scale * 1000.0;
   return out;
+}
+
+Result<StripMode> stripModeOf(const std::string& name) {
+  if (name == "auto") return StripMode::Auto;
+  if (name == "bands") return StripMode::Bands;
+  if (name == "gores") return StripMode::Gores;
+  return badArgument("--strips " + name + " is not available yet; give auto, bands or gores");
+}
+
+// The material sheet in mm: the user's, else the preset's.
+PaperSize sheetOf(const DesignParams& params) {
+  if (params.sheet) return *params.sheet;
+  const Materials& m = params.materials;
+  return {"preset", m.sheetWidthMm, m.sheetHeightMm};
+}
+
+// The optimized surface at the final size (metres) for the pieces stage.
+Mesh scaled(const Mesh& surface, double scale) {
+  Mesh out = surface;
+  for (Vec3& p : out.positions) p *= scale;
+  return out;
+}
+
+std::string millimetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f mm", metres * 1000);
+  return text;
+}
+
+// What the assembly guide says about the frame and the flight.
+GuideInfo guideOf(const Design& design) {
+  const Flight& flight = design.builtFlight;
+  GuideInfo guide;
+  guide.modelName = design.modelName;
+  guide.lanternHeight = flight.heightM;
+  guide.ringDiameter = flight.frame.ringDiameterM;
+  guide.ringLength = flight.frame.ringLengthM + 0.03;  // 3 cm of overlap to bind the ends
+  for (double wire : flight.frame.wireLengthsM)
+    guide.wires.push_back("a cross wire of " + millimetres(wire) + " across the ring through its centre, "
+                          "its ends twisted round the ring");
+  guide.fuelCell = "at the centre of the ring, where the wires cross, " + millimetres(flight.frame.fuelCellPositionM[2]) +
+                   " above the lantern's lowest point, hanging below the opening";
+  guide.flightVerdict = flight.verdict;
+  char line[256];
+  std::snprintf(line, sizeof line, "lift %.0f g against a weight of %.0f g (paper %.0f g, tabs and glue %.0f g, "
+                "frame %.0f g, wires %.0f g, fuel %.0f g)", flight.liftG, flight.weightG, flight.weightPartsG.paper,
+                flight.weightPartsG.tabs, flight.weightPartsG.frame, flight.weightPartsG.wires, flight.weightPartsG.fuel);
+  guide.flightDetails.push_back(line);
+  std::snprintf(line, sizeof line, "designed for hot air at %.0f K (%.0f °C) with %.0f K (%.0f °C) outside; "
+                "10 K cooler the spare lift is %.0f%%, 10 K hotter %.0f%%", flight.materials.tHotK,
+                flight.materials.tHotK - 273.15, flight.materials.tAmbientK, flight.materials.tAmbientK - 273.15,
+                flight.liftMarginMinus10K * 100, flight.liftMarginPlus10K * 100);
+  guide.flightDetails.push_back(line);
+  if (flight.flyableHeightRangeM) {
+    std::snprintf(line, sizeof line, "with this fuel cell the same shape flies from %.2f m to %.2f m tall",
+                  flight.flyableHeightRangeM->first, flight.flyableHeightRangeM->second);
+    guide.flightDetails.push_back(line);
+  }
+  return guide;
 }
 
 }  // namespace
@@ -126,6 +189,58 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
                          }))
     return *error;
   design->flight = *flight_.value;
+
+  // The developable pieces at the final size: the tolerance is in millimetres of the real lantern.
+  const double scale = design->flight.scale;
+  const PaperSize sheet = sheetOf(params);
+  StripParams stripParams;
+  auto mode = stripModeOf(params.strips);
+  if (!mode) return mode.error();
+  stripParams.mode = *mode;
+  stripParams.tolerance = params.toleranceMm / 1000;
+  stripParams.pieceBudget = params.pieces;
+  stripParams.sheetWidth = sheet.widthMm / 1000;
+  stripParams.sheetHeight = sheet.heightMm / 1000;
+  stripParams.sheetMargin = params.materials.sheetMarginMm / 1000;
+  stripParams.tabWidth = params.tabMm / 1000;
+  stripParams.featureAngle = params.fairing.featureAngle;
+  if (auto error = stage("pieces", 0.25,
+                         nlohmann::json{all["tolerance"], all["pieces"], all["strips"], sheet.widthMm, sheet.heightMm,
+                                        all["tabMm"]}.dump(),
+                         pieces_, [&]() {
+                           return developablePieces(scaled(fairing_.value->surface, scale), fairing_.value->opening,
+                                                    fairing_.value->featureEdge, stripParams);
+                         }))
+    return *error;
+  design->pieces = *pieces_.value;
+
+  // Physics again, on the paper actually built (its area, seams and volume), at the chosen size.
+  if (auto error = stage("physics-built", 0.01, "", builtFlight_, [&]() -> Result<Flight> {
+        auto built = measurePieces(pieces_.value->pieces, ring_.value->centre * scale, ring_.value->radius * scale, scale);
+        if (!built) return built.error();
+        FlightParams flightParams;
+        flightParams.materials = params.materials;
+        flightParams.fixedHeight = design->flight.heightM;
+        return analyseFlight(*built, flightParams);
+      }))
+    return *error;
+  design->builtFlight = *builtFlight_.value;
+
+  // The printable pattern: tabs, labels, folds, sheets and pages.
+  LayoutParams layoutParams;
+  layoutParams.sheetWidth = sheet.widthMm / 1000;
+  layoutParams.sheetHeight = sheet.heightMm / 1000;
+  layoutParams.sheetMargin = params.materials.sheetMarginMm / 1000;
+  layoutParams.printMode = params.printMode;
+  layoutParams.pageWidth = params.page.widthMm / 1000;
+  layoutParams.pageHeight = params.page.heightMm / 1000;
+  layoutParams.tabWidth = params.tabMm / 1000;
+  layoutParams.modelName = name_;
+  if (auto error = stage("layout", 0.05,
+                         nlohmann::json{sheet.widthMm, sheet.heightMm, all["page"], all["print"], all["tabMm"]}.dump(),
+                         pattern_, [&]() { return layoutPattern(pieces_.value->pieces, layoutParams); }))
+    return *error;
+  design->pattern = *pattern_.value;
   for (const std::string& warning : design->intake.report.warnings) design->warnings.push_back(warning);
   if (!axisNote.empty()) design->warnings.push_back(axisNote);
   for (const std::string& warning : design->cut.warnings) design->warnings.push_back(warning);
@@ -151,7 +266,25 @@ nlohmann::json reportJson(const Design& design) {
                         {"circumference_mm", design.ring.circumference * s * 1000}};
   report["ring"] = ring;
   report["shape"] = toJson(design.fairing);
-  report["physics"] = toJson(design.flight);
+  report["physics"] = toJson(design.builtFlight);
+  report["physics"]["from"] = "the paper pieces as built";
+  report["physics_optimized_surface"] = toJson(design.flight);
+  report["approximation"] = toJson(design.pieces);
+  const Pattern& pattern = design.pattern;
+  report["pattern"] = {{"print_mode", pattern.printMode},
+                       {"sheets", pattern.sheetCount},
+                       {"sheet_mm", {pattern.sheetWidth * 1000, pattern.sheetHeight * 1000}},
+                       {"sheet_margin_mm", pattern.sheetMargin * 1000},
+                       {"pages", pattern.pages.size()},
+                       {"pdf_pages", pattern.pages.size() + 1},
+                       {"page_mm", {pattern.pageWidth * 1000, pattern.pageHeight * 1000}},
+                       {"tiles_per_sheet", {pattern.tileRows, pattern.tileColumns}},
+                       {"seam_tabs", pattern.seamTabCount},
+                       {"ring_tabs", pattern.ringTabCount},
+                       {"folds", pattern.foldCount},
+                       {"paper_area_m2", pattern.paperArea},
+                       {"sheet_fill", pattern.sheetFill},
+                       {"build_order", pattern.buildOrder}};
   report["warnings"] = design.warnings;
   nlohmann::json timings = nlohmann::json::object();
   double total = 0;
@@ -169,6 +302,18 @@ Result<std::vector<OutputFile>> designFiles(const Design& design) {
   files.push_back({"report.json", bytesOf(reportJson(design).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")});
   files.push_back({"optimized.obj", bytesOf(writeObj(finalSizeMillimetres(design.fairing.surface, design.flight.scale),
                                                      "optimized"))});
+  std::vector<std::pair<std::string, Mesh>> objects;
+  for (const Piece& piece : design.pieces.pieces.pieces) objects.push_back({piece.name, Mesh{piece.positions3d, piece.triangles}});
+  files.push_back({"lantern.obj", bytesOf(writeObjObjects(objects, 1000.0))});
+  nlohmann::json pattern = patternJson(design.pattern);
+  pattern["print"]["guide_pages"] = 1;  // the PDF opens with the assembly guide, then the pattern pages
+  files.push_back({"pattern.json", bytesOf(pattern.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")});
+  auto pdf = writePdf(design.pattern, guideOf(design));
+  if (!pdf) return pdf.error();
+  files.push_back({"pattern.pdf", std::move(*pdf)});
+  std::vector<std::string> svgs = writeSheetSvgs(design.pattern);
+  for (size_t i = 0; i < svgs.size(); ++i) files.push_back({"sheet-" + std::to_string(i + 1) + ".svg", bytesOf(svgs[i])});
+  files.push_back({"pattern.dxf", bytesOf(writeDxf(design.pattern))});
   return files;
 }
 

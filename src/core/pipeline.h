@@ -13,7 +13,9 @@
 
 #include "core/io/read.h"
 #include "core/params.h"
+#include "core/layout.h"
 #include "core/physics.h"
+#include "core/strips.h"
 #include "core/result.h"
 
 namespace sky {
@@ -34,6 +36,9 @@ struct Design {
   RingResult ring;
   FairingResult fairing;
   Flight flight;  // of the optimized surface: it fixes the final size
+  StripsResult pieces;  // at the final size (metres)
+  Flight builtFlight;   // again, on the paper actually built, at the same size
+  Pattern pattern;
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;
 };
@@ -66,6 +71,9 @@ class Pipeline {
   Cached<RingResult> ring_;
   Cached<FairingResult> fairing_;
   Cached<Flight> flight_;
+  Cached<StripsResult> pieces_;
+  Cached<Flight> builtFlight_;
+  Cached<Pattern> pattern_;
 };
 
 // report.json: input summary, cut and ring, shape measures before/after, physics, timings (DESIGN.md).
