@@ -318,11 +318,10 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
                         ": the " + grams(m.fuelG) + " fuel cell heats the air enough only from " +
                         metres(flight.flyableHeightRangeM->first) + " to " +
                         metres(flight.flyableHeightRangeM->second) + ")";
-    else if (flight.spareLift < m.margin - 1e-9)
+    else if (flight.spareLift < m.margin - 0.005)  // slack: the built paper differs slightly from the surface
       flight.verdict += " (less than the " + percent(m.margin) + " margin: at " +
                         metres(*flight.optimalScale * shape.height) + " it would have it)";
-    if (movedIntoRange) {
-    } else if (flight.reachableTHotK + 1e-9 < m.tHotK) {
+    if (!movedIntoRange && flight.reachableTHotK + 1e-9 < m.tHotK) {
       flight.verdict += " if the air reaches " + kelvin(m.tHotK) + ", but the " + grams(m.fuelG) +
                         " fuel cell can only heat it to about " + kelvin(flight.reachableTHotK) + " at that size";
       if (flight.flyableHeightRangeM)
@@ -330,7 +329,7 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
                           metres(flight.flyableHeightRangeM->second) + ", or a stronger fuel cell";
       else
         flight.verdict += ": no size flies with this fuel cell; try lighter paper or a stronger fuel cell";
-    } else {
+    } else if (!movedIntoRange) {
       flight.verdict += format(", for about %.0f minutes", flight.flightTimeS / 60);
     }
   }
