@@ -53,8 +53,9 @@ struct Surface {
   float fontPixelRatio = 0.0f;  // the ratio the font atlas was built for
 };
 
-// What the panels drew in the last frame: each panel's rectangle (CSS pixels) and the text of its rows, as
-// {"Model": {"rect": [x, y, width, height], "rows": {"vertices": "3362", …}}, …}. ImGui draws into the
+// What the panels drew in the last frame: each panel's rectangle (CSS pixels), its buttons' rectangles and
+// the text of its rows, as {"Model": {"rect": [x, y, width, height], "widgets": {"Save report": [x, y, w, h]},
+// "rows": {"vertices": "3362", …}}, …}. ImGui draws into the
 // canvas, so this is how the page (and the browser tests) can read what a person sees and where.
 struct PanelTrace {
   nlohmann::json panels = nlohmann::json::object();

@@ -30,8 +30,17 @@ json& traceWindow(PanelTrace& trace, const char* name) {
   const ImVec2 size = ImGui::GetWindowSize();
   json& entry = trace.panels[name];
   entry["rect"] = {position.x, position.y, size.x, size.y};
+  entry["widgets"] = json::object();
   entry["rows"] = json::object();
   return entry["rows"];
+}
+
+// Records where the widget just drawn is, by its label, so a test can press it as a person would.
+bool traced(PanelTrace& trace, const char* panel, const char* label, bool pressed) {
+  const ImVec2 low = ImGui::GetItemRectMin();
+  const ImVec2 high = ImGui::GetItemRectMax();
+  trace.panels[panel]["widgets"][label] = {low.x, low.y, high.x - low.x, high.y - low.y};
+  return pressed;
 }
 
 void row(json& rows, const char* label, const std::string& value) {
@@ -64,10 +73,10 @@ void drawModelPanel(const std::optional<ShownModel>& model, PanelRequests& reque
     return;
   }
   json& rows = traceWindow(trace, "Model");
-  if (ImGui::Button("Open model...")) requests.openFile = true;
+  if (traced(trace, "Model", "Open model...", ImGui::Button("Open model..."))) requests.openFile = true;
   ImGui::SameLine();
   ImGui::BeginDisabled(!model);
-  if (ImGui::Button("Save report")) requests.saveReport = true;
+  if (traced(trace, "Model", "Save report", ImGui::Button("Save report"))) requests.saveReport = true;
   ImGui::EndDisabled();
   if (!model) {
     ImGui::TextWrapped("No model yet: open a glTF, GLB, OBJ, STL, PLY or OFF file, or drop one here.");
@@ -102,11 +111,11 @@ bool drawViewPanel(ViewStyle& style, PanelRequests& requests, PanelColumn& colum
   bool changed = false;
   if (beginColumnPanel("View", column)) {
     json& rows = traceWindow(trace, "View");
-    changed |= ImGui::Checkbox("Edges", &style.showEdges);
+    changed |= traced(trace, "View", "Edges", ImGui::Checkbox("Edges", &style.showEdges));
     ImGui::SameLine();
     changed |= ImGui::ColorEdit3("Paper", style.paperColour.data(), ImGuiColorEditFlags_NoInputs);
     ImGui::SameLine();
-    if (ImGui::Button("Fit to view")) requests.fitView = true;
+    if (traced(trace, "View", "Fit to view", ImGui::Button("Fit to view"))) requests.fitView = true;
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
     ImGui::TextWrapped("drag: orbit, right- or shift-drag: pan, wheel: zoom; touch: one finger orbits, two pinch");
     ImGui::PopStyleColor();
@@ -167,7 +176,7 @@ void drawErrorBox(const JobStatus& status, bool& open, PanelTrace& trace) {
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + width - 2.0f * ImGui::GetStyle().WindowPadding.x);
     ImGui::TextUnformatted(status.error.c_str());
     ImGui::PopTextWrapPos();
-    if (ImGui::Button("Dismiss")) open = false;
+    if (traced(trace, "Error", "Dismiss", ImGui::Button("Dismiss"))) open = false;
     rows["file"] = status.file;
     rows["message"] = status.error;
   }

@@ -353,6 +353,24 @@ describe('skylantern web app', () => {
       await screenshot(page, 'box-gltf.png');
     });
 
+  test('the panels\' buttons work with the mouse: Save report downloads, Open model opens the chooser', async () => {
+    const centreOf = ([left, top, width, height]) => [left + width / 2, top + height / 2];
+    const model = (await page.evaluate(() => window.skylantern.panels())).Model;
+    const [download] = await Promise.all([
+      page.waitForEvent('download'),
+      page.mouse.click(...centreOf(model.widgets['Save report'])),
+    ]);
+    assert.equal(download.suggestedFilename(), 'report.json');
+    const saved = JSON.parse(fs.readFileSync(await download.path(), 'utf8'));
+    assert.equal(saved.file, model.rows.file);
+    const [chooser] = await Promise.all([
+      page.waitForEvent('filechooser'),
+      page.mouse.click(...centreOf(model.widgets['Open model...'])),
+    ]);
+    assert.equal(chooser.isMultiple(), true);
+    await chooser.setFiles([]);
+  });
+
   test('skylantern.download saves the report as a file', async () => {
     const [download] = await Promise.all([
       page.waitForEvent('download'),
@@ -437,9 +455,8 @@ describe('skylantern web app', () => {
     const view = (await phone.evaluate(() => window.skylantern.panels())).View;
     assert.equal(view.rows.edges, 'yes');
     const beforeTap = await screenshot(phone, 'touch-before-tap.png');
-    const [left, top] = view.rect;
-    const box = [left + 18, top + 36];  // the check box: first widget under the title bar
-    await gesture([['touchStart', [box]], ['touchEnd', []]]);
+    const [left, top, width, height] = view.widgets.Edges;
+    await gesture([['touchStart', [[left + width / 2, top + height / 2]]], ['touchEnd', []]]);
     await settle(phone);
     const tapped = (await phone.evaluate(() => window.skylantern.panels())).View;
     assert.equal(tapped.rows.edges, 'no', 'tapping the Edges check box did not toggle it');
