@@ -6,6 +6,7 @@
 #define TINYGLTF_IMPLEMENTATION
 #include "tiny_gltf.h"
 
+#include <algorithm>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>

@@ -3,6 +3,7 @@
 // ASCII: "solid … facet normal … outer loop / vertex x y z ×3 / endloop endfacet … endsolid". Facet normals
 // are ignored: the winding decides the orientation (intake makes it consistent).
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 #include "core/io/readers.h"
