@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <set>
 #include <unordered_map>
 
 #include "core/approximation.h"
@@ -546,6 +547,8 @@ struct Work {
   std::vector<int> triangles;                 // developable triangle ids
   std::vector<std::array<Vec2, 3>> corners;   // parallel to triangles
   std::vector<int> tree;                      // link ids joining the triangles as a tree
+  long identity = 0;                          // changes whenever the work changes (for the merge memo)
+  std::vector<Vec2> hull;                     // convex hull of the corners (empty: not computed yet)
 };
 
 struct Sheet {
@@ -605,6 +608,13 @@ bool fitOnSheet(const std::vector<Vec2>& points, const Sheet& sheet, double* bes
   }
   if (bestAngle) *bestAngle = chosen;
   return bestSlack >= 0;
+}
+
+std::vector<Vec2> cornerHull(const Work& work) {
+  std::vector<Vec2> points;
+  points.reserve(3 * work.corners.size());
+  for (const auto& c : work.corners) points.insert(points.end(), c.begin(), c.end());
+  return convexHull(points);
 }
 
 struct Assembled {
@@ -815,7 +825,9 @@ struct Inputs {
 };
 
 // Builds strips and pieces for one set of levels and measures them.
-Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces) {
+// `measureBand` (may be null: all) limits the distance measurement to the bands flagged.
+Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces,
+                  const std::vector<char>* measureBand = nullptr) {
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
@@ -838,11 +850,12 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   double sumSquares = 0;
   long samples = 0;
   for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
-    double d = developableTree.distance(in.surfaceSamples[i]);
     double v = in.sampleValue[i];
     if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
     int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
     band = std::max(0, std::min(bandCount - 1, band));
+    if (measureBand && !(*measureBand)[band]) continue;
+    double d = developableTree.distance(in.surfaceSamples[i]);
     attempt.bandError[band] = std::max(attempt.bandError[band], d);
     result.hausdorff = std::max(result.hausdorff, d);
     sumSquares += d * d;
@@ -850,8 +863,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   }
   for (size_t t = 0; t < triangles.size(); ++t) {
     const Triangle& tri = triangles[t];
-    const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
     int band = parts.strips[stripOfTriangle[t]].band;
+    if (measureBand && !(*measureBand)[band]) continue;
+    const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
     for (const Vec3& p : {Vec3((a + b + c) / 3), Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2)}) {
       double d = in.surfaceTree.distance(p);
       attempt.bandError[band] = std::max(attempt.bandError[band], d);
@@ -967,6 +981,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         for (int t : works[w].triangles) workOf[t] = static_cast<int>(w);
     };
     reindex();
+    long nextIdentity = 1;
+    for (Work& w : works) w.identity = nextIdentity++;
+    std::set<std::pair<long, long>> failed;  // pairs of works already tried without success
     for (int pass = 0; pass < 6; ++pass) {
       // Shared hinge-candidate length per pair of works.
       std::map<std::pair<int, int>, std::vector<int>> shared;
@@ -992,6 +1009,10 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       for (const auto& [length, pair] : order) {
         int wa = current(pair.first), wb = current(pair.second);
         if (wa == wb) continue;
+        std::pair<long, long> memo{std::min(works[wa].identity, works[wb].identity) * 1000003L + pair.first,
+                                   std::max(works[wa].identity, works[wb].identity) * 1000003L + pair.second};
+        if (failed.count(memo)) continue;
+        bool joinedThem = false;
         // The hinge: the shared link nearest the middle of the shared border.
         const auto& links = shared[pair];
         Vec3 centre = Vec3::Zero();
@@ -1023,7 +1044,16 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           Vec2 bu = cornerAt(B, tb, link.u), bv = cornerAt(B, tb, link.v);
           double angle = std::atan2((av - au).y(), (av - au).x()) - std::atan2((bv - bu).y(), (bv - bu).x());
           Eigen::Rotation2Dd rotation(angle);
+          // Cheap test first: the union's convex hull must fit the sheet.
+          {
+            if (A.hull.empty()) A.hull = cornerHull(A);
+            if (B.hull.empty()) B.hull = cornerHull(B);
+            std::vector<Vec2> both = A.hull;
+            for (const Vec2& p : B.hull) both.push_back(au + rotation * (p - bu));
+            if (!fitOnSheet(both, sheet, nullptr)) continue;
+          }
           Work joined = A;
+          joined.hull.clear();
           for (size_t i = 0; i < B.triangles.size(); ++i) {
             joined.triangles.push_back(B.triangles[i]);
             std::array<Vec2, 3> c;
@@ -1040,6 +1070,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           joined.tree.insert(joined.tree.end(), B.tree.begin(), B.tree.end());
           joined.tree.push_back(hinge);
           if (!builder.acceptable(joined)) continue;
+          joined.identity = nextIdentity++;
+          joinedThem = true;
           works[wa] = std::move(joined);
           works[wb] = Work();
           alive[wb] = 0;
@@ -1048,6 +1080,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           merged = true;
           break;
         }
+        if (!joinedThem) failed.insert(memo);
       }
       std::vector<Work> survivors;
       for (size_t w = 0; w < works.size(); ++w)
@@ -1435,21 +1468,36 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       field.levels = evenLevels(surface, height, low, high, bands);
     }
     Attempt attempt;
+    // Bands keep their measured error while their two levels stay; only split bands are measured again.
+    std::vector<double> knownError;
+    std::vector<char> measure(field.levels.size() - 1, 1);
     for (int round = 0; round <= params.maxRefinements; ++round) {
-      attempt = buildOnce(inputs, field, params, false);
+      attempt = buildOnce(inputs, field, params, false, &measure);
       if (!attempt.ok) return attempt.error;
+      if (knownError.size() == measure.size())
+        for (size_t k = 0; k < measure.size(); ++k)
+          if (!measure[k]) attempt.bandError[k] = knownError[k];
       // Split every band whose measured error is above the tolerance (aiming a little inside it).
       std::vector<double> next{field.levels[0]};
+      std::vector<double> nextError;
+      std::vector<char> nextMeasure;
       bool split = false;
       for (size_t k = 0; k + 1 < field.levels.size(); ++k) {
         if (attempt.bandError[k] > 0.9 * tolerance && field.levels[k + 1] - field.levels[k] > 1e-6 * (high - low)) {
           next.push_back(0.5 * (field.levels[k] + field.levels[k + 1]));
+          nextError.insert(nextError.end(), {0.0, 0.0});
+          nextMeasure.insert(nextMeasure.end(), {1, 1});
           split = true;
+        } else {
+          nextError.push_back(attempt.bandError[k]);
+          nextMeasure.push_back(0);
         }
         next.push_back(field.levels[k + 1]);
       }
       if (!split || round == params.maxRefinements) break;
       field.levels = next;
+      knownError = nextError;
+      measure = nextMeasure;
     }
     attempt = buildOnce(inputs, field, params, true);  // the pieces, once, for the levels kept
     if (!attempt.ok) return attempt.error;
