@@ -248,7 +248,7 @@ int main() {
   io.IniFilename = nullptr;  // no file system to keep window positions in
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 4.0f;
-  // The browser owns the cursor's shape; GLFW's cursor modes would ask for pointer lock on every frame.
+  // The browser owns the cursor: on the web, GLFW maps its cursor modes to pointer lock, which the app never wants.
   io.ConfigFlags |= ImGuiConfigFlags_NoMouseCursorChange;
   ImGui_ImplGlfw_InitForOpenGL(state->window, true);
   glfwSetScrollCallback(state->window, ignoreGlfwScroll);
