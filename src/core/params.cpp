@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <functional>
 
@@ -16,11 +16,13 @@ std::optional<double> parseNumber(const std::string& text) {
   size_t start = 0;
   while (start < trimmed.size() && std::isspace(static_cast<unsigned char>(trimmed[start]))) ++start;
   if (start < trimmed.size() && trimmed[start] == '+') ++start;
-  double value = 0;
-  const char* begin = trimmed.data() + start;
-  const char* end = trimmed.data() + trimmed.size();
-  auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || ptr != end || begin == end || !std::isfinite(value)) return std::nullopt;
+  // strtod rather than std::from_chars: Emscripten 3.1.6's libc++ has no floating-point from_chars. The
+  // programs never call setlocale, so the decimal point is '.'.
+  std::string number = trimmed.substr(start);
+  if (number.empty() || std::isspace(static_cast<unsigned char>(number[0]))) return std::nullopt;
+  char* end = nullptr;
+  double value = std::strtod(number.c_str(), &end);
+  if (end != number.c_str() + number.size() || !std::isfinite(value)) return std::nullopt;
   return value;
 }
 
