@@ -273,4 +273,43 @@ TEST(Strips, HemisphereStaysWithinTolerance) {
               worstBack * 1000, result->rms * 1000);
 }
 
+TEST(Strips, GoresOnASphereCapStayWithinTolerance) {
+  auto lantern = sphereCap(0.15, 0.1, 40, 96);
+  sky::StripParams params;
+  params.mode = sky::StripMode::Gores;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_EQ(result->modeUsed, "gores");
+  expectValidPieces(*result, params);
+  double worst = 0;
+  for (const Vec3& p : denseSamples(result->developable, 2)) worst = std::max(worst, bruteDistance(p, lantern.mesh));
+  EXPECT_LE(worst, params.tolerance);
+  std::printf("gores: %d pieces from %d strips, %d gores, H=%.3f mm (brute %.3f), fallback %d\n", result->pieceCount,
+              result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000, result->fallbackParts);
+}
+
+TEST(Strips, CylinderGoresSpanItsCircumference) {
+  const double radius = 0.07, height = 0.2;
+  const int segments = 48;
+  std::vector<std::pair<double, double>> profile;
+  for (int r = 0; r <= 4; ++r) profile.push_back({radius, height * r / 4});
+  auto lantern = revolve(profile, segments, true);  // with a flat top cap (a sharp rim)
+  sky::StripParams params;
+  params.mode = sky::StripMode::Gores;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expectValidPieces(*result, params);
+  // The side and the cap are two flat regions (the rim is a feature): each keeps its exact shape.
+  double bottomLength = 0;
+  for (const auto& piece : result->pieces.pieces)
+    for (size_t i = 0; i < piece.outline.size(); ++i) {
+      int a = piece.outline[i], b = piece.outline[(i + 1) % piece.outline.size()];
+      if (piece.outlineSeam[i] < 0) bottomLength += (piece.positions2d[a] - piece.positions2d[b]).norm();
+    }
+  double perimeter = segments * 2 * radius * std::sin(kPi / segments);
+  EXPECT_NEAR(bottomLength, perimeter, 1e-9);
+  EXPECT_LT(result->hausdorff, 1e-9);
+  EXPECT_DOUBLE_EQ(result->featureEdgesOnSeams, 1.0);
+}
+
 }  // namespace

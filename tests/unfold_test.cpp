@@ -89,6 +89,12 @@ TEST(Unfold, SegmentsCrossOnlyProperly) {
   EXPECT_FALSE(sky::segmentsCross(points, {{0, 1}, {1, 2}}));   // sharing a vertex
   EXPECT_FALSE(sky::segmentsCross(points, {{0, 3}, {3, 1}}));   // touching at an endpoint
   EXPECT_FALSE(sky::segmentsCross(points, {{4, 5}, {6, 7}}));   // collinear overlap: a shared cut line
+  // Two borders grazing each other by 0.1 µm do not count as overlap at a depth of 1 µm; 10 µm does.
+  std::vector<Vec2> shallow{{0, 0}, {0.01, 0}, {0.005, -1e-7}, {0.02, 1e-3}};
+  EXPECT_TRUE(sky::segmentsCross(shallow, {{0, 1}, {2, 3}}));
+  EXPECT_FALSE(sky::segmentsCross(shallow, {{0, 1}, {2, 3}}, 1e-6));
+  std::vector<Vec2> deep{{0, 0}, {0.01, 0}, {0.005, -1e-5}, {0.02, 1e-3}};
+  EXPECT_TRUE(sky::segmentsCross(deep, {{0, 1}, {2, 3}}, 1e-6));
 }
 
 TEST(Unfold, ChecksFindFlippedAndOverlappingPaper) {

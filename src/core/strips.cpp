@@ -18,6 +18,9 @@ namespace sky {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Outline crossings shallower than this (metres) are rounding-level touches of two borders that run along
+// each other (level-set polylines zig-zag at the mesh scale), not paper overlapping: see checkUnfolding.
+constexpr double kOverlapDepth = 1e-6;
 
 // ---------------------------------------------------------------------------------------------------------
 // Union-find over small integer ids.
@@ -54,20 +57,26 @@ struct FieldSpec {
   std::vector<double> value;   // per original vertex
   std::vector<double> levels;  // increasing; bands are [levels[k], levels[k+1]]
   double period = 0;           // 0: not periodic; else levels span [levels[0], levels[0] + period]
+  std::vector<char> pole;      // periodic: vertices where the field is undefined (on the axis), in every band
 };
 
 Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, const FieldSpec& field,
                          const std::vector<int>& regionOfTriangle) {
   Refined out;
   const int vertexCount = surface.vertexCount();
-  const std::vector<double>& levels = field.levels;
-  const int bandCount = static_cast<int>(levels.size()) - 1;
+  const bool periodic = field.period > 0;
+  const int bandCount = static_cast<int>(field.levels.size()) - 1;
+  // A periodic field's triangles are unwrapped into [levels[0], levels[0] + 2·period): two turns of levels.
+  std::vector<double> levels = field.levels;
+  if (periodic)
+    for (int k = 1; k <= bandCount; ++k) levels.push_back(field.levels[k] + field.period);
+  const int sliceBands = static_cast<int>(levels.size()) - 1;
+  auto isPole = [&](int v) { return periodic && v < static_cast<int>(field.pole.size()) && field.pole[v]; };
   out.positions = surface.positions;
   out.value = field.value;
   out.parentVertex.resize(vertexCount);
   std::iota(out.parentVertex.begin(), out.parentVertex.end(), 0);
   out.parentEdge.assign(vertexCount, -1);
-  const bool periodic = field.period > 0;
   // Snap values within a small fraction of a level gap onto the level: contours then pass through the vertex
   // instead of leaving a sliver next to it.
   double smallestGap = std::numeric_limits<double>::infinity();
@@ -120,6 +129,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
   struct Point {
     int vertex;
     double value;
+    bool everywhere = false;  // a pole: part of every slice
   };
   std::vector<Point> perimeter;
   std::vector<int> polygon;
@@ -127,24 +137,26 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
     const Triangle& tri = surface.triangles[t];
     double corner[3];
     for (int k = 0; k < 3; ++k) corner[k] = out.value[tri[k]];
-    double shift = 0;  // periodic: values unwrapped around corner 0 and shifted into [levels.front(), ...)
+    bool poleCorner[3] = {isPole(tri[0]), isPole(tri[1]), isPole(tri[2])};
     if (periodic) {
-      double base = corner[0];
-      for (int k = 1; k < 3; ++k) {
-        double d = std::remainder(corner[k] - base, field.period);
-        corner[k] = base + d;
-      }
-      double low = std::min({corner[0], corner[1], corner[2]});
-      shift = std::floor((low - levels.front()) / field.period) * field.period;
-      for (double& c : corner) c -= shift;
-      for (double& c : corner) c = snapValue(c);
+      // Unwrap around the first corner that has a value; a pole corner copies a neighbour's value.
+      int baseCorner = poleCorner[0] ? (poleCorner[1] ? 2 : 1) : 0;
+      double base = corner[baseCorner];
+      for (int k = 0; k < 3; ++k) corner[k] = poleCorner[k] ? base : base + std::remainder(corner[k] - base, field.period);
+      double low = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 3; ++k)
+        if (!poleCorner[k]) low = std::min(low, corner[k]);
+      double shift = std::floor((low - levels.front()) / field.period) * field.period;
+      for (double& c : corner) c = snapValue(c - shift);
+      for (int k = 0; k < 3; ++k)
+        if (poleCorner[k]) corner[k] = corner[baseCorner];
     }
     perimeter.clear();
     for (int k = 0; k < 3; ++k) {
       int a = tri[k];
       double va = corner[k], vb = corner[(k + 1) % 3];
-      perimeter.push_back({a, va});
-      if (va == vb) continue;
+      perimeter.push_back({a, va, poleCorner[k]});
+      if (va == vb || poleCorner[k] || poleCorner[(k + 1) % 3]) continue;
       int edge = topology.triangleEdges[t][k];
       double low = std::min(va, vb), high = std::max(va, vb);
       auto first = std::upper_bound(levels.begin(), levels.end(), low);
@@ -152,8 +164,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
       std::vector<std::pair<double, int>> points;
       for (auto it = first; it != last; ++it) {
         int levelIndex = static_cast<int>(it - levels.begin());
-        int key = levelIndex;
-        if (periodic && levelIndex == bandCount) key = 0;  // the last level is the first, one period on
+        int key = periodic ? levelIndex % bandCount : levelIndex;  // one period on, the same level
         // The crossing is computed from the edge's canonical direction so both triangles agree exactly.
         int ca = topology.edges[edge][0], cb = topology.edges[edge][1];
         double vca = ca == a ? va : vb, vcb = ca == a ? vb : va;
@@ -169,20 +180,20 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
     int firstBand, lastBand;
     if (low == high) {  // a plateau: the band below its level
       int k = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
-      firstBand = lastBand = std::max(0, std::min(bandCount - 1, k));
+      firstBand = lastBand = std::max(0, std::min(sliceBands - 1, k));
     } else {
       firstBand = static_cast<int>(std::upper_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
       lastBand = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), high) - levels.begin()) - 1;
-      firstBand = std::max(0, std::min(bandCount - 1, firstBand));
-      lastBand = std::max(firstBand, std::min(bandCount - 1, lastBand));
+      firstBand = std::max(0, std::min(sliceBands - 1, firstBand));
+      lastBand = std::max(firstBand, std::min(sliceBands - 1, lastBand));
     }
     for (int band = firstBand; band <= lastBand; ++band) {
-      double from = band == 0 ? -std::numeric_limits<double>::infinity() : levels[band];
-      double to = band == bandCount - 1 ? std::numeric_limits<double>::infinity() : levels[band + 1];
+      double from = band == 0 && !periodic ? -std::numeric_limits<double>::infinity() : levels[band];
+      double to = band == sliceBands - 1 && !periodic ? std::numeric_limits<double>::infinity() : levels[band + 1];
       if (low == high) from = -std::numeric_limits<double>::infinity(), to = -from;
       polygon.clear();
       for (const Point& p : perimeter)
-        if (p.value >= from && p.value <= to) polygon.push_back(p.vertex);
+        if (p.everywhere || (p.value >= from && p.value <= to)) polygon.push_back(p.vertex);
       if (polygon.size() < 3) continue;
       // Fan from the polygon corner that gives the largest smallest triangle (the slice is convex).
       const int n = static_cast<int>(polygon.size());
@@ -204,7 +215,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
       for (int i = 1; i + 1 < n; ++i) {
         Triangle piece{polygon[bestStart], polygon[(bestStart + i) % n], polygon[(bestStart + i + 1) % n]};
         out.triangles.push_back(piece);
-        out.band.push_back(band);
+        out.band.push_back(periodic ? band % bandCount : band);
         out.region.push_back(regionOfTriangle[t]);
       }
     }
@@ -372,7 +383,8 @@ struct PartBuild {
 };
 
 // Turns every part (connected triangles of one band and region) into a strip.
-PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegion, double maxEdgeLength) {
+PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
+                      double maxEdgeLength) {
   PartBuild build;
   Mesh mesh;
   mesh.positions = refined.positions;
@@ -487,7 +499,17 @@ PartBuild buildStrips(const Refined& refined, const std::vector<char>& flatRegio
       const std::vector<int>& cycle = cycles[0];
       const int n = static_cast<int>(cycle.size());
       std::vector<char> high(n);
-      for (int i = 0; i < n; ++i) high[i] = refined.value[cycle[i]] >= bandMiddle;
+      if (field.period > 0) {
+        // Angles: each border value is taken within half a turn of the middle of the part's wedge.
+        double middle = 0.5 * (field.levels[strip.band] + field.levels[strip.band + 1]);
+        for (int i = 0; i < n; ++i) {
+          int v = cycle[i];
+          bool pole = v < static_cast<int>(field.pole.size()) && field.pole[v];
+          high[i] = !pole && std::remainder(refined.value[v] - middle, field.period) >= 0;
+        }
+      } else {
+        for (int i = 0; i < n; ++i) high[i] = refined.value[cycle[i]] >= bandMiddle;
+      }
       int transitions = 0;
       for (int i = 0; i < n; ++i) transitions += high[i] != high[(i + 1) % n];
       if (transitions == 0) {
@@ -708,7 +730,7 @@ bool overlapsOrLeaks(const Assembled& piece) {
   std::vector<std::array<int, 2>> segments;
   const auto& loop = piece.boundary[0];
   for (size_t i = 0; i < loop.size(); ++i) segments.push_back({loop[i], loop[(i + 1) % loop.size()]});
-  return segmentsCross(piece.positions2d, segments);
+  return segmentsCross(piece.positions2d, segments, kOverlapDepth);
 }
 
 struct PieceBuilder {
@@ -831,7 +853,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
-  PartBuild parts = buildStrips(refined, in.flatRegion, in.maxEdgeLength);
+  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength);
   result.fallbackParts = parts.fallbackParts;
   result.stripCount = static_cast<int>(parts.strips.size());
   // The developable mesh over the refined vertices.
@@ -1069,7 +1091,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
               }
           joined.tree.insert(joined.tree.end(), B.tree.begin(), B.tree.end());
           joined.tree.push_back(hinge);
-          if (!builder.acceptable(joined)) continue;
+          if (!builder.acceptable(joined)) {
+            continue;
+          }
           joined.identity = nextIdentity++;
           joinedThem = true;
           works[wa] = std::move(joined);
@@ -1446,27 +1470,25 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   std::vector<double> sampleValue;
   for (int v = 0; v < surface.vertexCount(); ++v) sampleValue.push_back(height[v]);
   for (const Triangle& tri : surface.triangles) sampleValue.push_back((height[tri[0]] + height[tri[1]] + height[tri[2]]) / 3);
-  Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValue, axis, usable / 2};
+  // Angle around the ring's axis: gores. The axis meets the top of the surface at a pole vertex.
+  std::vector<char> pole(surface.vertexCount(), 0);
+  std::vector<double> angle(surface.vertexCount(), 0);
+  double scale = boundingBox(surface).diagonal();
+  for (int v = 0; v < surface.vertexCount(); ++v) {
+    Vec3 d = surface.positions[v] - axis;
+    if (std::hypot(d.x(), d.y()) < 1e-9 * scale) pole[v] = 1;
+    angle[v] = std::atan2(d.y(), d.x());
+  }
+  std::vector<double> sampleAngle;
+  for (const Vec3& p : samples) sampleAngle.push_back(std::atan2(p.y() - axis.y(), p.x() - axis.x()));
 
   double low = *std::min_element(height.begin(), height.end());
   double high = *std::max_element(height.begin(), height.end());
-  StripsResult best;
-  bool haveBest = false;
-  double tolerance = params.tolerance;
-  for (int budgetRound = 0; budgetRound < 6; ++budgetRound) {
-    FieldSpec field;
-    field.value = height;
-    if (!(high > low)) {
-      field.levels = {low, low + 1};
-    } else {
-      // First spacing from the sagitta bound with the radius of a sphere of the same area.
-      double radius = std::sqrt(surfaceArea(surface) / (4 * kPi));
-      double width = std::sqrt(8 * radius * tolerance);
-      double arcLength = 0;
-      evenLevels(surface, height, low, high, 1, &arcLength);
-      int bands = std::max(1, static_cast<int>(std::ceil(arcLength / (1.2 * width))));
-      field.levels = evenLevels(surface, height, low, high, bands);
-    }
+  // Refines the levels of `field` band by band until the measured error is within `tolerance`, then makes
+  // the pieces.
+  auto refineAndBuild = [&](FieldSpec field, const std::vector<double>& sampleValues, double span,
+                            double tolerance) -> Result<StripsResult> {
+    Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2};
     Attempt attempt;
     // Bands keep their measured error while their two levels stay; only split bands are measured again.
     std::vector<double> knownError;
@@ -1483,7 +1505,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       std::vector<char> nextMeasure;
       bool split = false;
       for (size_t k = 0; k + 1 < field.levels.size(); ++k) {
-        if (attempt.bandError[k] > 0.9 * tolerance && field.levels[k + 1] - field.levels[k] > 1e-6 * (high - low)) {
+        if (attempt.bandError[k] > 0.9 * tolerance && field.levels[k + 1] - field.levels[k] > 1e-6 * span) {
           next.push_back(0.5 * (field.levels[k] + field.levels[k + 1]));
           nextError.insert(nextError.end(), {0.0, 0.0});
           nextMeasure.insert(nextMeasure.end(), {1, 1});
@@ -1501,12 +1523,67 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     }
     attempt = buildOnce(inputs, field, params, true);  // the pieces, once, for the levels kept
     if (!attempt.ok) return attempt.error;
-    attempt.result.modeUsed = "bands";
     attempt.result.tolerance = tolerance;
-    if (!haveBest || attempt.result.pieceCount < best.pieceCount) {
-      best = std::move(attempt.result);
-      haveBest = true;
+    return attempt.result;
+  };
+  double radius = std::sqrt(surfaceArea(surface) / (4 * kPi));  // of a sphere of the same area
+  auto bands = [&](double tolerance) -> Result<StripsResult> {
+    FieldSpec field;
+    field.value = height;
+    if (!(high > low)) {
+      field.levels = {low, low + 1};
+    } else {
+      // First spacing from the sagitta bound w = √(8Rε).
+      double width = std::sqrt(8 * radius * tolerance);
+      double arcLength = 0;
+      evenLevels(surface, height, low, high, 1, &arcLength);
+      int count = std::max(1, static_cast<int>(std::ceil(arcLength / (1.2 * width))));
+      field.levels = evenLevels(surface, height, low, high, count);
     }
+    auto result = refineAndBuild(field, sampleValue, std::max(high - low, 1e-12), tolerance);
+    if (result.ok()) result->modeUsed = "bands";
+    return result;
+  };
+  auto gores = [&](double tolerance) -> Result<StripsResult> {
+    FieldSpec field;
+    field.value = angle;
+    field.period = 2 * kPi;
+    field.pole = pole;
+    double widest = 0;
+    for (const Vec3& p : surface.positions) widest = std::max(widest, std::hypot(p.x() - axis.x(), p.y() - axis.y()));
+    double width = std::sqrt(8 * std::max(radius, widest) * tolerance);
+    int count = std::max(3, static_cast<int>(std::ceil(2 * kPi * widest / (1.2 * width))));
+    const double back = -kPi / 2;  // the first gore border at the back (−Y)
+    for (int k = 0; k <= count; ++k) field.levels.push_back(back + 2 * kPi * k / count);
+    auto result = refineAndBuild(field, sampleAngle, 2 * kPi, tolerance);
+    if (result.ok()) result->modeUsed = "gores";
+    return result;
+  };
+  // Fewer pieces first, then the smaller distance.
+  auto better = [](const StripsResult& a, const StripsResult& b) {
+    if (a.pieceCount != b.pieceCount) return a.pieceCount < b.pieceCount;
+    return a.hausdorff < b.hausdorff;
+  };
+  StripsResult best;
+  bool haveBest = false;
+  double tolerance = params.tolerance;
+  for (int budgetRound = 0; budgetRound < 6; ++budgetRound) {
+    std::vector<StripsResult> candidates;
+    if (params.mode != StripMode::Gores) {
+      auto result = bands(tolerance);
+      if (!result.ok()) return result.error();
+      candidates.push_back(std::move(*result));
+    }
+    if (params.mode != StripMode::Bands) {
+      auto result = gores(tolerance);
+      if (!result.ok()) return result.error();
+      candidates.push_back(std::move(*result));
+    }
+    for (auto& candidate : candidates)
+      if (!haveBest || better(candidate, best)) {
+        best = std::move(candidate);
+        haveBest = true;
+      }
     if (params.pieceBudget <= 0 || best.pieceCount <= params.pieceBudget) break;
     tolerance *= 1.6;  // fewer, wider strips for the budget
   }
@@ -1518,9 +1595,9 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     best.notes.push_back("the measured distance " + std::to_string(best.hausdorff * 1000) +
                          " mm is above the tolerance of " + std::to_string(best.tolerance * 1000) + " mm");
   if (best.fallbackParts > 0)
-    best.notes.push_back(std::to_string(best.fallbackParts) +
-                         " part(s) around saddles of the height field keep the model's own triangles (more seams there)");
-  if (params.mode == StripMode::Gores) best.notes.push_back("gores are not implemented yet: bands were made");
+    best.notes.push_back(std::to_string(best.fallbackParts) + " part(s) around saddles of the " +
+                         (best.modeUsed == "gores" ? "angle" : "height") +
+                         " field keep the model's own triangles (more seams there)");
   return best;
 }
 

@@ -195,7 +195,8 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
   return loops;
 }
 
-bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments) {
+bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments,
+                   double minimumDepth) {
   if (segments.size() < 2) return false;
   Eigen::AlignedBox2d box;
   double totalLength = 0;
@@ -224,7 +225,13 @@ bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array
     auto strictlyOpposite = [&](double x, double y) {
       return (x > tiny && y < -tiny) || (x < -tiny && y > tiny);
     };
-    return strictlyOpposite(o1, o2) && strictlyOpposite(o3, o4);
+    if (!(strictlyOpposite(o1, o2) && strictlyOpposite(o3, o4))) return false;
+    if (minimumDepth <= 0) return true;
+    // o = cross product = distance to the other line × that segment's length.
+    double lengthAB = (b - a).norm(), lengthCD = (d - c).norm();
+    double depth = std::min({std::abs(o1) / lengthAB, std::abs(o2) / lengthAB, std::abs(o3) / lengthCD,
+                             std::abs(o4) / lengthCD});
+    return depth > minimumDepth;
   };
   for (int i = 0; i < static_cast<int>(segments.size()); ++i) {
     int x0, y0, x1, y1;
@@ -252,7 +259,7 @@ double longestEdgeSquared(const Piece& piece, const Triangle& t) {
 }
 }  // namespace
 
-UnfoldCheck checkUnfolding(const Piece& piece) {
+UnfoldCheck checkUnfolding(const Piece& piece, double overlapDepth) {
   UnfoldCheck check;
   double area3 = 0, area2 = 0;
   for (const Triangle& t : piece.triangles) {
@@ -277,7 +284,7 @@ UnfoldCheck checkUnfolding(const Piece& piece) {
   std::vector<std::array<int, 2>> segments;
   for (const auto& loop : patchBoundary(piece.triangles, static_cast<int>(piece.positions2d.size())))
     for (size_t i = 0; i < loop.size(); ++i) segments.push_back({loop[i], loop[(i + 1) % loop.size()]});
-  check.overlaps = segmentsCross(piece.positions2d, segments);
+  check.overlaps = segmentsCross(piece.positions2d, segments, overlapDepth);
   return check;
 }
 

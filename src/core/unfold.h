@@ -35,8 +35,11 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
 
 // True when two segments of the list cross properly (interiors intersect at a single point, beyond rounding).
 // Segments that share a vertex index, touch at an endpoint or overlap collinearly do not count: two pieces may
-// meet along a cut line. A uniform grid keeps this near-linear.
-bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments);
+// meet along a cut line. With `minimumDepth` > 0 a crossing counts only when every endpoint lies further than
+// that from the other segment's line (so two borders that graze each other by less do not). A uniform grid
+// keeps this near-linear.
+bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments,
+                   double minimumDepth = 0);
 
 struct UnfoldCheck {
   double maxEdgeError = 0;  // largest |ℓ2d − ℓ3d| / ℓ3d over all triangle edges
@@ -46,7 +49,9 @@ struct UnfoldCheck {
   bool ok(double tolerance = 1e-9) const { return maxEdgeError < tolerance && !flipped && !overlaps; }
 };
 
-// Verifies a piece: isometry per triangle, orientation, and self-overlap of its 2D boundary.
-UnfoldCheck checkUnfolding(const Piece& piece);
+// Verifies a piece: isometry per triangle, orientation, and self-overlap of its 2D boundary. Overlap means a
+// crossing of the outline deeper than `overlapDepth` metres (default 1 µm, far below what paper or a cutter
+// resolves: two strip borders hinged together may graze each other by a fraction of that).
+UnfoldCheck checkUnfolding(const Piece& piece, double overlapDepth = 1e-6);
 
 }  // namespace sky
