@@ -288,6 +288,27 @@ TEST(Strips, GoresOnASphereCapStayWithinTolerance) {
               result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000, result->fallbackParts);
 }
 
+TEST(Strips, GoresFindTheirPoleInsideATriangle) {
+  auto lantern = sphereCap(0.12, 0.15, 30, 64);
+  lantern.mesh.positions.back().x() += 0.003;  // the apex off the axis: the axis now pierces a fan triangle
+  sky::StripParams params;
+  params.mode = sky::StripMode::Gores;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  expectValidPieces(*result, params);
+  EXPECT_EQ(result->fallbackParts, 0);
+  EXPECT_LE(result->pieceCount, 4);
+  double worst = 0;
+  for (const Vec3& p : denseSamples(result->developable, 2)) worst = std::max(worst, bruteDistance(p, lantern.mesh));
+  EXPECT_LE(worst, params.tolerance);
+  auto json = sky::toJson(*result);
+  EXPECT_EQ(json["mode"], "gores");
+  EXPECT_EQ(json["pieces"], result->pieceCount);
+  EXPECT_NEAR(json["tolerance_mm"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(json["hausdorff_mm"].get<double>(), result->hausdorff * 1000, 1e-12);
+  for (const char* key : {"rms_mm", "max_strain", "feature_edges_on_seams"}) EXPECT_TRUE(json.contains(key)) << key;
+}
+
 TEST(Strips, CylinderGoresSpanItsCircumference) {
   const double radius = 0.07, height = 0.2;
   const int segments = 48;

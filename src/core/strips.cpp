@@ -1413,6 +1413,55 @@ Subdivided subdivideLongEdges(const Mesh& surface, const std::vector<char>& feat
   return out;
 }
 
+// Where the vertical axis through `axis` pierces a triangle (the angle around it winds once around the
+// triangle), inserts that point as a vertex (the triangle becomes three): the pole of the angle field, where
+// every gore border meets.
+void insertPoles(Subdivided& surface, const Vec3& axis) {
+  Mesh& mesh = surface.mesh;
+  EdgeTopology topology = edgeTopology(mesh);
+  std::map<std::pair<int, int>, char> feature;
+  for (size_t e = 0; e < topology.edges.size(); ++e)
+    if (e < surface.featureEdge.size() && surface.featureEdge[e]) feature[{topology.edges[e][0], topology.edges[e][1]}] = 1;
+  double scale = boundingBox(mesh).diagonal();
+  std::vector<Triangle> triangles;
+  bool changed = false;
+  for (const Triangle& t : mesh.triangles) {
+    double angle[3];
+    bool onAxis = false;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 d = mesh.positions[t[k]] - axis;
+      if (std::hypot(d.x(), d.y()) < 1e-9 * scale) onAxis = true;
+      angle[k] = std::atan2(d.y(), d.x());
+    }
+    double winding = 0;
+    for (int k = 0; k < 3; ++k) winding += std::remainder(angle[(k + 1) % 3] - angle[k], 2 * kPi);
+    if (onAxis || std::abs(winding) < kPi) {
+      triangles.push_back(t);
+      continue;
+    }
+    // Barycentric coordinates of the axis in the triangle's projection onto the horizontal plane.
+    Vec2 a = mesh.positions[t[0]].head<2>(), b = mesh.positions[t[1]].head<2>(), c = mesh.positions[t[2]].head<2>();
+    Vec2 p = axis.head<2>();
+    auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+    double total = cross(b - a, c - a);
+    if (!(std::abs(total) > 0)) {
+      triangles.push_back(t);
+      continue;
+    }
+    double wb = cross(p - a, c - a) / total, wc = cross(b - a, p - a) / total, wa = 1 - wb - wc;
+    int pole = mesh.vertexCount();
+    mesh.positions.push_back(wa * mesh.positions[t[0]] + wb * mesh.positions[t[1]] + wc * mesh.positions[t[2]]);
+    for (int k = 0; k < 3; ++k) triangles.push_back({t[k], t[(k + 1) % 3], pole});
+    changed = true;
+  }
+  if (!changed) return;
+  mesh.triangles = triangles;
+  EdgeTopology next = edgeTopology(mesh);
+  surface.featureEdge.assign(next.edges.size(), 0);
+  for (size_t e = 0; e < next.edges.size(); ++e)
+    if (feature.count({next.edges[e][0], next.edges[e][1]})) surface.featureEdge[e] = 1;
+}
+
 }  // namespace
 
 Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vector<int>& inputOpening,
@@ -1430,6 +1479,16 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   if (!(usable > 0))
     return badArgument("the sheet is smaller than its margins and tabs; use a larger sheet or a smaller tab width");
   Subdivided subdivided = subdivideLongEdges(inputSurface, inputFeatures, inputOpening, usable / 4);
+  // The ring's axis: the centre of the opening (or of the surface when there is none).
+  Vec3 axis = Vec3::Zero();
+  if (!subdivided.opening.empty()) {
+    for (int v : subdivided.opening) axis += subdivided.mesh.positions[v];
+    axis /= static_cast<double>(subdivided.opening.size());
+  } else {
+    BoundingBox box = boundingBox(subdivided.mesh);
+    axis = 0.5 * (box.min + box.max);
+  }
+  insertPoles(subdivided, axis);
   const Mesh& surface = subdivided.mesh;
   const std::vector<int>& opening = subdivided.opening;
   EdgeTopology topology = edgeTopology(surface);
@@ -1445,15 +1504,6 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     for (int t = 0; t < surface.triangleCount(); ++t)
       for (int v : surface.triangles[t])
         if (std::abs(defect[v]) > 1e-9) flatRegion[segmentation.regionOfTriangle[t]] = 0;
-  }
-  // The ring's axis: the centre of the opening (or of the surface when there is none).
-  Vec3 axis = Vec3::Zero();
-  if (!opening.empty()) {
-    for (int v : opening) axis += surface.positions[v];
-    axis /= static_cast<double>(opening.size());
-  } else {
-    BoundingBox box = boundingBox(surface);
-    axis = 0.5 * (box.min + box.max);
   }
   TriangleTree surfaceTree(surface.positions, surface.triangles);
   std::vector<Vec3> samples = surface.positions;
