@@ -51,7 +51,7 @@ if(SKY_WEB)
   # one target is built with catching enabled (the core never throws across its API: errors are values).
   target_compile_options(skylantern PRIVATE -fexceptions)
   target_link_options(skylantern PRIVATE -fexceptions -sNODERAWFS=1 -sENVIRONMENT=node -sALLOW_MEMORY_GROWTH=1
-    -sMAXIMUM_MEMORY=4GB -sEXIT_RUNTIME=1 -sSTACK_SIZE=5MB)
+    -sMAXIMUM_MEMORY=4GB -sEXIT_RUNTIME=1 -sTOTAL_STACK=5MB)
   set_target_properties(skylantern PROPERTIES SUFFIX ".js")
 endif()
 

@@ -1,5 +1,6 @@
 #include "core/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/export/dxf.h"
@@ -202,7 +203,9 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
   stripParams.sheetWidth = sheet.widthMm / 1000;
   stripParams.sheetHeight = sheet.heightMm / 1000;
   stripParams.sheetMargin = params.materials.sheetMarginMm / 1000;
-  stripParams.tabWidth = params.tabMm / 1000;
+  // Room for the widest tab layout adds: the ring tabs, max(1.8 × tab, 12 mm) (layout.cpp), so that every
+  // piece fits its sheet with its tabs.
+  stripParams.tabWidth = std::max(1.8 * params.tabMm, 12.0) / 1000;
   stripParams.featureAngle = params.fairing.featureAngle;
   if (auto error = stage("pieces", 0.25,
                          nlohmann::json{all["tolerance"], all["pieces"], all["strips"], sheet.widthMm, sheet.heightMm,
