@@ -664,6 +664,8 @@ Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>
     extent = box.sizes().maxCoeff();
   }
   const double tolerance = 1e-10 * std::max(extent, 1e-9);
+  std::vector<char> edgeJoined(3 * count, 0);  // per local triangle edge k (corner k → k+1)
+  auto edgeOf = [](int ka, int kb) { return (ka + 1) % 3 == kb ? ka : kb; };
   for (int local = 0; local < count; ++local) {
     int t = work.triangles[local];
     for (int linkId : graph.linksOfTriangle[t]) {
@@ -691,6 +693,8 @@ Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>
       if ((work.corners[local][kv] - work.corners[otherLocal][ov]).norm() > limit) continue;
       corners.unite(3 * local + ku, 3 * otherLocal + ou);
       corners.unite(3 * local + kv, 3 * otherLocal + ov);
+      edgeJoined[3 * local + edgeOf(ku, kv)] = 1;
+      edgeJoined[3 * otherLocal + edgeOf(ou, ov)] = 1;
       out.joinedLinks.push_back(linkId);
     }
   }
@@ -713,7 +717,41 @@ Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>
       }
       out.triangles[local][k] = id;
     }
-  out.boundary = patchBoundary(out.triangles, static_cast<int>(out.positions2d.size()));
+  // The boundary: every triangle edge that was not joined, walked vertex to vertex (a vertex with two
+  // outgoing boundary edges, a pinch, falls back to the general walk).
+  const int vertices = static_cast<int>(out.positions2d.size());
+  std::vector<int> outgoing(vertices, -1);
+  bool pinched = false;
+  int boundaryEdges = 0;
+  for (int local = 0; local < count && !pinched; ++local)
+    for (int k = 0; k < 3; ++k) {
+      if (edgeJoined[3 * local + k]) continue;
+      int from = out.triangles[local][k], to = out.triangles[local][(k + 1) % 3];
+      if (outgoing[from] >= 0) {
+        pinched = true;
+        break;
+      }
+      outgoing[from] = to;
+      ++boundaryEdges;
+    }
+  if (pinched) {
+    out.boundary = patchBoundary(out.triangles, vertices);
+    return out;
+  }
+  std::vector<char> visited(vertices, 0);
+  for (int start = 0; start < vertices; ++start) {
+    if (outgoing[start] < 0 || visited[start]) continue;
+    std::vector<int> loop;
+    int current = start;
+    while (current >= 0 && !visited[current]) {
+      visited[current] = 1;
+      loop.push_back(current);
+      current = outgoing[current];
+    }
+    out.boundary.push_back(std::move(loop));
+  }
+  std::sort(out.boundary.begin(), out.boundary.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  (void)boundaryEdges;
   return out;
 }
 
