@@ -9,20 +9,27 @@
 // unfolding", with these choices of ours:
 //  1. Regions bounded by feature lines (segment.h). Intrinsically flat regions are kept as they are.
 //  2. A scalar field per region: height z (horizontal bands) or the angle around the ring's axis (vertical
-//     gores). The surface is cut exactly along the field's level sets (new vertices on mesh edges), so strip
-//     borders are polylines on the surface shared by both neighbours: seams are conforming by construction.
+//     gores; the axis pierces the top at a pole vertex, inserted when no vertex lies there, where every gore
+//     border meets). The surface is cut exactly along the field's level sets (new vertices on mesh edges), so
+//     strip borders are polylines on the surface shared by both neighbours: seams are conforming by
+//     construction. Auto builds both and keeps the one with fewer pieces (then the smaller distance).
+//     Not done: the geodesic-distance field (heat method) of ALGORITHMS.md §4.
 //  3. Each connected part between two consecutive levels (an edge of the field's Reeb graph) becomes a strip
 //     with no interior vertex: an annulus or a band crossing a region is lofted between its two border chains
 //     by a dynamic program minimizing the total dihedral angle (a minimum-twist developable loft); a part
 //     holding a maximum is a cone fan to its apex, cut along one ruling. Parts of any other topology (saddles)
 //     keep the input's own triangles and are flattened like a papercraft unfolder (a spanning tree of them).
-//  4. Level spacing starts at the sagitta bound w = √(8Rε) and is refined band by band until the measured
-//     distance (both directions, exact point-to-triangle) is within the tolerance.
+//  4. Level spacing starts at the sagitta bound w = √(8Rε) (R of the sphere of equal area; gores: the widest
+//     radius) and is refined band by band — each band whose measured distance (both directions, exact
+//     point-to-triangle from vertices, centroids and edge midpoints) exceeds 0.9ε is halved — until all are
+//     within the tolerance. Edges longer than a quarter of the sheet are first split at their midpoints.
 //  5. Pieces are trees of triangles: each strip (split along rulings where it would overlap itself or not fit
 //     the sheet), then neighbouring strips joined through single hinge edges (plus any other shared edges that
 //     land in the same place, so flat strips glue along their whole border) while the union still flattens
-//     without overlap and fits the sheet. Closed bands are cut at the back of the lantern: the −Y side in the
-//     lantern frame (the app shows +Y to the camera), or along a feature where the region has one.
+//     without overlap (outline crossings deeper than 1 µm) and fits the sheet less margins and tabs. Closed
+//     bands and cone caps are cut along the ruling at the back of the lantern: the −Y side in the lantern frame
+//     (the app shows +Y to the camera); the first gore border is at −Y too. Region borders (features) are
+//     never joined, so they are always seams.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
