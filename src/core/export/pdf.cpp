@@ -416,8 +416,12 @@ Result<std::vector<std::uint8_t>> writePdf(const Pattern& pattern, const GuideIn
   const std::string title = winAnsi((pattern.modelName.empty() ? std::string("sky lantern") : pattern.modelName) + " pattern");
   HPDF_SetInfoAttr(pdf, HPDF_INFO_TITLE, title.c_str());
   HPDF_Font font = HPDF_GetFont(pdf, "Helvetica", "WinAnsiEncoding");
+  // After a libharu error the document refuses new pages (HPDF_AddPage returns null), so stop drawing there.
   drawGuide(pdf, font, pattern, guide);
-  for (const Page& page : pattern.pages) drawPatternPage(pdf, font, pattern, page);
+  for (const Page& page : pattern.pages) {
+    if (state.code != HPDF_OK) break;
+    drawPatternPage(pdf, font, pattern, page);
+  }
   std::vector<std::uint8_t> bytes;
   if (state.code == HPDF_OK && HPDF_SaveToStream(pdf) == HPDF_OK) {
     HPDF_UINT32 size = HPDF_GetStreamSize(pdf);
