@@ -53,6 +53,9 @@ if(SKY_WEB)
   target_link_options(skylantern PRIVATE -fexceptions -sNODERAWFS=1 -sENVIRONMENT=node -sALLOW_MEMORY_GROWTH=1
     -sMAXIMUM_MEMORY=4GB -sEXIT_RUNTIME=1 -sTOTAL_STACK=5MB)
   set_target_properties(skylantern PROPERTIES SUFFIX ".js")
+  # Emscripten's output is CommonJS; the project's package.json says "module" (for the browser tests), so the
+  # build folder declares its own type for `node build/web/skylantern.js`.
+  file(WRITE ${CMAKE_BINARY_DIR}/package.json "{\"type\": \"commonjs\"}\n")
 endif()
 
 if(SKY_WEB)
