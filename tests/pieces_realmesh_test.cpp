@@ -165,3 +165,19 @@ TEST(PiecesRealMesh, SpotCowAboveItsLegs) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PiecesRealMesh, KoalaAboveItsFeet) {
+  SKY_REQUIRE_TESTDATA();
+  Mesh mesh = readObj(skytest::testdataPath("good/odedstein-meshes/koala.obj"));
+  ASSERT_GT(mesh.triangleCount(), 90000);
+  Lantern lantern = makeLantern(mesh, 'y', 0.4, 0.6);  // above its feet (ALGORITHMS.md §2)
+  sky::StripParams params;
+  params.mode = sky::StripMode::Bands;
+  auto result = run(lantern, {}, params, "koala");
+  expectValidPieces(result, params);
+  EXPECT_LE(result.hausdorff, params.tolerance * 1.05);
+}
+
+}  // namespace

@@ -867,6 +867,7 @@ namespace {
 struct Attempt {
   StripsResult result;
   std::vector<double> bandError;  // per band, measured
+  std::vector<char> bandFallback; // per band: a part kept the input's triangles (a saddle of the field)
   bool ok = false;
   Error error;
 };
@@ -893,6 +894,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
   PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength);
   result.fallbackParts = parts.fallbackParts;
+  attempt.bandFallback.assign(std::max(static_cast<int>(field.levels.size()) - 1, 1), 0);
+  for (const Strip& strip : parts.strips)
+    if (strip.fallback && strip.triangles.size() > 400) attempt.bandFallback[strip.band] = 1;  // a large one
   result.stripCount = static_cast<int>(parts.strips.size());
   // The developable mesh over the refined vertices.
   std::vector<Triangle> triangles;
@@ -1593,7 +1597,11 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       std::vector<char> nextMeasure;
       bool split = false;
       for (size_t k = 0; k + 1 < field.levels.size(); ++k) {
-        if (attempt.bandError[k] > 0.9 * tolerance && field.levels[k + 1] - field.levels[k] > 1e-6 * span) {
+        // Also narrow the bands that hold a saddle: its part keeps the input's triangles (exact, but cut into
+        // many small pieces), so the thinner it is the fewer pieces it costs.
+        double gap = field.levels[k + 1] - field.levels[k];
+        bool saddle = attempt.bandFallback[k] && gap > span / 256;
+        if ((attempt.bandError[k] > 0.9 * tolerance && gap > 1e-6 * span) || saddle) {
           next.push_back(0.5 * (field.levels[k] + field.levels[k + 1]));
           nextError.insert(nextError.end(), {0.0, 0.0});
           nextMeasure.insert(nextMeasure.end(), {1, 1});
