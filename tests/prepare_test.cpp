@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <sstream>
 
+#include "core/decimate.h"
 #include "core/prepare.h"
 #include "support/test_support.h"
 
@@ -193,6 +196,127 @@ TEST(Prepare, DecimationKeepsHolesExactly) {
   size_t afterVertices = 0;
   for (auto& loop : after) afterVertices += loop.size();
   EXPECT_EQ(afterVertices, boundaryVertices);
+}
+
+// A torus (genus 1) of radii 1 and 0.4 about the z axis, as a u × v grid of quads, outward.
+sky::Mesh torus(int around, int tube) {
+  sky::Mesh mesh;
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < tube; ++j) {
+      double u = 2 * M_PI * i / around, v = 2 * M_PI * j / tube;
+      mesh.positions.emplace_back((1 + 0.4 * std::cos(v)) * std::cos(u), (1 + 0.4 * std::cos(v)) * std::sin(u),
+                                  0.4 * std::sin(v));
+    }
+  auto index = [&](int i, int j) { return (i % around) * tube + (j % tube); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < tube; ++j) {
+      int a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1), d = index(i, j + 1);
+      mesh.triangles.push_back({a, b, c});
+      mesh.triangles.push_back({a, c, d});
+    }
+  return mesh;
+}
+
+// Closed and edge-manifold (every edge has exactly two faces, used once in each direction), and χ = V − E + F.
+void expectClosedManifold(const sky::Mesh& mesh, int eulerCharacteristic, const std::string& name) {
+  auto topology = sky::edgeTopology(mesh);
+  for (size_t e = 0; e < topology.edges.size(); ++e) ASSERT_EQ(topology.edgeTriangles[e].size(), 2u) << name;
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(++directed[std::make_pair(t[k], t[(k + 1) % 3])], 1) << name << ": orientation";
+  std::vector<char> used(mesh.vertexCount(), 0);
+  for (const auto& t : mesh.triangles)
+    for (int v : t) used[v] = 1;
+  EXPECT_EQ(std::count(used.begin(), used.end(), 1), mesh.vertexCount()) << name << ": unused vertices";
+  EXPECT_EQ(mesh.vertexCount() - static_cast<int>(topology.edges.size()) + mesh.triangleCount(), eulerCharacteristic)
+      << name;
+}
+
+TEST(Decimate, TorusKeepsItsHandleAndItsShape) {
+  sky::Mesh ring = torus(80, 40);  // 6400 triangles
+  sky::DecimateParams params;
+  params.targetTriangles = 600;
+  auto decimated = sky::decimateMesh(ring, params);
+  ASSERT_TRUE(decimated.ok()) << decimated.error().message;
+  EXPECT_EQ(decimated->mesh.triangleCount(), 600);
+  EXPECT_GT(decimated->collapses, 0);
+  expectClosedManifold(decimated->mesh, 0, "torus");
+  // Quadrics keep vertices on the surface: distance from the tube's centre circle stays 0.4.
+  double worst = 0;
+  for (const auto& p : decimated->mesh.positions) {
+    double radial = std::hypot(p.x(), p.y());
+    worst = std::max(worst, std::abs(std::hypot(radial - 1, p.z()) - 0.4));
+  }
+  EXPECT_LT(worst, 0.02);
+  EXPECT_NEAR(sky::signedVolume(decimated->mesh) / sky::signedVolume(ring), 1.0, 0.02);
+}
+
+TEST(Decimate, NonManifoldInputIsAnErrorAndBadTargetsAreRefused) {
+  sky::Mesh fin = box();
+  // A third face on the box's edge (0, 1): three faces on one edge.
+  fin.positions.emplace_back(2, 0, 0);
+  fin.triangles.push_back({0, 1, 8});
+  auto result = sky::decimateMesh(fin, sky::DecimateParams{6, 60});
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().kind, sky::Error::Kind::InvalidInput);
+  EXPECT_NE(result.error().message.find("more than two faces"), std::string::npos) << result.error().message;
+  EXPECT_FALSE(sky::decimateMesh(box(), sky::DecimateParams{3, 60}).ok());
+  EXPECT_FALSE(sky::decimateMesh(sky::Mesh{}, sky::DecimateParams{}).ok());
+}
+
+TEST(Decimate, KoalaStaysClosedOfGenusZeroAndIsDeterministic) {
+  SKY_REQUIRE_TESTDATA();
+  sky::Mesh koala = loadObj("good/odedstein-meshes/koala.obj");
+  ASSERT_EQ(koala.triangleCount(), 99994);
+  sky::DecimateParams params;
+  params.targetTriangles = 20000;
+  auto first = sky::decimateMesh(koala, params);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_EQ(first->mesh.triangleCount(), 20000);
+  expectClosedManifold(first->mesh, 2, "koala");
+  // The same input gives the same output, bit for bit (no hidden random state).
+  auto second = sky::decimateMesh(koala, params);
+  ASSERT_TRUE(second.ok());
+  ASSERT_EQ(second->mesh.triangles, first->mesh.triangles);
+  ASSERT_EQ(second->mesh.positions, first->mesh.positions);
+  // No face folds over: every triangle keeps a real area.
+  for (int t = 0; t < first->mesh.triangleCount(); ++t) ASSERT_GT(sky::triangleArea(first->mesh, t), 0) << t;
+  EXPECT_NEAR(sky::surfaceArea(first->mesh) / sky::surfaceArea(koala), 1.0, 0.01);
+  std::cout << "koala: " << first->collapses << " collapses, " << first->rejectedTopology << " refused by the link "
+            << "condition, " << first->rejectedNormals << " by the normal guard, " << first->passes
+            << " passes, largest error " << first->largestError << "\n";
+}
+
+TEST(Decimate, BoundaryVerticesNeverMove) {
+  sky::Mesh ring = torus(60, 30);
+  // Open it: drop the faces of one quarter of the ring (u in the first quadrant), leaving two boundary loops.
+  std::vector<int> keep;
+  for (int t = 0; t < ring.triangleCount(); ++t) {
+    sky::Vec3 centre = (ring.positions[ring.triangles[t][0]] + ring.positions[ring.triangles[t][1]] +
+                        ring.positions[ring.triangles[t][2]]) / 3;
+    if (!(centre.x() > 0 && centre.y() > 0)) keep.push_back(t);
+  }
+  sky::Mesh open = sky::subMesh(ring, keep);
+  auto loopsBefore = sky::boundaryLoops(open, sky::edgeTopology(open));
+  ASSERT_EQ(loopsBefore.size(), 2u);
+  std::vector<sky::Vec3> boundary;
+  for (const auto& loop : loopsBefore)
+    for (int v : loop) boundary.push_back(open.positions[v]);
+  auto decimated = sky::decimateMesh(open, sky::DecimateParams{500, 60});
+  ASSERT_TRUE(decimated.ok()) << decimated.error().message;
+  EXPECT_NEAR(decimated->mesh.triangleCount(), 500, 2);
+  auto loopsAfter = sky::boundaryLoops(decimated->mesh, sky::edgeTopology(decimated->mesh));
+  ASSERT_EQ(loopsAfter.size(), 2u);
+  std::vector<sky::Vec3> after;
+  for (const auto& loop : loopsAfter)
+    for (int v : loop) after.push_back(decimated->mesh.positions[v]);
+  ASSERT_EQ(after.size(), boundary.size());
+  auto less = [](const sky::Vec3& a, const sky::Vec3& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(boundary.begin(), boundary.end(), less);
+  std::sort(after.begin(), after.end(), less);
+  for (size_t i = 0; i < after.size(); ++i) EXPECT_EQ(after[i], boundary[i]);
 }
 
 }  // namespace

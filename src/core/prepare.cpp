@@ -2,11 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
-#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <cmath>
 #include <queue>
+
+#include "core/decimate.h"
 
 namespace sky {
 namespace {
@@ -50,24 +49,6 @@ Mesh fromOpenMesh(OpenMeshT& in) {
     mesh.triangles.push_back(t);
   }
   return mesh;
-}
-
-int decimateTo(OpenMeshT& om, int target) {
-  for (auto v : om.vertices())
-    if (om.is_boundary(v)) om.status(v).set_locked(true);
-  om.update_face_normals();
-  OpenMesh::Decimater::DecimaterT<OpenMeshT> decimater(om);
-  OpenMesh::Decimater::ModQuadricT<OpenMeshT>::Handle quadric;
-  OpenMesh::Decimater::ModNormalFlippingT<OpenMeshT>::Handle flipping;
-  decimater.add(quadric);
-  decimater.add(flipping);
-  decimater.module(quadric).unset_max_err();
-  // Folds are what a collapse must never make; 60° still lets creases move a little, which quadrics need.
-  decimater.module(flipping).set_max_normal_deviation(60.0);
-  decimater.initialize();
-  decimater.decimate_to_faces(0, static_cast<size_t>(target));
-  om.garbage_collection();
-  return static_cast<int>(om.n_faces());
 }
 
 // Longest edge first: bisection of the longest edge keeps triangles no worse than they were (Rivara) and,
@@ -129,19 +110,21 @@ Result<PrepareResult> prepareMesh(const Mesh& model, const PrepareParams& params
 
   const int target = params.targetTriangles;
   const int count = mesh.triangleCount();
-  if (count > target * (1 + params.tolerance) || count < target * (1 - params.tolerance)) {
+  if (count > target * (1 + params.tolerance)) {
+    DecimateParams decimateParams;
+    decimateParams.targetTriangles = target;
+    auto decimated = decimateMesh(mesh, decimateParams);
+    if (!decimated) return decimated.error();
+    mesh = std::move(decimated->mesh);
+    result.method = "decimated";
+  } else if (count < target * (1 - params.tolerance)) {
     OpenMeshT om;
     int refused = toOpenMesh(mesh, om);
     if (refused > 0)
       return invalidInput("the mesh has " + std::to_string(refused) +
                           " faces on non-manifold edges; it must be repaired before it can be resampled");
-    if (count > target) {
-      decimateTo(om, target);
-      result.method = "decimated";
-    } else {
-      refineTo(om, target);
-      result.method = "refined";
-    }
+    refineTo(om, target);
+    result.method = "refined";
     mesh = fromOpenMesh(om);
   } else {
     result.method = "kept";

@@ -1,7 +1,7 @@
 // Brings a checked model into the lantern frame at the working resolution.
 // In: a welded, outward-oriented mesh in the model's own units and axes. Out: the mesh rotated so the chosen
 // up axis is +Z, lowest point at z = 0, height 1 (metres), centred on the Z axis, decimated (Garland–Heckbert
-// quadrics through OpenMesh's Decimater) or refined (longest-edge bisection, geometry kept exactly) to about
+// quadric edge collapses, core/decimate.h) or refined (longest-edge bisection, geometry kept exactly) to about
 // the target triangle count, with the transform that maps model coordinates into that frame.
 #pragma once
 #include <Eigen/Core>
@@ -35,9 +35,10 @@ struct PrepareResult {
 Result<Eigen::Matrix3d> upRotation(const std::string& up);
 
 // In: a checked mesh and the parameters. Out: the mesh in the lantern frame at the working resolution.
-// Method: rigid rotation + uniform scale; OpenMesh's heap-based Decimater with a quadric priority and a
-// normal-flipping guard (boundary vertices locked, so holes keep their shape); refinement splits the longest
-// edge at its midpoint until the count reaches the target, which never moves a point off the surface.
+// Method: rigid rotation + uniform scale; quadric edge collapses (decimateMesh: lazy heap, link condition,
+// normal guard, boundary vertices locked so holes keep their shape; it replaced OpenMesh's Decimater, 10×
+// slower here, see decimate.h); refinement (OpenMesh half-edges) splits the longest edge at its midpoint
+// until the count reaches the target, which never moves a point off the surface.
 Result<PrepareResult> prepareMesh(const Mesh& model, const PrepareParams& params);
 
 }  // namespace sky

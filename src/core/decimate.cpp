@@ -1,0 +1,365 @@
+#include "core/decimate.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <queue>
+
+namespace sky {
+namespace {
+
+// The quadric of Garland & Heckbert: the sum of squared distances to a set of planes, xᵀAx + 2bᵀx + c.
+struct Quadric {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Vec3 b = Vec3::Zero();
+  double c = 0;
+  Quadric& operator+=(const Quadric& other) {
+    a += other.a;
+    b += other.b;
+    c += other.c;
+    return *this;
+  }
+  double error(const Vec3& x) const { return x.dot(a * x) + 2 * b.dot(x) + c; }
+};
+
+// A heap entry, kept small (the heap is most of the work): the position is recomputed when it is popped.
+struct Candidate {
+  double cost;
+  int keep, remove;                 // `remove` is collapsed into `keep`
+  unsigned keepStamp, removeStamp;  // the vertices' versions when this was computed (lazy deletion)
+  bool operator>(const Candidate& other) const {
+    return cost > other.cost;
+  }
+};
+
+class Decimator {
+ public:
+  Decimator(const Mesh& mesh, const DecimateParams& params) : params_(params) {
+    cosineLimit_ = std::cos(params.maxNormalDeviationDegrees * M_PI / 180.0);
+    spatialOrder(mesh);
+  }
+
+  // Builds adjacency, boundary flags and quadrics; false (with the count) when an edge has more than two faces.
+  bool setUp(int& nonManifoldEdges) {
+    const int vertexCount = static_cast<int>(positions_.size());
+    const int triangleCount = static_cast<int>(triangles_.size());
+    vertexTriangles_.assign(vertexCount, {});
+    for (auto& list : vertexTriangles_) list.reserve(8);
+    for (int t = 0; t < triangleCount; ++t)
+      for (int v : triangles_[t]) vertexTriangles_[v].push_back(t);
+    // An edge is on the boundary when one face uses it, and breaks the manifold when more than two do;
+    // counted from the faces around its first end (no global edge table needed).
+    locked_.assign(vertexCount, 0);
+    nonManifoldEdges = 0;
+    for (const Triangle& t : triangles_)
+      for (int k = 0; k < 3; ++k) {
+        int a = t[k], b = t[(k + 1) % 3];
+        int faces = 0;
+        for (int other : vertexTriangles_[a]) {
+          const Triangle& u = triangles_[other];
+          faces += (u[0] == b || u[1] == b || u[2] == b);
+        }
+        if (faces == 1) locked_[a] = locked_[b] = 1;
+        else if (faces > 2) ++nonManifoldEdges;
+      }
+    if (nonManifoldEdges > 0) return false;
+    alive_.assign(triangleCount, 1);
+    liveTriangles_ = triangleCount;
+    stamp_.assign(vertexCount, 0);
+    mark_.assign(vertexCount, 0);
+    quadrics_.assign(vertexCount, Quadric());
+    for (const Triangle& t : triangles_) {
+      const Vec3 &p = positions_[t[0]], &q = positions_[t[1]], &r = positions_[t[2]];
+      Vec3 normal = (q - p).cross(r - p);
+      double doubleArea = normal.norm();
+      if (!(doubleArea > 0)) continue;
+      normal /= doubleArea;
+      // Area-weighted, so a big face pulls harder than a sliver.
+      Quadric plane;
+      double weight = 0.5 * doubleArea, offset = -normal.dot(p);
+      plane.a = weight * normal * normal.transpose();
+      plane.b = weight * offset * normal;
+      plane.c = weight * offset * offset;
+      for (int v : t) quadrics_[v] += plane;
+    }
+    return true;
+  }
+
+  DecimateResult run() {
+    DecimateResult result;
+    const int target = std::max(params_.targetTriangles, 4);
+    // A refused candidate is dropped; the next pass (a fresh heap of every live edge) looks at it again,
+    // since the collapses around it may have made it legal. Passes end when one makes no progress.
+    // Every collapse removes the edge's two faces: stop before one would go below the target.
+    while (liveTriangles_ >= target + 2) {
+      ++result.passes;
+      int before = result.collapses;
+      fillHeap();
+      while (!heap_.empty() && liveTriangles_ >= target + 2) {
+        Candidate candidate = heap_.top();
+        heap_.pop();
+        if (stamp_[candidate.keep] != candidate.keepStamp || stamp_[candidate.remove] != candidate.removeStamp)
+          continue;  // stale: an endpoint moved or went since
+        Candidate fresh;
+        Vec3 position;
+        this->candidate(candidate.keep, candidate.remove, fresh, position);
+        int refusal = tryCollapse(candidate, position);
+        if (refusal == 1) ++result.rejectedTopology;
+        else if (refusal == 2) ++result.rejectedNormals;
+        else {
+          ++result.collapses;
+          result.largestError = std::max(result.largestError, candidate.cost);
+          pushEdgesOf(candidate.keep);
+        }
+      }
+      heap_ = {};
+      if (result.collapses == before) break;
+    }
+    result.mesh = compacted();
+    return result;
+  }
+
+ private:
+  // Vertices renumbered along a Morton (Z-order) curve and triangles by their first vertex, so that a
+  // collapse finds its neighbourhood in nearby memory: in file order (a remeshed scan is in no useful order)
+  // the decimation is bound by cache misses, not arithmetic. The result does not depend on the input order
+  // beyond ties between equal costs.
+  void spatialOrder(const Mesh& mesh) {
+    const int vertexCount = mesh.vertexCount();
+    BoundingBox box = boundingBox(mesh);
+    Vec3 extent = box.extent().cwiseMax(Vec3::Constant(1e-300));
+    auto spread = [](std::uint64_t x) {  // 21 bits → every third of 63
+      x &= 0x1fffff;
+      x = (x | x << 32) & 0x1f00000000ffffULL;
+      x = (x | x << 16) & 0x1f0000ff0000ffULL;
+      x = (x | x << 8) & 0x100f00f00f00f00fULL;
+      x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+      x = (x | x << 2) & 0x1249249249249249ULL;
+      return x;
+    };
+    std::vector<std::pair<std::uint64_t, int>> order(vertexCount);
+    for (int v = 0; v < vertexCount; ++v) {
+      Vec3 unit = (mesh.positions[v] - box.min).cwiseQuotient(extent);
+      std::uint64_t code = 0;
+      for (int axis = 0; axis < 3; ++axis)
+        code |= spread(static_cast<std::uint64_t>(std::clamp(unit[axis], 0.0, 1.0) * 2097151.0)) << axis;
+      order[v] = {code, v};
+    }
+    std::sort(order.begin(), order.end());
+    std::vector<int> newIndex(vertexCount);
+    positions_.resize(vertexCount);
+    for (int i = 0; i < vertexCount; ++i) {
+      newIndex[order[i].second] = i;
+      positions_[i] = mesh.positions[order[i].second];
+    }
+    triangles_.reserve(mesh.triangles.size());
+    for (const Triangle& t : mesh.triangles) {
+      Triangle renumbered{newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
+      // Rotated so the smallest index comes first: the same triangle, the same orientation.
+      std::rotate(renumbered.begin(), std::min_element(renumbered.begin(), renumbered.end()), renumbered.end());
+      triangles_.push_back(renumbered);
+    }
+    std::sort(triangles_.begin(), triangles_.end());
+  }
+
+  // The collapse of this edge that the quadrics like best: onto a locked endpoint if there is one, else the
+  // quadric's minimiser when it is well defined and near the edge, else the best of the ends and the middle.
+  bool candidate(int first, int second, Candidate& out, Vec3& position) const {
+    if (locked_[first] && locked_[second]) return false;
+    int keep = first, remove = second;
+    if (locked_[second]) std::swap(keep, remove);
+    Quadric sum = quadrics_[keep];
+    sum += quadrics_[remove];
+    const Vec3 &p = positions_[keep], &q = positions_[remove];
+    Vec3 best = p;
+    double bestCost = 0;
+    if (locked_[keep]) {
+      bestCost = sum.error(p);
+    } else {
+      Vec3 middle = 0.5 * (p + q);
+      Eigen::Matrix3d inverse;
+      bool invertible = false;
+      double determinant = 0;
+      double scale = sum.a.trace();
+      if (scale > 0)
+        sum.a.computeInverseAndDetWithCheck(inverse, determinant, invertible, 1e-12 * scale * scale * scale);
+      Vec3 optimum = invertible ? Vec3(-(inverse * sum.b)) : middle;
+      // A nearly flat neighbourhood puts the minimiser anywhere along the flat direction: keep it close,
+      // else take the best of the ends and the middle.
+      if (invertible && (optimum - middle).norm() <= (q - p).norm()) {
+        best = optimum;
+        bestCost = sum.error(optimum);
+      } else {
+        bestCost = sum.error(p);
+        for (const Vec3& x : {q, middle}) {
+          double cost = sum.error(x);
+          if (cost < bestCost) bestCost = cost, best = x;
+        }
+      }
+    }
+    out = {std::max(bestCost, 0.0), keep, remove, stamp_[keep], stamp_[remove]};
+    position = best;
+    return true;
+  }
+
+  void push(int a, int b) {
+    Candidate c;
+    Vec3 position;
+    if (candidate(a, b, c, position)) heap_.push(c);
+  }
+
+  void fillHeap() {
+    std::vector<Candidate> all;
+    all.reserve(3 * liveTriangles_ / 2 + 16);
+    for (size_t t = 0; t < triangles_.size(); ++t) {
+      if (!alive_[t]) continue;
+      const Triangle& tri = triangles_[t];
+      for (int k = 0; k < 3; ++k) {
+        int a = tri[k], b = tri[(k + 1) % 3];
+        // Each interior edge once: from the triangle where it runs from the smaller index up; boundary edges
+        // have both ends locked and are never candidates.
+        if (a > b) continue;
+        Candidate c;
+        Vec3 position;
+        if (candidate(a, b, c, position)) all.push_back(c);
+      }
+    }
+    heap_ = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>>(
+        std::greater<Candidate>(), std::move(all));
+  }
+
+  void pushEdgesOf(int vertex) {
+    ++markRound_;
+    for (int t : vertexTriangles_[vertex])
+      for (int v : triangles_[t])
+        if (v != vertex && mark_[v] != markRound_) {
+          mark_[v] = markRound_;
+          push(vertex, v);
+        }
+  }
+
+  // 0 when the collapse was made; 1 refused by the link condition; 2 refused by the normal guard.
+  int tryCollapse(const Candidate& c, const Vec3& position) {
+    const int keep = c.keep, remove = c.remove;
+    // Link condition: the vertices adjacent to both ends must be exactly the apexes of the edge's faces.
+    ++markRound_;
+    const unsigned keepRound = markRound_;
+    for (int t : vertexTriangles_[keep])
+      for (int v : triangles_[t]) mark_[v] = keepRound;
+    int sharedFaces = 0;
+    for (int t : vertexTriangles_[remove]) {
+      const Triangle& tri = triangles_[t];
+      if (tri[0] == keep || tri[1] == keep || tri[2] == keep) ++sharedFaces;
+    }
+    if (sharedFaces == 0) return 1;
+    ++markRound_;
+    int common = 0;
+    for (int t : vertexTriangles_[remove])
+      for (int v : triangles_[t])
+        if (v != keep && v != remove && mark_[v] == keepRound) {
+          mark_[v] = markRound_;  // count each once
+          ++common;
+        }
+    if (common != sharedFaces) return 1;
+    // A closed mesh cannot go below a tetrahedron.
+    if (liveTriangles_ - sharedFaces < 4) return 1;
+
+    // Normal guard over every face that survives and moves: no turn beyond the limit, no collapse to zero.
+    auto faceTurnsTooFar = [&](int t) {
+      const Triangle& tri = triangles_[t];
+      if (std::count(tri.begin(), tri.end(), keep) && std::count(tri.begin(), tri.end(), remove)) return false;
+      Vec3 corners[3], moved[3];
+      for (int k = 0; k < 3; ++k) {
+        corners[k] = positions_[tri[k]];
+        moved[k] = (tri[k] == keep || tri[k] == remove) ? position : corners[k];
+      }
+      Vec3 before = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
+      Vec3 after = (moved[1] - moved[0]).cross(moved[2] - moved[0]);
+      double beforeLength = before.norm(), afterLength = after.norm();
+      if (!(afterLength > 1e-12 * (beforeLength + (moved[1] - moved[0]).squaredNorm()))) return true;
+      if (!(beforeLength > 0)) return false;  // a degenerate face gains a direction: nothing to compare
+      return before.dot(after) < cosineLimit_ * beforeLength * afterLength;
+    };
+    for (int t : vertexTriangles_[keep])
+      if (faceTurnsTooFar(t)) return 2;
+    for (int t : vertexTriangles_[remove])
+      if (faceTurnsTooFar(t)) return 2;
+
+    // Collapse: the edge's faces go, the rest of `remove`'s faces take `keep` instead.
+    for (int t : vertexTriangles_[remove]) {
+      Triangle& tri = triangles_[t];
+      bool shared = tri[0] == keep || tri[1] == keep || tri[2] == keep;
+      if (shared) {
+        alive_[t] = 0;
+        --liveTriangles_;
+        for (int v : tri)
+          if (v != remove) {
+            auto& list = vertexTriangles_[v];
+            list.erase(std::find(list.begin(), list.end(), t));
+          }
+      } else {
+        for (int& v : tri)
+          if (v == remove) v = keep;
+        vertexTriangles_[keep].push_back(t);
+      }
+    }
+    vertexTriangles_[remove].clear();
+    positions_[keep] = position;
+    quadrics_[keep] += quadrics_[remove];
+    ++stamp_[keep];
+    ++stamp_[remove];
+    return 0;
+  }
+
+  Mesh compacted() const {
+    Mesh mesh;
+    std::vector<int> newIndex(positions_.size(), -1);
+    for (size_t v = 0; v < positions_.size(); ++v)
+      if (!vertexTriangles_[v].empty()) {
+        newIndex[v] = static_cast<int>(mesh.positions.size());
+        mesh.positions.push_back(positions_[v]);
+      }
+    mesh.triangles.reserve(liveTriangles_);
+    for (size_t t = 0; t < triangles_.size(); ++t)
+      if (alive_[t]) {
+        const Triangle& tri = triangles_[t];
+        mesh.triangles.push_back({newIndex[tri[0]], newIndex[tri[1]], newIndex[tri[2]]});
+      }
+    return mesh;
+  }
+
+  std::vector<Vec3> positions_;
+  std::vector<Triangle> triangles_;
+  DecimateParams params_;
+  double cosineLimit_ = 0.5;
+  std::vector<char> locked_, alive_;
+  std::vector<std::vector<int>> vertexTriangles_;
+  std::vector<unsigned> stamp_, mark_;
+  unsigned markRound_ = 0;
+  std::vector<Quadric> quadrics_;
+  int liveTriangles_ = 0;
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap_;
+};
+
+}  // namespace
+
+Result<DecimateResult> decimateMesh(const Mesh& mesh, const DecimateParams& params) {
+  if (mesh.triangles.empty()) return invalidInput("there is nothing to decimate: the mesh has no triangles");
+  if (params.targetTriangles < 4) return badArgument("the target triangle count must be at least 4");
+  if (!(params.maxNormalDeviationDegrees > 0 && params.maxNormalDeviationDegrees <= 180))
+    return badArgument("the normal deviation limit must be between 0 and 180 degrees");
+  const int vertexCount = mesh.vertexCount();
+  for (const Triangle& t : mesh.triangles)
+    for (int v : t)
+      if (v < 0 || v >= vertexCount) return invalidInput("a triangle names a vertex the mesh does not have");
+  Decimator decimator(mesh, params);
+  int nonManifoldEdges = 0;
+  if (!decimator.setUp(nonManifoldEdges))
+    return invalidInput("the mesh has edges shared by more than two faces (" + std::to_string(nonManifoldEdges) +
+                        " triangle sides lie on them); it must be repaired before it can be decimated");
+  return decimator.run();
+}
+
+}  // namespace sky
