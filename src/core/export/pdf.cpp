@@ -93,8 +93,14 @@ class Canvas {
     for (std::size_t i = 1; i < points.size(); ++i) lineTo(points[i]);
     if (closed) HPDF_Page_ClosePath(page_);
   }
-  void stroke() { HPDF_Page_Stroke(page_); }
-  void fill() { HPDF_Page_Fill(page_); }
+  // Painting with no path open is an error in libharu (HPDF_PAGE_INVALID_GMODE) that poisons the whole
+  // document, and path() skips degenerate polylines, so paint only when a path was begun.
+  void stroke() {
+    if (HPDF_Page_GetGMode(page_) == HPDF_GMODE_PATH_OBJECT) HPDF_Page_Stroke(page_);
+  }
+  void fill() {
+    if (HPDF_Page_GetGMode(page_) == HPDF_GMODE_PATH_OBJECT) HPDF_Page_Fill(page_);
+  }
   void line(const Vec2& from, const Vec2& to) {
     move(from);
     lineTo(to);
