@@ -220,6 +220,17 @@ TEST(PatternJson, FollowsTheDesignContract) {
         EXPECT_GE(point[0].get<double>(), 10 - 1e-6);
         EXPECT_LE(point[1].get<double>(), 740 + 1e-6);
       }
+      // A tab covers a run of consecutive outline edges, "edge" first; its fold has a point at each end and
+      // one at every vertex between its edges (a ring tab may start and end inside an edge).
+      ASSERT_TRUE(tab.contains("edges") && tab.contains("fold"));
+      ASSERT_GE(tab["edges"].size(), 1u);
+      EXPECT_EQ(tab["edges"][0], tab["edge"]);
+      const int outlineCount = static_cast<int>(piece["outline"].size());
+      for (std::size_t k = 1; k < tab["edges"].size(); ++k) {
+        EXPECT_EQ(tab["edges"][k].get<int>(), (tab["edges"][k - 1].get<int>() + 1) % outlineCount);
+      }
+      ASSERT_GE(tab["fold"].size(), 2u);
+      EXPECT_EQ(tab["fold"].size(), tab["edges"].size() + 1);
     }
     // Triangles keep their 3D edge lengths on the sheet (mm, rounded to the micrometre).
     for (const auto& triangle : piece["triangles"]) {

@@ -340,17 +340,39 @@ TEST(Tabs, CylinderGoresGetOneTabSidePerSeamAndOverlapNothing) {
   for (const auto& piece : set.pieces) {
     for (int seam : piece.outlineSeam) seamEdges += seam >= 0 ? 1 : 0;
   }
-  EXPECT_EQ(tabs->seamTabCount * 2, seamEdges);
+  // (One tab now covers a whole run of edges: the count of edges under tabs is what must match.)
+  EXPECT_EQ(tabs->coveredSeamEdgeCount * 2, seamEdges);
+  // The meridians are straight and the cap's sides single edges: one continuous tab per seam.
+  EXPECT_EQ(tabs->seamTabCount, 16);
+  int edgesUnderTabs = 0;
   for (std::size_t index = 0; index < set.pieces.size(); ++index) {
+    const Piece& piece = set.pieces[index];
+    const int count = static_cast<int>(piece.outline.size());
     for (const auto& tab : tabs->tabsOfPiece[index]) {
       if (tab.seam < 0) continue;
       const auto position = std::find(tabs->seamIds.begin(), tabs->seamIds.end(), tab.seam);
       EXPECT_EQ(tabs->tabPieceOfSeam[position - tabs->seamIds.begin()], static_cast<int>(index));
-      EXPECT_NEAR((tab.foldTo - tab.foldFrom).norm(),
-                  (set.pieces[index].positions2d[set.pieces[index].outline[(tab.outlineEdge + 1) % set.pieces[index].outline.size()]] -
-                   set.pieces[index].positions2d[set.pieces[index].outline[tab.outlineEdge]]).norm(), 1e-12);
+      // The fold runs along the tab's edges, end to end: as long as they are, from the first edge's start to
+      // the last edge's end, and every edge under the tab carries its seam.
+      ASSERT_FALSE(tab.edges.empty());
+      EXPECT_EQ(tab.outlineEdge, tab.edges.front());
+      double edgesLength = 0, foldLength = 0;
+      for (std::size_t k = 0; k < tab.edges.size(); ++k) {
+        const int edge = tab.edges[k];
+        EXPECT_EQ(piece.outlineSeam[edge], tab.seam);
+        if (k > 0) EXPECT_EQ(edge, (tab.edges[k - 1] + 1) % count);
+        edgesLength += (piece.positions2d[piece.outline[(edge + 1) % count]] - piece.positions2d[piece.outline[edge]]).norm();
+      }
+      for (std::size_t k = 1; k < tab.fold.size(); ++k) foldLength += (tab.fold[k] - tab.fold[k - 1]).norm();
+      EXPECT_NEAR(foldLength, edgesLength, 1e-12);
+      EXPECT_NEAR((tab.foldFrom - piece.positions2d[piece.outline[tab.edges.front()]]).norm(), 0, 1e-12);
+      EXPECT_NEAR((tab.foldTo - piece.positions2d[piece.outline[(tab.edges.back() + 1) % count]]).norm(), 0, 1e-12);
+      // Unclipped, the polygon starts with the fold walked backwards.
+      if (!tab.clipped) EXPECT_NEAR((tab.polygon.front() - tab.foldTo).norm(), 0, 1e-12);
+      edgesUnderTabs += static_cast<int>(tab.edges.size());
     }
   }
+  EXPECT_EQ(edgesUnderTabs * 2, seamEdges);
   // The meridian seams alternate: no gore carries all its tabs while another carries none.
   int fewest = 1 << 20, most = 0;
   for (int gore = 0; gore < 8; ++gore) {
@@ -393,7 +415,11 @@ TEST(Tabs, SphereGoresCurvedSeams) {
   EXPECT_EQ(tabs->seamIds.size(), 8u);
   // The last edge before the pole is short and sharp; everything else must have its tab.
   EXPECT_LE(tabs->droppedEdgeCount, 8);
-  EXPECT_GE(tabs->seamTabCount, 8 * 9);
+  // (Per edge before tabs were merged; now: the edges under tabs.)
+  EXPECT_GE(tabs->coveredSeamEdgeCount, 8 * 9);
+  // A gore's side curls by about 50° in the plane: two or three tabs per meridian, not one per edge.
+  EXPECT_GE(tabs->seamTabCount, 8);
+  EXPECT_LE(tabs->seamTabCount, 8 * 3);
 }
 
 TEST(Tabs, RejectsClockwiseOutline) {

@@ -359,16 +359,20 @@ Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params
       PlacedTab out;
       out.seam = tab.seam;
       out.outlineEdge = tab.outlineEdge;
+      out.edges = tab.edges;
       for (const Vec2& point : tab.polygon) out.polygon.push_back(placed.toSheet(point));
+      for (const Vec2& point : tab.fold) out.fold.push_back(placed.toSheet(point));
       out.foldFrom = placed.toSheet(tab.foldFrom);
       out.foldTo = placed.toSheet(tab.foldTo);
-      placed.tabs.push_back(out);
-      FoldLine fold;
-      fold.from = out.foldFrom;
-      fold.to = out.foldTo;
-      fold.kind = FoldKind::Tab;
-      fold.angleDegrees = 180;
-      placed.folds.push_back(fold);
+      for (std::size_t k = 1; k < out.fold.size(); ++k) {
+        FoldLine fold;
+        fold.from = out.fold[k - 1];
+        fold.to = out.fold[k];
+        fold.kind = FoldKind::Tab;
+        fold.angleDegrees = 180;
+        placed.folds.push_back(fold);
+      }
+      placed.tabs.push_back(std::move(out));
       pattern.paperArea += std::abs(signedArea(tab.polygon));
     }
     {

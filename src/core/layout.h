@@ -49,8 +49,10 @@ struct Label {
 
 struct PlacedTab {
   int seam = -1;  // -1: a ring tab
-  int outlineEdge = -1;  // index into PatternPiece::outline of the edge it hangs on
+  int outlineEdge = -1;  // index into PatternPiece::outline of the first edge it hangs on
+  std::vector<int> edges;  // every outline edge it hangs on (see Tab)
   Polygon2 polygon;  // sheet coordinates
+  Polygon2 fold;     // the fold polyline along the outline, sheet coordinates
   Vec2 foldFrom = Vec2::Zero(), foldTo = Vec2::Zero();
 };
 
@@ -69,7 +71,7 @@ struct PatternPiece {
   std::vector<int> outlineSeam;
   std::vector<PlacedTab> tabs;
   std::vector<Polygon2> cut;    // closed lines the scissors follow: the outline of the piece with its tabs
-  std::vector<FoldLine> folds;  // interior folds and the tabs' fold lines
+  std::vector<FoldLine> folds;  // interior folds and the tabs' fold lines (one per segment of a tab's fold)
   std::vector<Label> labels;    // the piece id, one seam number per seam chain, "UP"
   std::vector<Polygon2> marks;  // open polylines: the up arrow
   Polygon2 outlinePolygon() const;  // sheet coordinates

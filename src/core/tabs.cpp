@@ -1,8 +1,10 @@
 #include "core/tabs.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <string>
 
 #include "clipper.hpp"
@@ -40,6 +42,8 @@ double pathsArea(const ClipperLib::Paths& paths) {
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
+constexpr double kPi = 3.14159265358979323846;
+
 struct Chain {
   int piece = -1;
   int seam = -1;
@@ -58,10 +62,77 @@ double turnAngle(const Polygon2& outline, int vertexSlot) {
   return std::atan2(cross(incoming, outgoing), incoming.dot(outgoing));
 }
 
-// What a tab must not overlap: its piece and the tabs it already has.
-struct Obstacles {
-  ClipperLib::Paths piece;
-  ClipperLib::Paths tabs;
+struct Box {
+  Vec2 low = Vec2::Constant(1e300), high = Vec2::Constant(-1e300);
+  void add(const Vec2& point) {
+    low = low.cwiseMin(point);
+    high = high.cwiseMax(point);
+  }
+  bool overlaps(const Box& other, double slack = 1e-9) const {
+    return low.x() <= other.high.x() + slack && other.low.x() <= high.x() + slack &&
+           low.y() <= other.high.y() + slack && other.low.y() <= high.y() + slack;
+  }
+};
+
+Box boxOf(const Polygon2& polygon) {
+  Box box;
+  for (const Vec2& point : polygon) box.add(point);
+  return box;
+}
+
+// A piece's outline with what the collision tests need, made once per piece.
+struct PieceGeometry {
+  Polygon2 outline;
+  std::vector<Box> edgeBoxes;
+};
+
+// The part of a polygon inside an axis-aligned box (Sutherland–Hodgman against its four sides). Where the
+// polygon leaves the box and comes back, the result runs along the box's side there and back, which adds no
+// area: for overlaps with something inside the box it is the polygon, with a few dozen vertices instead of
+// hundreds.
+Polygon2 clipToBox(const Polygon2& polygon, const Box& box) {
+  Polygon2 current = polygon, next;
+  for (int axis = 0; axis < 2; ++axis) {
+    for (int upper = 0; upper < 2; ++upper) {
+      const double limit = upper ? box.high[axis] : box.low[axis];
+      auto keep = [&](const Vec2& point) { return upper ? point[axis] <= limit : point[axis] >= limit; };
+      next.clear();
+      for (std::size_t i = 0; i < current.size(); ++i) {
+        const Vec2& a = current[i];
+        const Vec2& b = current[(i + 1) % current.size()];
+        const bool keepA = keep(a), keepB = keep(b);
+        if (keepA) next.push_back(a);
+        if (keepA != keepB) {
+          const double t = (limit - a[axis]) / (b[axis] - a[axis]);
+          Vec2 crossing = a + t * (b - a);
+          crossing[axis] = limit;
+          next.push_back(crossing);
+        }
+      }
+      current.swap(next);
+      if (current.empty()) return current;
+    }
+  }
+  return current;
+}
+
+Box grown(Box box, double margin) {
+  box.low -= Vec2::Constant(margin);
+  box.high += Vec2::Constant(margin);
+  return box;
+}
+
+// The piece near a tab, as a Clipper path: what overlaps with the tab are measured against.
+ClipperLib::Paths pieceNear(const PieceGeometry& piece, const Box& box) {
+  const Polygon2 local = clipToBox(piece.outline, grown(box, 1e-4));
+  if (local.size() < 3) return {};
+  return {toPath(local)};
+}
+
+// A tab already accepted on a piece: what later tabs of that piece must not overlap.
+struct PlacedShape {
+  ClipperLib::Path path;
+  Box box;
 };
 
 double overlapWith(const ClipperLib::Path& tab, const ClipperLib::Paths& others) {
@@ -74,14 +145,192 @@ double overlapWith(const ClipperLib::Path& tab, const ClipperLib::Paths& others)
   return pathsArea(result);
 }
 
-// The inset needed at an end of a tab: a mitre where the outline bends inward (the neighbouring tab or
-// edge is in the way), nothing where it bends outward inside a chain (the tabs fan apart), 45° at the end
-// of a chain (the neighbouring edge belongs to another seam and may carry its own tab).
-double endInset(double turn, bool chainEnd, double width) {
-  const double inward = std::max(0.0, -turn);
-  double inset = inward < 2.6 ? width * std::tan(inward / 2) : 4 * width;
-  if (chainEnd) inset = std::max(inset, width);
-  return inset;
+// Orientation of c relative to the line a → b, with a tolerance: -1, 0 (on the line) or 1.
+int side(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double value = cross(b - a, c - a);
+  const double scale = 1e-12 * (1 + (b - a).squaredNorm() + (c - a).squaredNorm());
+  return value > scale ? 1 : (value < -scale ? -1 : 0);
+}
+
+// Whether segments ab and cd meet, touching included (the tests below use it to be conservative).
+bool segmentsMeet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const int s1 = side(a, b, c), s2 = side(a, b, d), s3 = side(c, d, a), s4 = side(c, d, b);
+  if (s1 * s2 > 0 || s3 * s4 > 0) return false;
+  if (s1 == 0 && s2 == 0) {  // collinear: do the extents overlap?
+    const Vec2 axis = b - a;
+    const double t0 = (c - a).dot(axis), t1 = (d - a).dot(axis), length = axis.squaredNorm();
+    return std::max(t0, t1) >= -1e-12 * length && std::min(t0, t1) <= length * (1 + 1e-12);
+  }
+  return true;
+}
+
+bool inside(const Polygon2& polygon, const Vec2& point) {
+  bool in = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[j];
+    if ((a.y() > point.y()) != (b.y() > point.y()) &&
+        point.x() < (b.x() - a.x()) * (point.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      in = !in;
+    }
+  }
+  return in;
+}
+
+// A stretch of the outline that gets one tab: the fold polyline, the outline edge under each of its
+// segments, and how far the outer side stops short of each end.
+struct Run {
+  int seam = -1;
+  Polygon2 points;             // the fold, along the outline
+  std::vector<int> segmentEdge;  // per segment of `points`: its outline edge
+  double startInset = 0, endInset = 0;  // in units of the tab width
+  int beforeEdge = -1, afterEdge = -1;  // the outline edges that meet the fold's ends (-1: the fold ends inside an edge)
+};
+
+// The polygon of a run's tab: the fold walked backwards, then the fold offset outward by `width` (mitred at
+// every vertex), shortened by the insets at both ends so the ends slant. Empty when the run is too short
+// for its insets or the offset folds over (an inward curve tighter than the width).
+Polygon2 tabPolygon(const Run& run, double width, double insetScale) {
+  const Polygon2& fold = run.points;
+  const int count = static_cast<int>(fold.size());
+  std::vector<double> arc(count, 0);
+  for (int i = 1; i < count; ++i) arc[i] = arc[i - 1] + (fold[i] - fold[i - 1]).norm();
+  const double length = arc.back();
+  const double start = run.startInset * width * insetScale, end = length - run.endInset * width * insetScale;
+  if (length <= 1e-9 || end - start < 0.15 * length) return {};
+  std::vector<Vec2> normals(count - 1);
+  for (int i = 0; i + 1 < count; ++i) {
+    const Vec2 along = (fold[i + 1] - fold[i]).normalized();
+    normals[i] = Vec2(along.y(), -along.x());  // right of a counter-clockwise outline: outside
+  }
+  std::vector<Vec2> offset(count);
+  offset[0] = fold[0] + width * normals[0];
+  offset[count - 1] = fold[count - 1] + width * normals[count - 2];
+  for (int i = 1; i + 1 < count; ++i) {
+    const Vec2 sum = normals[i - 1] + normals[i];
+    const double cosine = sum.norm() / 2;  // cos of half the turn
+    if (cosine < 0.5) return {};            // runs never turn this much at one vertex
+    offset[i] = fold[i] + width * sum.normalized() / cosine;
+  }
+  for (int i = 0; i + 1 < count; ++i) {
+    if ((offset[i + 1] - offset[i]).dot(fold[i + 1] - fold[i]) <= 0) return {};  // the offset turns back
+  }
+  auto offsetAt = [&](double position) {
+    int segment = 0;
+    while (segment + 2 < count && arc[segment + 1] < position) ++segment;
+    const double span = arc[segment + 1] - arc[segment];
+    const double t = span > 0 ? std::clamp((position - arc[segment]) / span, 0.0, 1.0) : 0.0;
+    return Vec2(offset[segment] + t * (offset[segment + 1] - offset[segment]));
+  };
+  Polygon2 polygon(fold.rbegin(), fold.rend());
+  polygon.push_back(offsetAt(start));
+  for (int i = 0; i < count; ++i) {
+    if (arc[i] > start + 1e-12 && arc[i] < end - 1e-12) polygon.push_back(offset[i]);
+  }
+  polygon.push_back(offsetAt(end));
+  return polygon;
+}
+
+// Whether the tab stays off its piece. The bounding boxes and segment tests decide almost every case: only
+// outline edges near the tab matter, the run's own edges are the tab's fold, and the two edges that meet the
+// fold's ends may touch it there but must not enter it. When they cannot decide, Clipper measures the overlap.
+bool clearOfPiece(const Polygon2& tab, const ClipperLib::Path& tabPath, const Run& run,
+                  const PieceGeometry& piece, double& overlap) {
+  const Box box = boxOf(tab);
+  const int edgeCount = static_cast<int>(piece.outline.size());
+  // A point of the tab well inside it (half its width off the middle of a fold segment) that lies in the
+  // piece settles it at once: along a slit the tab would lie on the piece's other side.
+  const int foldSegments = static_cast<int>(run.points.size()) - 1;
+  for (int segment = 0; segment < foldSegments; ++segment) {
+    const Vec2 along = run.points[segment + 1] - run.points[segment];
+    const double length = along.norm();
+    if (length <= 1e-9) continue;
+    const Vec2 probe = (run.points[segment] + run.points[segment + 1]) / 2 + Vec2(along.y(), -along.x()) / length * 1e-4;
+    if (inside(tab, probe) && inside(piece.outline, probe)) return false;
+  }
+  const int foldPoints = static_cast<int>(run.points.size());
+  const int tabCount = static_cast<int>(tab.size());
+  auto ownEdge = [&](int edge) { return std::find(run.segmentEdge.begin(), run.segmentEdge.end(), edge) != run.segmentEdge.end(); };
+  bool undecided = false;
+  for (int edge = 0; edge < edgeCount && !undecided; ++edge) {
+    if (!piece.edgeBoxes[edge].overlaps(box) || ownEdge(edge)) continue;
+    const Vec2& a = piece.outline[edge];
+    const Vec2& b = piece.outline[(edge + 1) % edgeCount];
+    // The tab's own sides, skipping the fold (its first foldPoints - 1 sides) and, for an edge that meets
+    // the fold's end, the two sides at that shared point.
+    const bool meetsEnd = edge == run.afterEdge, meetsStart = edge == run.beforeEdge;
+    for (int side = foldPoints - 1; side < tabCount && !undecided; ++side) {
+      const Vec2& c = tab[side];
+      const Vec2& d = tab[(side + 1) % tabCount];
+      if (meetsStart && (side == foldPoints - 1)) continue;  // from the fold's start outward
+      if (meetsEnd && side == tabCount - 1) continue;        // back to the fold's end
+      undecided = segmentsMeet(a, b, c, d);
+    }
+    if (undecided) break;
+    // An edge that meets an end of the fold must leave it outside the tab; any other edge near the tab must
+    // lie wholly outside it (its end points outside and no crossing, checked above).
+    if (meetsStart || meetsEnd) {
+      const Vec2& shared = meetsEnd ? a : b;
+      const Vec2& far = meetsEnd ? b : a;
+      const double step = std::min(1e-5, 0.01 * (b - a).norm());
+      undecided = inside(tab, shared + step * (far - shared).normalized()) || inside(tab, far);
+    } else {
+      undecided = inside(tab, a) || inside(tab, b);
+    }
+  }
+  if (!undecided) return true;
+  const double measured = overlapWith(tabPath, pieceNear(piece, box));
+  if (measured > kOverlapTolerance) return false;
+  overlap = std::max(overlap, measured);
+  return true;
+}
+
+bool clearOfTabs(const ClipperLib::Path& tabPath, const Box& box, const std::vector<PlacedShape>& placed,
+                 double& overlap) {
+  double largest = 0;
+  for (const PlacedShape& other : placed) {
+    if (!other.box.overlaps(box)) continue;
+    const double measured = overlapWith(tabPath, {other.path});
+    if (measured > kOverlapTolerance) return false;
+    largest = std::max(largest, measured);
+  }
+  overlap = std::max(overlap, largest);
+  return true;
+}
+
+Polygon2 fromPath(const ClipperLib::Path& path) {
+  Polygon2 polygon;
+  polygon.reserve(path.size());
+  for (const auto& point : path) polygon.emplace_back(point.X / kClipperScale, point.Y / kClipperScale);
+  return polygon;
+}
+
+// The tab minus its piece and the piece's other tabs: the largest part left, or empty.
+Polygon2 clippedTab(const ClipperLib::Path& tabPath, const Box& box, const PieceGeometry& piece,
+                    const std::vector<PlacedShape>& placed) {
+  ClipperLib::Clipper clipper;
+  clipper.AddPath(tabPath, ClipperLib::ptSubject, true);
+  clipper.AddPaths(pieceNear(piece, box), ClipperLib::ptClip, true);
+  for (const PlacedShape& other : placed) {
+    if (other.box.overlaps(box)) clipper.AddPath(other.path, ClipperLib::ptClip, true);
+  }
+  ClipperLib::Paths result;
+  clipper.Execute(ClipperLib::ctDifference, result, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  const ClipperLib::Path* largest = nullptr;
+  double largestArea = 0;
+  for (const auto& path : result) {
+    const double area = ClipperLib::Area(path);
+    if (area > largestArea) {
+      largestArea = area;
+      largest = &path;
+    }
+  }
+  if (!largest) return {};
+  // Difference results may carry holes; a tab never should (they would be uncuttable).
+  for (const auto& path : result) {
+    if (ClipperLib::Area(path) < 0) return {};
+  }
+  return fromPath(*largest);
 }
 
 struct Candidate {
@@ -90,83 +339,181 @@ struct Candidate {
   double overlap = 0;
 };
 
-// A trapezoid tab on the segment from → to (a part of outline edge `edge`), outside the piece. Tries the
-// natural insets first, then steeper ends, then narrower tabs; returns false when nothing fits.
-bool fitTrapezoid(const Vec2& from, const Vec2& to, double width, double minimumWidth, double startInset,
-                  double endInsetLength, const Obstacles& obstacles, Candidate& out) {
-  const double length = (to - from).norm();
-  if (length <= 1e-9) return false;
-  const Vec2 along = (to - from) / length;
-  const Vec2 outward(along.y(), -along.x());  // right of a counter-clockwise outline
+// Fits a tab on one run: natural insets, then steeper ends, at full width and then narrower; failing all,
+// the full-width tab clipped by what it overlaps (kept when at least half of it is left); false when nothing fits.
+bool fitTab(const Run& run, double width, double minimumWidth, const PieceGeometry& piece,
+            const std::vector<PlacedShape>& placed, Candidate& out) {
   const double widthFactors[] = {1.0, 0.75, 0.5, 0.375};
   const double insetFactors[] = {1.0, 1.6, 2.5};
+  // Along a slit the piece's other side touches the fold: where it does all along, no tab can fit.
+  int touching = 0;
+  const int foldSegments = static_cast<int>(run.points.size()) - 1;
+  for (int segment = 0; segment < foldSegments; ++segment) {
+    const Vec2 along = run.points[segment + 1] - run.points[segment];
+    const double length = along.norm();
+    const Vec2 probe = (run.points[segment] + run.points[segment + 1]) / 2 + Vec2(along.y(), -along.x()) / std::max(length, 1e-12) * 1e-4;
+    touching += inside(piece.outline, probe) ? 1 : 0;
+  }
+  if (touching == foldSegments) return false;
+  std::vector<Polygon2> natural;  // the first shape at each width, to clip when nothing fits whole
   for (double widthFactor : widthFactors) {
     const double tabWidth = width * widthFactor;
     if (tabWidth < minimumWidth - 1e-12) break;
+    bool first = true;
     for (double insetFactor : insetFactors) {
-      const double scale = widthFactor * insetFactor;
-      const double startCut = startInset * scale, endCut = endInsetLength * scale;
-      if (length - startCut - endCut < 0.15 * length) continue;  // keep a real trapezoid, not a spike
-      Polygon2 polygon = {to, from, from + tabWidth * outward + startCut * along,
-                          to + tabWidth * outward - endCut * along};
+      Polygon2 polygon = tabPolygon(run, tabWidth, insetFactor);
+      if (polygon.empty()) continue;
       const ClipperLib::Path path = toPath(polygon);
-      const double overlap = std::max(overlapWith(path, obstacles.piece), overlapWith(path, obstacles.tabs));
-      if (overlap > kOverlapTolerance) continue;
-      out.tab.polygon = std::move(polygon);
-      out.tab.foldFrom = from;
-      out.tab.foldTo = to;
-      out.narrowed = widthFactor < 1.0;
+      const Box box = boxOf(polygon);
+      if (first) natural.push_back(polygon);
+      first = false;
+      double overlap = 0;
+      if (!clearOfPiece(polygon, path, run, piece, overlap) || !clearOfTabs(path, box, placed, overlap)) continue;
       out.overlap = overlap;
+      out.tab.polygon = std::move(polygon);
+      out.narrowed = widthFactor < 1.0;
+      return true;
+    }
+  }
+  for (const Polygon2& shape : natural) {
+    const ClipperLib::Path path = toPath(shape);
+    Polygon2 clipped = clippedTab(path, boxOf(shape), piece, placed);
+    if (!clipped.empty() && signedArea(clipped) >= 0.5 * signedArea(shape)) {
+      // What Clipper left may still touch its piece or a tab along a rounded edge: measure it.
+      const ClipperLib::Path clippedPath = toPath(clipped);
+      out.overlap = overlapWith(clippedPath, pieceNear(piece, boxOf(clipped)));
+      for (const PlacedShape& other : placed) {
+        if (other.box.overlaps(boxOf(clipped))) out.overlap = std::max(out.overlap, overlapWith(clippedPath, {other.path}));
+      }
+      if (out.overlap > kOverlapTolerance) continue;
+      out.tab.polygon = std::move(clipped);
+      out.tab.clipped = true;
+      out.narrowed = &shape != &natural.front();
       return true;
     }
   }
   return false;
 }
 
-// Tabs along one chain, each edge (or, on the ring, each stretch of about ringTabLength) in turn, every new
-// tab checked against the ones before it.
-std::vector<Candidate> chainTabs(const Piece& piece, const Polygon2& outline, const Chain& chain,
-                                 const TabParams& params, Obstacles obstacles) {
-  std::vector<Candidate> tabs;
-  const bool ring = chain.seam < 0;
-  const double width = ring ? params.ringTabWidth : params.tabWidth;
+// The inset (in tab widths) an end of a tab needs: the mitre where the outline bends inward (the neighbour
+// edge, and its tab, come towards this one), and a 45° slant at least, so ends never meet square-on.
+double endInset(double turn) {
+  const double inward = std::max(0.0, -turn);
+  return std::max(1.0, inward < 2.6 ? std::tan(inward / 2) : 4.0);
+}
+
+// Cuts a chain into runs where the outline turns by more than the split angle. Ring chains are cut further
+// into stretches of about ringTabLength, separated by notches, so they wrap the curved ring one by one.
+std::vector<Run> chainRuns(const Polygon2& outline, const Chain& chain, const TabParams& params, double width) {
   const int count = static_cast<int>(outline.size());
+  const double split = params.splitAngleDegrees * kPi / 180;
+  const double curl = params.maximumTabTurnDegrees * kPi / 180;
+  std::vector<Run> runs;
+  // Sharp corners first; then a run that curls by more than the limit in all is cut into equal shares of its
+  // turning, since a flat tab cannot follow a seam that bends a lot within its length.
+  std::vector<std::vector<int>> corners(1);
   for (std::size_t slot = 0; slot < chain.edges.size(); ++slot) {
-    const int edge = chain.edges[slot];
-    const Vec2& from = outline[edge];
-    const Vec2& to = outline[(edge + 1) % count];
-    const double startTurn = turnAngle(outline, edge);
-    const double endTurn = turnAngle(outline, (edge + 1) % count);
-    const bool startsChain = slot == 0, endsChain = slot + 1 == chain.edges.size();
-    double startCut = endInset(startTurn, startsChain, width);
-    double endCut = endInset(endTurn, endsChain, width);
-    // Ring tabs are cut into short stretches with notches, so they can wrap the curved ring one by one.
-    int stretches = 1;
-    const double length = (to - from).norm();
-    if (ring && length > 1.5 * params.ringTabLength) {
-      stretches = static_cast<int>(std::lround(length / params.ringTabLength));
+    if (slot > 0 && std::abs(turnAngle(outline, chain.edges[slot])) > split) corners.emplace_back();
+    corners.back().push_back(chain.edges[slot]);
+  }
+  std::vector<std::vector<int>> groups;
+  for (const std::vector<int>& corner : corners) {
+    std::vector<double> turned(corner.size(), 0);  // absolute turning before each edge
+    for (std::size_t slot = 1; slot < corner.size(); ++slot) {
+      turned[slot] = turned[slot - 1] + std::abs(turnAngle(outline, corner[slot]));
     }
-    if (ring) {
-      startCut = std::max(startCut, params.ringTabGap / 2);
-      endCut = std::max(endCut, params.ringTabGap / 2);
-    }
-    for (int part = 0; part < stretches; ++part) {
-      const Vec2 partFrom = from + (to - from) * (double(part) / stretches);
-      const Vec2 partTo = from + (to - from) * (double(part + 1) / stretches);
-      const double partStart = part == 0 ? startCut : params.ringTabGap / 2 + width * 0.3;
-      const double partEnd = part + 1 == stretches ? endCut : params.ringTabGap / 2 + width * 0.3;
-      Candidate candidate;
-      candidate.tab.seam = chain.seam;
-      candidate.tab.outlineEdge = edge;
-      if (!fitTrapezoid(partFrom, partTo, width, params.minimumTabWidth, partStart, partEnd, obstacles,
-                        candidate)) {
-        continue;
+    const int shares = std::max(1, static_cast<int>(std::ceil(turned.back() / curl - 1e-9)));
+    groups.emplace_back();
+    int share = 1;
+    for (std::size_t slot = 0; slot < corner.size(); ++slot) {
+      if (slot > 0 && share < shares && turned[slot] >= turned.back() * share / shares) {
+        groups.emplace_back();
+        ++share;
       }
-      obstacles.tabs.push_back(toPath(candidate.tab.polygon));
-      tabs.push_back(std::move(candidate));
+      groups.back().push_back(corner[slot]);
     }
   }
-  (void)piece;
+  for (const std::vector<int>& group : groups) {
+    Run run;
+    run.seam = chain.seam;
+    run.points.push_back(outline[group.front()]);
+    for (int edge : group) {
+      run.points.push_back(outline[(edge + 1) % count]);
+      run.segmentEdge.push_back(edge);
+    }
+    run.beforeEdge = (group.front() + count - 1) % count;
+    run.afterEdge = (group.back() + 1) % count;
+    run.startInset = endInset(turnAngle(outline, group.front()));
+    run.endInset = endInset(turnAngle(outline, (group.back() + 1) % count));
+    if (chain.seam >= 0) {
+      runs.push_back(std::move(run));
+      continue;
+    }
+    // Ring: stretches of equal length, each a fold of its own; neighbours meet at a point of the outline
+    // and the notch between them is their slanted ends.
+    std::vector<double> arc(run.points.size(), 0);
+    for (std::size_t i = 1; i < run.points.size(); ++i) arc[i] = arc[i - 1] + (run.points[i] - run.points[i - 1]).norm();
+    const double length = arc.back();
+    const int stretches = std::max(1, static_cast<int>(std::lround(length / params.ringTabLength)));
+    const double notch = (params.ringTabGap / 2 + 0.3 * width) / width;
+    for (int part = 0; part < stretches; ++part) {
+      const double from = length * part / stretches, to = length * (part + 1) / stretches;
+      Run stretch;
+      stretch.seam = -1;
+      stretch.startInset = part == 0 ? std::max(run.startInset, notch) : notch;
+      stretch.endInset = part + 1 == stretches ? std::max(run.endInset, notch) : notch;
+      stretch.beforeEdge = part == 0 ? run.beforeEdge : -1;
+      stretch.afterEdge = part + 1 == stretches ? run.afterEdge : -1;
+      // The segment holding `position`: the later one at a vertex for a start, the earlier one for an end.
+      auto pointAt = [&](double position, std::size_t& segment, bool start) {
+        while (segment + 2 < run.points.size() && (start ? arc[segment + 1] <= position : arc[segment + 1] < position)) {
+          ++segment;
+        }
+        const double span = arc[segment + 1] - arc[segment];
+        const double t = span > 0 ? std::clamp((position - arc[segment]) / span, 0.0, 1.0) : 0.0;
+        return Vec2(run.points[segment] + t * (run.points[segment + 1] - run.points[segment]));
+      };
+      std::size_t segment = 0;
+      const Vec2 first = pointAt(from, segment, true);
+      stretch.points.push_back(first);
+      stretch.segmentEdge.push_back(run.segmentEdge[segment]);
+      for (std::size_t i = segment + 1; i + 1 < run.points.size() && arc[i] < to - 1e-12; ++i) {
+        if (arc[i] <= from + 1e-12) {  // the stretch starts at this vertex (up to rounding): its edge is next
+          stretch.points.back() = run.points[i];
+          stretch.segmentEdge.back() = run.segmentEdge[i];
+          continue;
+        }
+        stretch.points.push_back(run.points[i]);
+        stretch.segmentEdge.push_back(run.segmentEdge[i]);
+      }
+      std::size_t lastSegment = segment;
+      stretch.points.push_back(pointAt(to, lastSegment, false));
+      runs.push_back(std::move(stretch));
+    }
+  }
+  return runs;
+}
+
+// Tabs along one chain, run by run, every new tab checked against the piece and the tabs before it.
+std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain, const TabParams& params,
+                                 std::vector<PlacedShape> placed) {
+  std::vector<Candidate> tabs;
+  const double width = chain.seam < 0 ? params.ringTabWidth : params.tabWidth;
+  for (const Run& run : chainRuns(piece.outline, chain, params, width)) {
+    if (run.points.size() < 2) continue;
+    Candidate candidate;
+    candidate.tab.seam = chain.seam;
+    if (!fitTab(run, width, params.minimumTabWidth, piece, placed, candidate)) continue;
+    candidate.tab.fold = run.points;
+    candidate.tab.foldFrom = run.points.front();
+    candidate.tab.foldTo = run.points.back();
+    for (int edge : run.segmentEdge) {
+      if (candidate.tab.edges.empty() || candidate.tab.edges.back() != edge) candidate.tab.edges.push_back(edge);
+    }
+    candidate.tab.outlineEdge = candidate.tab.edges.front();
+    placed.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
+    tabs.push_back(std::move(candidate));
+  }
   return tabs;
 }
 
@@ -174,6 +521,56 @@ double tabsArea(const std::vector<Candidate>& tabs) {
   double area = 0;
   for (const auto& candidate : tabs) area += signedArea(candidate.tab.polygon);
   return area;
+}
+
+// The two sides of each connected part of a seam, as lists of chain indices. Both sides of a glued edge carry
+// the same 3D points, walked in opposite directions (both outlines are counter-clockwise seen from outside),
+// so chains that share a 3D edge are on opposite sides; chains are 2-coloured along those links. A seam
+// interrupted by slits shows up as several chains per side, all of which get tabs on the chosen side.
+std::vector<std::vector<std::vector<int>>> seamSides(const PieceSet& pieces, const std::vector<Chain>& chains) {
+  auto key = [](const Vec3& point) {
+    return std::array<long long, 3>{std::llround(point.x() * 1e7), std::llround(point.y() * 1e7), std::llround(point.z() * 1e7)};
+  };
+  std::map<std::pair<std::array<long long, 3>, std::array<long long, 3>>, std::vector<int>> chainsOfEdge;
+  for (std::size_t index = 0; index < chains.size(); ++index) {
+    const Piece& piece = pieces.pieces[chains[index].piece];
+    if (piece.positions3d.size() != piece.positions2d.size()) continue;
+    const int count = static_cast<int>(piece.outline.size());
+    for (int edge : chains[index].edges) {
+      auto a = key(piece.positions3d[piece.outline[edge]]), b = key(piece.positions3d[piece.outline[(edge + 1) % count]]);
+      if (b < a) std::swap(a, b);
+      chainsOfEdge[{a, b}].push_back(static_cast<int>(index));
+    }
+  }
+  std::vector<std::set<int>> links(chains.size());
+  for (const auto& entry : chainsOfEdge) {
+    for (int first : entry.second) {
+      for (int second : entry.second) {
+        if (first != second) links[first].insert(second);
+      }
+    }
+  }
+  std::vector<int> colour(chains.size(), -1);
+  std::vector<std::vector<std::vector<int>>> parts;
+  for (std::size_t start = 0; start < chains.size(); ++start) {
+    if (colour[start] >= 0) continue;
+    parts.push_back(std::vector<std::vector<int>>(2));
+    std::vector<int> stack = {static_cast<int>(start)};
+    colour[start] = 0;
+    while (!stack.empty()) {
+      const int chain = stack.back();
+      stack.pop_back();
+      parts.back()[colour[chain]].push_back(chain);
+      for (int other : links[chain]) {
+        if (colour[other] < 0) {
+          colour[other] = 1 - colour[chain];
+          stack.push_back(other);
+        }
+      }
+    }
+    for (auto& side : parts.back()) std::sort(side.begin(), side.end());
+  }
+  return parts;
 }
 
 }  // namespace
@@ -280,8 +677,8 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
   const int pieceCount = static_cast<int>(pieces.pieces.size());
   TabsResult result;
   result.tabsOfPiece.resize(pieceCount);
-  std::vector<Polygon2> outlines(pieceCount);
-  std::vector<Obstacles> obstacles(pieceCount);
+  std::vector<PieceGeometry> geometry(pieceCount);
+  std::vector<std::vector<PlacedShape>> placed(pieceCount);
   std::map<int, std::vector<Chain>> chainsOfSeam;
   std::vector<Chain> ringChains;
   for (int index = 0; index < pieceCount; ++index) {
@@ -298,12 +695,19 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
         return invalidInput("piece " + piece.name + " has an outline vertex out of range");
       }
     }
-    outlines[index] = outlinePolygon(piece);
-    if (signedArea(outlines[index]) <= 0) {
+    PieceGeometry& shape = geometry[index];
+    shape.outline = outlinePolygon(piece);
+    if (signedArea(shape.outline) <= 0) {
       return invalidInput("piece " + piece.name + " has a clockwise or empty outline; pieces must be "
                           "counter-clockwise in 2D");
     }
-    obstacles[index].piece = {toPath(outlines[index])};
+    const int count = static_cast<int>(shape.outline.size());
+    for (int edge = 0; edge < count; ++edge) {
+      Box box;
+      box.add(shape.outline[edge]);
+      box.add(shape.outline[(edge + 1) % count]);
+      shape.edgeBoxes.push_back(box);
+    }
     for (OutlineChain& run : outlineChains(piece)) {
       Chain chain{index, run.seam, std::move(run.edges)};
       if (chain.seam < 0) {
@@ -318,51 +722,81 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
     if (seam.pieceA >= 0) preferredPiece[seam.id] = seam.pieceA;
   }
 
-  for (const auto& [seamId, sides] : chainsOfSeam) {
+  for (const auto& [seamId, chains] : chainsOfSeam) {
     result.seamIds.push_back(seamId);
-    int bestSide = -1;
-    std::vector<Candidate> best;
-    double bestArea = -1;
-    for (std::size_t side = 0; side < sides.size(); ++side) {
-      const Chain& chain = sides[side];
-      std::vector<Candidate> tabs =
-          chainTabs(pieces.pieces[chain.piece], outlines[chain.piece], chain, params, obstacles[chain.piece]);
-      const double area = tabsArea(tabs);
-      bool better = area > bestArea * 1.05 + 1e-12;
-      if (!better && area > bestArea * 0.95 && bestSide >= 0) {
-        // About as good: honour the unfolding's choice, else give it to the piece with fewer tabs.
-        const int current = sides[bestSide].piece, candidate = chain.piece;
-        auto preferred = preferredPiece.find(seamId);
-        if (preferred != preferredPiece.end() && preferred->second != current) {
-          better = preferred->second == candidate;
-        } else if (preferred == preferredPiece.end()) {
-          better = result.tabsOfPiece[candidate].size() < result.tabsOfPiece[current].size();
+    std::map<int, double> areaOnPiece;
+    for (const std::vector<std::vector<int>>& sides : seamSides(pieces, chains)) {
+      // Both sides of this connected part of the seam are fitted, chain after chain; the better one is kept.
+      int bestSide = -1, bestPiece = -1;
+      std::vector<std::pair<int, std::vector<Candidate>>> best;  // per chain of the side: piece, tabs
+      double bestArea = -1;
+      for (std::size_t side = 0; side < sides.size(); ++side) {
+        if (sides[side].empty()) continue;
+        std::vector<std::pair<int, std::vector<Candidate>>> fitted;
+        std::map<int, std::vector<PlacedShape>> trial;
+        double area = 0;
+        for (int chainIndex : sides[side]) {
+          const Chain& chain = chains[chainIndex];
+          auto placedHere = trial.find(chain.piece);
+          if (placedHere == trial.end()) placedHere = trial.emplace(chain.piece, placed[chain.piece]).first;
+          std::vector<Candidate> tabs = chainTabs(geometry[chain.piece], chain, params, placedHere->second);
+          for (const Candidate& candidate : tabs) {
+            placedHere->second.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
+          }
+          area += tabsArea(tabs);
+          fitted.emplace_back(chainIndex, std::move(tabs));
+        }
+        const int candidatePiece = chains[sides[side].front()].piece;
+        bool better = area > bestArea * 1.05 + 1e-12;
+        if (!better && area > bestArea * 0.95 && bestSide >= 0) {
+          // About as good: honour the unfolding's choice, else give it to the piece with fewer tabs.
+          auto preferred = preferredPiece.find(seamId);
+          if (preferred != preferredPiece.end() && preferred->second != bestPiece) {
+            better = preferred->second == candidatePiece;
+          } else if (preferred == preferredPiece.end()) {
+            better = result.tabsOfPiece[candidatePiece].size() < result.tabsOfPiece[bestPiece].size();
+          }
+        }
+        if (bestSide < 0 || better) {
+          bestSide = static_cast<int>(side);
+          bestPiece = candidatePiece;
+          best = std::move(fitted);
+          bestArea = area;
         }
       }
-      if (bestSide < 0 || better) {
-        bestSide = static_cast<int>(side);
-        best = std::move(tabs);
-        bestArea = area;
+      for (auto& [chainIndex, tabs] : best) {
+        const Chain& chain = chains[chainIndex];
+        std::set<int> covered;
+        for (const Candidate& candidate : tabs) covered.insert(candidate.tab.edges.begin(), candidate.tab.edges.end());
+        for (int edge : chain.edges) {
+          const bool isCovered = covered.count(edge) > 0;
+          result.coveredSeamEdgeCount += isCovered ? 1 : 0;
+          result.droppedEdgeCount += isCovered ? 0 : 1;
+        }
+        for (Candidate& candidate : tabs) {
+          placed[chain.piece].push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
+          result.narrowedTabCount += candidate.narrowed ? 1 : 0;
+          result.clippedTabCount += candidate.tab.clipped ? 1 : 0;
+          result.largestOverlapArea = std::max(result.largestOverlapArea, candidate.overlap);
+          areaOnPiece[chain.piece] += signedArea(candidate.tab.polygon);
+          result.tabsOfPiece[chain.piece].push_back(std::move(candidate.tab));
+          ++result.seamTabCount;
+        }
       }
     }
-    const Chain& chosen = sides[bestSide];
-    result.tabPieceOfSeam.push_back(best.empty() ? -1 : chosen.piece);
-    result.droppedEdgeCount += static_cast<int>(chosen.edges.size()) - static_cast<int>(best.size());
-    for (Candidate& candidate : best) {
-      obstacles[chosen.piece].tabs.push_back(toPath(candidate.tab.polygon));
-      result.narrowedTabCount += candidate.narrowed ? 1 : 0;
-      result.largestOverlapArea = std::max(result.largestOverlapArea, candidate.overlap);
-      result.tabsOfPiece[chosen.piece].push_back(std::move(candidate.tab));
-      ++result.seamTabCount;
+    int carrier = -1;
+    for (const auto& [piece, area] : areaOnPiece) {
+      if (carrier < 0 || area > areaOnPiece[carrier]) carrier = piece;
     }
+    result.tabPieceOfSeam.push_back(carrier);
   }
 
   for (const Chain& chain : ringChains) {
-    std::vector<Candidate> tabs =
-        chainTabs(pieces.pieces[chain.piece], outlines[chain.piece], chain, params, obstacles[chain.piece]);
+    std::vector<Candidate> tabs = chainTabs(geometry[chain.piece], chain, params, placed[chain.piece]);
     for (Candidate& candidate : tabs) {
-      obstacles[chain.piece].tabs.push_back(toPath(candidate.tab.polygon));
+      placed[chain.piece].push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
       result.narrowedTabCount += candidate.narrowed ? 1 : 0;
+      result.clippedTabCount += candidate.tab.clipped ? 1 : 0;
       result.largestOverlapArea = std::max(result.largestOverlapArea, candidate.overlap);
       result.tabsOfPiece[chain.piece].push_back(std::move(candidate.tab));
       ++result.ringTabCount;

@@ -1,11 +1,14 @@
 // Glue tabs for a flattened paper model.
 // In: a PieceSet (each piece in its own 2D frame, outline counter-clockwise, a seam id per outline edge or -1
-// on the ring). Out: per piece, trapezoid tabs on one side of every seam and a row of ring tabs along the
-// opening (they fold around the bamboo ring). Method (papercraft practice, our construction): every outline
-// edge of a seam chain gets a trapezoid whose ends are mitred where the chain bends inward and slanted at the
-// chain's ends; Clipper (integer coordinates, 1e7 per metre) checks each tab against its own piece and the
-// piece's other tabs, and a tab that collides is slanted more, then narrowed, then dropped. The side of a seam
-// that keeps more tab area carries it; ties go to the piece with fewer tabs, so tabs alternate.
+// on the ring). Out: per piece, continuous tabs on one side of every seam and a row of notched ring tabs along
+// the opening (they fold around the bamboo ring). Method (papercraft practice, as in Pepakura): a seam chain
+// is cut into runs where the outline turns by more than `splitAngleDegrees`; each run gets one tab whose inner
+// side is the outline itself and whose outer side is the outline offset by the tab width (mitred joins),
+// with slanted ends (45° at the chain's ends, mitred where the outline bends inward). The ring chain is cut
+// into stretches of about `ringTabLength` the same way. Each tab is checked against its own piece (bounding
+// boxes and segment tests first, Clipper only where they cannot decide) and the piece's other tabs; a tab that
+// collides gets steeper ends, then is clipped by what it overlaps, then narrowed, then dropped. The side of a
+// seam that keeps more tab area carries it; ties go to the piece with fewer tabs, so tabs alternate.
 #pragma once
 #include <vector>
 
@@ -22,15 +25,21 @@ struct TabParams {
   double ringTabLength = 0.03;    // metres: ring tabs are short so they follow the ring's curve
   double ringTabGap = 0.003;      // metres between neighbouring ring tabs
   double minimumTabWidth = 0.003; // narrower tabs are not worth gluing: the edge gets none
+  double splitAngleDegrees = 30;  // a tab ends where the outline turns more sharply than this
+  double maximumTabTurnDegrees = 30;  // a tab whose seam curls more than this in all is cut into shorter tabs
 };
 
-// One tab, in its piece's own 2D frame. `polygon` is counter-clockwise; its first two points are the fold
-// line (`foldFrom`, `foldTo`), which lies on the piece's outline.
+// One tab, in its piece's own 2D frame. It hangs on a run of consecutive outline edges (a ring tab may begin
+// and end inside an edge); `fold` is that stretch of the outline, from `foldFrom` to `foldTo`. `polygon` is
+// counter-clockwise; unless the tab had to be clipped, it begins with the fold walked backwards (foldTo first).
 struct Tab {
-  int seam = -1;         // seam id, or -1 for a ring tab
-  int outlineEdge = -1;  // index into Piece::outline of the edge it hangs on
+  int seam = -1;            // seam id, or -1 for a ring tab
+  int outlineEdge = -1;     // index into Piece::outline of the first edge it hangs on
+  std::vector<int> edges;   // every outline edge it hangs on, in outline order (outlineEdge first)
   Polygon2 polygon;
+  Polygon2 fold;            // the fold polyline on the outline
   Vec2 foldFrom = Vec2::Zero(), foldTo = Vec2::Zero();
+  bool clipped = false;     // cut back where it would have overlapped its piece or another tab
 };
 
 struct TabsResult {
@@ -40,8 +49,12 @@ struct TabsResult {
   int seamTabCount = 0;
   int ringTabCount = 0;
   int narrowedTabCount = 0;     // tabs made narrower than asked so they fit
-  int droppedEdgeCount = 0;     // seam edges on the chosen side where no tab fits
-  double largestOverlapArea = 0;  // m², largest Clipper intersection of an accepted tab with anything (≈ 0)
+  int clippedTabCount = 0;      // tabs cut back by what they would have overlapped
+  int droppedEdgeCount = 0;     // seam edges on the chosen side that no tab covers
+  int coveredSeamEdgeCount = 0; // seam edges on the chosen side that a tab covers
+  // m², the largest overlap of an accepted tab with its piece or another tab, as Clipper measured it where the
+  // segment tests could not prove them disjoint (≈ 0)
+  double largestOverlapArea = 0;
 };
 
 // Tabs for every seam (on one side) and along the ring. Errors: a piece without an outline or with an

@@ -40,7 +40,7 @@ nlohmann::json patternJson(const Pattern& pattern) {
     entry["outline"] = points(piece.outlinePolygon());
     nlohmann::json tabs = nlohmann::json::array();
     for (const PlacedTab& tab : piece.tabs) {
-      tabs.push_back({{"edge", tab.outlineEdge}, {"polygon", points(tab.polygon)}});
+      tabs.push_back({{"edge", tab.outlineEdge}, {"edges", tab.edges}, {"polygon", points(tab.polygon)}, {"fold", points(tab.fold)}});
     }
     entry["tabs"] = std::move(tabs);
     pieces.push_back(std::move(entry));
