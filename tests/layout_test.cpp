@@ -485,6 +485,57 @@ TEST(Pack, InterlocksTrianglesByTheirRealOutlines) {
   expectPackedClear(items, *packing, params);
 }
 
+double segmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  auto toSegment = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+    const double t = std::clamp((p - q).dot(r - q) / (r - q).squaredNorm(), 0.0, 1.0);
+    return (p - (q + t * (r - q))).norm();
+  };
+  const auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a), d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (d1 * d2 < 0 && d3 * d4 < 0) return 0;
+  return std::min({toSegment(a, c, d), toSegment(b, c, d), toSegment(c, a, b), toSegment(d, a, b)});
+}
+
+TEST(Pack, KeepsTheSpacingBetweenThinSlantedSlivers) {
+  // Slivers far thinner than a cell, slanted so no cell centre need fall inside them: the raster covers every
+  // cell an item touches, so packed items still keep the spacing (here 2 mm on 1 mm cells).
+  std::vector<sky::PackItem> items;
+  for (int i = 0; i < 12; ++i) {
+    const double angle = 0.3 + 0.1 * i;
+    const Vec2 along(std::cos(angle), std::sin(angle)), across(-std::sin(angle), std::cos(angle));
+    const double length = 0.12, thickness = 0.0002;
+    items.push_back({"S" + std::to_string(i), {{Vec2::Zero(), length * along, length * along + thickness * across, thickness * across}}});
+  }
+  sky::PackParams params;
+  params.usableMin = Vec2(0.01, 0.01);
+  params.usableMax = Vec2(0.21, 0.29);
+  auto packing = sky::packOnSheets(items, params);
+  ASSERT_TRUE(packing.ok()) << packing.error().message;
+  expectPackedClear(items, *packing, params);
+  std::vector<sky::Polygon2> placed;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    sky::Polygon2 polygon = items[i].polygons[0];
+    for (auto& point : polygon) point = packing->placements[i].apply(point);
+    placed.push_back(polygon);
+  }
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    for (std::size_t j = i + 1; j < placed.size(); ++j) {
+      if (packing->placements[i].sheet != packing->placements[j].sheet) continue;
+      double nearest = 1e9;
+      for (std::size_t a = 0; a < 4; ++a) {
+        for (std::size_t b = 0; b < 4; ++b) {
+          nearest = std::min(nearest, segmentDistance(placed[i][a], placed[i][(a + 1) % 4], placed[j][b], placed[j][(b + 1) % 4]));
+        }
+      }
+      EXPECT_GE(nearest, params.spacing - 1e-9) << items[i].name << " / " << items[j].name;
+    }
+  }
+  // Fill is the items' own area over the usable area.
+  double area = 0;
+  for (int sheet = 0; sheet < packing->sheetCount; ++sheet) area += packing->sheetFill[sheet];
+  EXPECT_NEAR(area * 0.2 * 0.28, 12 * 0.12 * 0.0002, 1e-9);
+}
+
 TEST(Pack, TooLargeItemIsAnErrorThatSaysSo) {
   std::vector<sky::PackItem> items = {{"A7", {rectangle(0.9, 0.9)}}};
   auto packing = sky::packOnSheets(items, {});

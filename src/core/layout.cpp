@@ -60,8 +60,8 @@ double clearance(const Polygon2& polygon, const Vec2& point) {
   return insidePolygon(polygon, point) ? distance : -distance;
 }
 
-// The interior point farthest from the outline, among triangle centroids and edge midpoints refined by a
-// few steps of local search: where the piece id has most room.
+// The interior point farthest from the outline, among triangle centroids and edge midpoints (at most about
+// 120 of them, spread over the piece) refined by a few steps of local search: where the piece id has most room.
 Vec2 roomiestPoint(const Piece& piece, const Polygon2& outline, double& room) {
   Vec2 best = outline.front();
   room = -1;
@@ -72,7 +72,9 @@ Vec2 roomiestPoint(const Piece& piece, const Polygon2& outline, double& room) {
       best = point;
     }
   };
-  for (const Triangle& triangle : piece.triangles) {
+  const std::size_t stride = std::max<std::size_t>(1, piece.triangles.size() / 60);
+  for (std::size_t index = 0; index < piece.triangles.size(); index += stride) {
+    const Triangle& triangle = piece.triangles[index];
     const Vec2& a = piece.positions2d[triangle[0]];
     const Vec2& b = piece.positions2d[triangle[1]];
     const Vec2& c = piece.positions2d[triangle[2]];
@@ -80,7 +82,7 @@ Vec2 roomiestPoint(const Piece& piece, const Polygon2& outline, double& room) {
     consider((a + b) / 2);
   }
   double step = std::max(room, 1e-3) / 2;
-  for (int round = 0; round < 30; ++round) {
+  for (int round = 0; round < 16; ++round) {
     const Vec2 centre = best;
     for (int k = 0; k < 8; ++k) consider(centre + step * Vec2(std::cos(k * kPi / 4), std::sin(k * kPi / 4)));
     if (best == centre) step /= 2;

@@ -24,7 +24,7 @@ struct LayoutParams {
   std::string modelName;
   double footerHeight = 0.012;       // metres kept free at the bottom of every page for its legend
   double pieceSpacing = 0.003;       // metres between packed pieces (room for the scissors)
-  double cellSize = 0.001;           // packing raster resolution, metres
+  double cellSize = 0.002;           // packing raster resolution, metres (the spacing is kept exactly at any size)
 };
 
 enum class FoldKind { Mountain, Valley, Tab };

@@ -7,12 +7,10 @@
 #include <optional>
 #include <string>
 
-#include "clipper.hpp"
 
 namespace sky {
 namespace {
 
-constexpr double kClipperScale = 1e7;
 constexpr double kPi = 3.14159265358979323846;
 
 std::string millimetres(double metres) { return std::to_string(static_cast<int>(std::lround(metres * 1000))); }
@@ -31,62 +29,110 @@ struct Raster {
   int cellCount = 0;
 };
 
-// Grows the rotated polygons by `grow` (Clipper, round joins), then marks every cell whose centre lies inside.
-Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, double grow, double cellSize) {
-  ClipperLib::Paths paths;
-  for (const Polygon2& polygon : polygons) {
-    if (polygon.size() < 3) continue;
-    ClipperLib::Path path;
-    for (const Vec2& point : polygon) {
-      const Vec2 turned = rotated(point, rotation);
-      path.emplace_back(static_cast<ClipperLib::cInt>(std::llround(turned.x() * kClipperScale)),
-                        static_cast<ClipperLib::cInt>(std::llround(turned.y() * kClipperScale)));
+// Intervals [first, last] of cells, merged where they overlap or touch.
+void mergeSpans(std::vector<std::pair<int, int>>& spans) {
+  if (spans.empty()) return;
+  std::sort(spans.begin(), spans.end());
+  std::size_t kept = 0;
+  for (std::size_t i = 1; i < spans.size(); ++i) {
+    if (spans[i].first <= spans[kept].second + 1) {
+      spans[kept].second = std::max(spans[kept].second, spans[i].second);
+    } else {
+      spans[++kept] = spans[i];
     }
-    paths.push_back(std::move(path));
   }
-  ClipperLib::Paths grown;
-  ClipperLib::ClipperOffset offset(2.0, 0.1 * cellSize * kClipperScale);
-  offset.AddPaths(paths, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
-  offset.Execute(grown, grow * kClipperScale);
+  spans.resize(kept + 1);
+}
 
+// Marks every cell the rotated polygons touch, then every cell within `halo` cells of those (a square
+// dilation), so two rasters that do not share a cell keep their polygons at least 2·halo cells apart.
+// Per row band [y0, y1] a polygon covers at most its cross-sections at y0 and y1 plus the x extent of its
+// edges inside the band (a point inside either sees the polygon to the band's top or bottom, or the boundary
+// on its way): the union of those is a conservative cover, found from each edge's own rows only.
+Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int halo, double cellSize) {
   Raster raster;
   raster.rotation = rotation;
-  if (grown.empty()) return raster;
+  std::vector<Polygon2> turned;
   double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
-  for (const auto& path : grown) {
-    for (const auto& point : path) {
-      minX = std::min(minX, point.X / kClipperScale);
-      maxX = std::max(maxX, point.X / kClipperScale);
-      minY = std::min(minY, point.Y / kClipperScale);
-      maxY = std::max(maxY, point.Y / kClipperScale);
+  for (const Polygon2& polygon : polygons) {
+    if (polygon.size() < 3) continue;
+    turned.emplace_back();
+    for (const Vec2& point : polygon) {
+      const Vec2 p = rotated(point, rotation);
+      turned.back().push_back(p);
+      minX = std::min(minX, p.x());
+      maxX = std::max(maxX, p.x());
+      minY = std::min(minY, p.y());
+      maxY = std::max(maxY, p.y());
     }
   }
-  raster.origin = Vec2(minX, minY);
-  raster.width = std::max(1, static_cast<int>(std::ceil((maxX - minX) / cellSize)));
-  raster.height = std::max(1, static_cast<int>(std::ceil((maxY - minY) / cellSize)));
-  raster.rows.resize(raster.height);
-  std::vector<double> crossings;
-  for (int row = 0; row < raster.height; ++row) {
-    const double y = minY + (row + 0.5) * cellSize;
-    crossings.clear();
-    for (const auto& path : grown) {
-      for (std::size_t i = 0; i < path.size(); ++i) {
-        const auto& a = path[i];
-        const auto& b = path[(i + 1) % path.size()];
-        const double ay = a.Y / kClipperScale, by = b.Y / kClipperScale;
-        if ((ay <= y) == (by <= y)) continue;
-        const double t = (y - ay) / (by - ay);
-        crossings.push_back(a.X / kClipperScale + t * (b.X - a.X) / kClipperScale);
+  if (turned.empty()) return raster;
+  // The grid starts `halo` cells before the polygons' corner, so the dilation stays inside it.
+  raster.origin = Vec2(minX, minY) - Vec2::Constant(halo * cellSize);
+  const int innerWidth = std::max(1, static_cast<int>(std::ceil((maxX - minX) / cellSize - 1e-9)));
+  const int innerHeight = std::max(1, static_cast<int>(std::ceil((maxY - minY) / cellSize - 1e-9)));
+  raster.width = innerWidth + 2 * halo;
+  raster.height = innerHeight + 2 * halo;
+  auto column = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - raster.origin.x()) / cellSize)), 0, raster.width - 1); };
+  const double top = raster.origin.y();
+  std::vector<std::vector<std::pair<int, int>>> cover(raster.height);
+  std::vector<std::vector<double>> crossings(raster.height + 1);  // per row boundary
+  for (const Polygon2& polygon : turned) {
+    for (auto& list : crossings) list.clear();
+    int lowestBoundary = raster.height, highestBoundary = 0;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      const Vec2& a = polygon[i];
+      const Vec2& b = polygon[(i + 1) % polygon.size()];
+      const double low = std::min(a.y(), b.y()), high = std::max(a.y(), b.y());
+      const int firstRow = std::clamp(static_cast<int>(std::floor((low - top) / cellSize)), 0, raster.height - 1);
+      const int lastRow = std::clamp(static_cast<int>(std::floor((high - top) / cellSize)), 0, raster.height - 1);
+      for (int row = firstRow; row <= lastRow; ++row) {
+        // The edge's part inside this band, and where it crosses the band's lower boundary.
+        const double y0 = top + row * cellSize, y1 = y0 + cellSize;
+        double x0 = a.x(), x1 = b.x();
+        if (high > low) {
+          const double t0 = std::clamp((std::max(low, y0) - a.y()) / (b.y() - a.y()), 0.0, 1.0);
+          const double t1 = std::clamp((std::min(high, y1) - a.y()) / (b.y() - a.y()), 0.0, 1.0);
+          x0 = a.x() + t0 * (b.x() - a.x());
+          x1 = a.x() + t1 * (b.x() - a.x());
+        }
+        cover[row].emplace_back(column(std::min(x0, x1)), column(std::max(x0, x1)));
+      }
+      // Crossings of the row boundaries y = top + k·cell (half-open, so a vertex on a boundary counts once).
+      if (high > low) {
+        const int firstBoundary = static_cast<int>(std::ceil((low - top) / cellSize));
+        for (int boundary = std::max(firstBoundary, 0); boundary <= raster.height; ++boundary) {
+          const double y = top + boundary * cellSize;
+          if (y >= high) break;
+          if (y < low) continue;
+          crossings[boundary].push_back(a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+          lowestBoundary = std::min(lowestBoundary, boundary);
+          highestBoundary = std::max(highestBoundary, boundary);
+        }
       }
     }
-    std::sort(crossings.begin(), crossings.end());
-    for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
-      const int first = static_cast<int>(std::ceil((crossings[i] - minX) / cellSize - 0.5));
-      const int last = static_cast<int>(std::floor((crossings[i + 1] - minX) / cellSize - 0.5));
-      if (last < first) continue;
-      raster.rows[row].emplace_back(std::max(0, first), std::min(raster.width - 1, last));
-      raster.cellCount += last - first + 1;
+    for (int boundary = lowestBoundary; boundary <= highestBoundary; ++boundary) {
+      auto& list = crossings[boundary];
+      std::sort(list.begin(), list.end());
+      for (std::size_t i = 0; i + 1 < list.size(); i += 2) {
+        const std::pair<int, int> span(column(list[i]), column(list[i + 1]));
+        if (boundary < raster.height) cover[boundary].push_back(span);  // the top of band `boundary`
+        if (boundary > 0) cover[boundary - 1].push_back(span);          // the bottom of the band above
+      }
     }
+  }
+  for (auto& spans : cover) mergeSpans(spans);
+  // Square dilation by `halo` cells: spans grow sideways, then each row takes its neighbours' spans.
+  raster.rows.assign(raster.height, {});
+  for (int row = 0; row < raster.height; ++row) {
+    auto& out = raster.rows[row];
+    for (int other = std::max(0, row - halo); other <= std::min(raster.height - 1, row + halo); ++other) {
+      for (const auto& [first, last] : cover[other]) {
+        out.emplace_back(std::max(0, first - halo), std::min(raster.width - 1, last + halo));
+      }
+    }
+    mergeSpans(out);
+    for (const auto& [first, last] : out) raster.cellCount += last - first + 1;
   }
   return raster;
 }
@@ -203,14 +249,14 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
   }
   const int gridWidth = static_cast<int>(std::floor(usable.x() / params.cellSize + 1e-9));
   const int gridHeight = static_cast<int>(std::floor(usable.y() / params.cellSize + 1e-9));
-  // Growing by half the spacing plus a cell's half diagonal makes the raster conservative (see the header).
-  const double grow = params.spacing / 2 + 0.75 * params.cellSize;
+  // Rasters cover every cell their polygons touch, grown by half the spacing (see rasterize).
+  const int halo = std::max(0, static_cast<int>(std::ceil(params.spacing / 2 / params.cellSize - 1e-9)));
 
   std::vector<std::vector<Raster>> rasters(items.size());
   std::vector<double> itemArea(items.size(), 0);
   for (std::size_t index = 0; index < items.size(); ++index) {
     for (double rotation : candidateRotations(items[index].polygons)) {
-      rasters[index].push_back(rasterize(items[index].polygons, rotation, grow, params.cellSize));
+      rasters[index].push_back(rasterize(items[index].polygons, rotation, halo, params.cellSize));
     }
     for (const auto& polygon : items[index].polygons) itemArea[index] += std::abs(signedArea(polygon));
   }
@@ -286,8 +332,9 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
       }
     }
     result.sheetCount = static_cast<int>(sheets.size());
-    for (const SheetGrid& sheet : sheets) {
-      result.sheetFill.push_back(double(sheet.occupiedCount) / (double(gridWidth) * gridHeight));
+    result.sheetFill.assign(sheets.size(), 0);
+    for (std::size_t index = 0; index < items.size(); ++index) {
+      result.sheetFill[result.placements[index].sheet] += itemArea[index] / (usable.x() * usable.y());
     }
     const double lastFill = result.sheetFill.empty() ? 0 : result.sheetFill.back();
     if (!best || result.sheetCount < best->sheetCount ||

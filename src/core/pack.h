@@ -1,8 +1,8 @@
 // Packing pieces (with their tabs) onto sheets.
 // In: items, each a set of polygons (a piece's outline and its tabs) in one frame; the usable rectangle of a
 // sheet. Out: per item a sheet and a rigid placement (rotation, then translation). Method: bottom-left fill
-// on a raster occupancy grid (default 1 mm cells; each item rasterized conservatively after growing it by
-// half the spacing, so placed items never touch), larger items first, rotations 0/90/180/270° of the item's
+// on a raster occupancy grid (default 1 mm cells; each item covers every cell it touches, grown by half the
+// spacing, so placed items keep the spacing between them), larger items first, rotations 0/90/180/270° of the item's
 // own frame and of its principal axes; an item goes on the first sheet where it fits, so sheets are few.
 // Candidate positions skip ahead past the blocking cell of each row (a per-row "last occupied" table).
 #pragma once
@@ -38,7 +38,7 @@ struct PackPlacement {
 struct PackResult {
   std::vector<PackPlacement> placements;  // indexed like the items
   int sheetCount = 0;
-  std::vector<double> sheetFill;          // per sheet: occupied cells / usable cells
+  std::vector<double> sheetFill;          // per sheet: the items' area / the usable area
 };
 
 // Errors: an item that does not fit an empty sheet in any rotation (says its size and the sheet's), an empty

@@ -241,7 +241,7 @@ bool clearOfPiece(const Polygon2& tab, const ClipperLib::Path& tabPath, const Ru
   // A point of the tab well inside it (half its width off the middle of a fold segment) that lies in the
   // piece settles it at once: along a slit the tab would lie on the piece's other side.
   const int foldSegments = static_cast<int>(run.points.size()) - 1;
-  for (int segment = 0; segment < foldSegments; ++segment) {
+  for (int segment = 0; segment < foldSegments; segment += std::max(1, foldSegments / 8)) {
     const Vec2 along = run.points[segment + 1] - run.points[segment];
     const double length = along.norm();
     if (length <= 1e-9) continue;
@@ -345,16 +345,17 @@ bool fitTab(const Run& run, double width, double minimumWidth, const PieceGeomet
             const std::vector<PlacedShape>& placed, Candidate& out) {
   const double widthFactors[] = {1.0, 0.75, 0.5, 0.375};
   const double insetFactors[] = {1.0, 1.6, 2.5};
-  // Along a slit the piece's other side touches the fold: where it does all along, no tab can fit.
-  int touching = 0;
+  // Along a slit the piece's other side touches the fold: where it does all along (at up to 9 places spread
+  // over the fold), no tab can fit.
+  int touching = 0, probes = 0;
   const int foldSegments = static_cast<int>(run.points.size()) - 1;
-  for (int segment = 0; segment < foldSegments; ++segment) {
+  for (int segment = 0; segment < foldSegments; segment += std::max(1, foldSegments / 8), ++probes) {
     const Vec2 along = run.points[segment + 1] - run.points[segment];
     const double length = along.norm();
     const Vec2 probe = (run.points[segment] + run.points[segment + 1]) / 2 + Vec2(along.y(), -along.x()) / std::max(length, 1e-12) * 1e-4;
     touching += inside(piece.outline, probe) ? 1 : 0;
   }
-  if (touching == foldSegments) return false;
+  if (touching == probes) return false;
   std::vector<Polygon2> natural;  // the first shape at each width, to clip when nothing fits whole
   for (double widthFactor : widthFactors) {
     const double tabWidth = width * widthFactor;

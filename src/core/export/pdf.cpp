@@ -335,8 +335,26 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
                              Vec2(0, pattern.sheetHeight)}),
               true);
   canvas.stroke();
+  // Only what reaches this tile is drawn (a tiled sheet's piece touches a few of its pages, not all).
+  const Vec2 visibleLow = page.sheetOrigin - Vec2::Constant(0.001);
+  const Vec2 visibleHigh = page.sheetOrigin + page.contentSize + Vec2::Constant(0.001);
+  auto reaches = [&](Vec2 low, Vec2 high) {
+    return low.x() <= visibleHigh.x() && high.x() >= visibleLow.x() && low.y() <= visibleHigh.y() && high.y() >= visibleLow.y();
+  };
   for (const PatternPiece& piece : pattern.pieces) {
     if (piece.sheet != page.sheet) continue;
+    Vec2 low = Vec2::Constant(1e300), high = Vec2::Constant(-1e300);
+    for (const Polygon2& cut : piece.cut) {
+      for (const Vec2& point : cut) {
+        low = low.cwiseMin(point);
+        high = high.cwiseMax(point);
+      }
+    }
+    for (const Label& label : piece.labels) {  // labels stay inside their piece, but allow for their size
+      low = low.cwiseMin(label.position - Vec2::Constant(label.height * label.text.size()));
+      high = high.cwiseMax(label.position + Vec2::Constant(label.height * label.text.size()));
+    }
+    if (!piece.cut.empty() && !reaches(low, high)) continue;
     canvas.gray(0.88);
     for (const PlacedTab& tab : piece.tabs) {
       canvas.path(polygonOnPage(tab.polygon), true);
@@ -350,15 +368,22 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
       canvas.stroke();
     }
     canvas.width(0.35);
-    for (const FoldLine& fold : piece.folds) {
-      if (fold.kind == FoldKind::Valley) {
+    // Valleys, then mountains and tab folds: one style change per kind, and the segments of a kind stroked
+    // together (a continuous tab's fold is many short segments).
+    for (const bool valley : {true, false}) {
+      if (valley) {
         canvas.colour(0.2, 0.3, 0.75);
         canvas.dash({4, 2});
       } else {
         canvas.colour(0.75, 0.2, 0.2);
         canvas.dash({6, 2, 1, 2});
       }
-      canvas.line(onPage(fold.from), onPage(fold.to));
+      for (const FoldLine& fold : piece.folds) {
+        if ((fold.kind == FoldKind::Valley) != valley) continue;
+        if (!reaches(fold.from.cwiseMin(fold.to), fold.from.cwiseMax(fold.to))) continue;
+        canvas.path({onPage(fold.from), onPage(fold.to)}, false);
+      }
+      canvas.stroke();
     }
     canvas.dash({});
     canvas.gray(0.15);
