@@ -1,7 +1,7 @@
 // Times the shape stages one by one (read, intake, prepare, cut, ring, fairing) on one model, calling each
 // stage's function directly, and prints wall and CPU milliseconds per stage (the median over the runs).
 // CPU time is what to compare on a shared machine: wall time there includes other people's work.
-// Usage: shape_profile MODEL [--up +y] [--runs N] [--cut FRACTION]; also the target for callgrind.
+// Usage: shape_profile MODEL [--up +y] [--runs N] [--cut FRACTION] [--volume-to-area F (0: no flow)]; also the target for callgrind.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -37,17 +37,19 @@ double median(std::vector<double> values) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: shape_profile MODEL [--up +y] [--runs N] [--cut FRACTION]\n");
+    std::fprintf(stderr, "usage: shape_profile MODEL [--up +y] [--runs N] [--cut FRACTION] [--volume-to-area F]\n");
     return 2;
   }
   std::string path = argv[1], up = "+y";
   int runs = 3;
   sky::CutParams cutParams;
+  sky::FairingParams fairingParams;
   for (int i = 2; i + 1 < argc; i += 2) {
     std::string option = argv[i];
     if (option == "--up") up = argv[i + 1];
     else if (option == "--runs") runs = std::max(1, std::atoi(argv[i + 1]));
     else if (option == "--cut") cutParams.heightFraction = std::atof(argv[i + 1]);
+    else if (option == "--volume-to-area") fairingParams.volumeToArea = std::atof(argv[i + 1]);
   }
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -77,7 +79,7 @@ int main(int argc, char** argv) {
     auto prepared = timed("prepare", [&] { return sky::prepareMesh(intake.mesh, prepareParams); });
     auto cut = timed("cut", [&] { return sky::cutOpen(prepared.mesh, cutParams); });
     auto ring = timed("ring", [&] { return sky::fitRing(cut.surface, cut.opening, sky::RingParams{}); });
-    auto fairing = timed("fairing", [&] { return sky::fairSurface(cut.surface, cut.opening, ring, sky::FairingParams{}); });
+    auto fairing = timed("fairing", [&] { return sky::fairSurface(cut.surface, cut.opening, ring, fairingParams); });
     char line[512];
     std::snprintf(line, sizeof line,
                   "%d -> %d triangles (%s), cut %.1f%%, opening %zu vertices, V/A %.5f -> %.5f, %d flow steps (%s)",

@@ -1,9 +1,16 @@
-// Time of each pipeline stage on real meshes (penguin, spot, koala), and of a whole design; run with
-// scripts/bench or build/native/bench/stages_bench. Meshes come from ../shared/testdata (skipped if absent).
+// Time of each pipeline stage on real meshes (penguin, spot, koala) through sky::Pipeline, the way the CLI
+// and the browser run them; run with scripts/bench or build/native/bench/stages_bench.
+// - design/MESH: one whole run per iteration from a fresh Pipeline; the manual time is the sum of the stages,
+//   and every stage's own time is a counter (ms, averaged over the iterations). One run gives all stages, so
+//   a koala costs a few runs, not one per stage.
+// - recut/MESH: the model designed once, then each iteration moves the cut (alternating two heights), so only
+//   cut, ring, fairing and the later stages run again: what a user dragging the cut slider waits for.
+// Meshes come from ../shared/testdata (each benchmark is skipped with a message when it is absent).
 #include <benchmark/benchmark.h>
 
 #include <fstream>
 #include <iterator>
+#include <map>
 
 #include "core/pipeline.h"
 
@@ -14,14 +21,30 @@ std::vector<std::uint8_t> readTestMesh(const std::string& name) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Runs the whole pipeline once to warm every stage, then times `stage` after invalidating from it on.
-void runStage(benchmark::State& state, const std::string& mesh, const std::string& stage) {
+// Adds this run's stage times to the counters; returns the milliseconds of the stages that really ran.
+double recordStages(const sky::Design& design, std::map<std::string, double>& sums) {
+  double total = 0;
+  for (const sky::StageTiming& timing : design.timings) {
+    if (timing.cached) continue;
+    sums[timing.stage] += timing.milliseconds;
+    total += timing.milliseconds;
+  }
+  return total;
+}
+
+void publish(benchmark::State& state, const std::map<std::string, double>& sums) {
+  const double runs = static_cast<double>(state.iterations());
+  for (const auto& [stage, sum] : sums) state.counters[stage + "_ms"] = sum / runs;
+}
+
+void designBenchmark(benchmark::State& state, const std::string& mesh) {
   auto bytes = readTestMesh(mesh);
   if (bytes.empty()) {
     state.SkipWithError("../shared/testdata is absent");
     return;
   }
   sky::DesignParams params;
+  std::map<std::string, double> sums;
   for (auto _ : state) {
     sky::Pipeline pipeline;
     pipeline.setModel(mesh, bytes);
@@ -30,21 +53,55 @@ void runStage(benchmark::State& state, const std::string& mesh, const std::strin
       state.SkipWithError(design.error().message.c_str());
       return;
     }
-    double ms = 0;
-    for (const auto& timing : (*design)->timings)
-      if (stage == "all" || timing.stage == stage) ms += timing.milliseconds;
-    state.SetIterationTime(ms / 1000.0);
+    state.SetIterationTime(recordStages(**design, sums) / 1000.0);
   }
+  publish(state, sums);
+}
+
+void recutBenchmark(benchmark::State& state, const std::string& mesh) {
+  auto bytes = readTestMesh(mesh);
+  if (bytes.empty()) {
+    state.SkipWithError("../shared/testdata is absent");
+    return;
+  }
+  sky::Pipeline pipeline;
+  pipeline.setModel(mesh, bytes);
+  sky::DesignParams params;
+  auto first = pipeline.run(params);
+  if (!first) {
+    state.SkipWithError(first.error().message.c_str());
+    return;
+  }
+  // Two heights a little above the automatic one (which leaves one opening), so both cuts are valid.
+  const double base = (*first)->cut.heightFraction;
+  const double heights[2] = {std::min(base + 0.02, 0.9), std::min(base + 0.04, 0.9)};
+  std::map<std::string, double> sums;
+  int k = 0;
+  for (auto _ : state) {
+    params.cut.heightFraction = heights[k++ % 2];
+    auto design = pipeline.run(params);
+    if (!design) {
+      state.SkipWithError(design.error().message.c_str());
+      return;
+    }
+    state.SetIterationTime(recordStages(**design, sums) / 1000.0);
+  }
+  publish(state, sums);
 }
 
 void registerAll() {
-  for (const char* mesh : {"penguin.obj", "spot.obj", "koala.obj"})
-    for (const char* stage : {"read", "intake", "prepare", "cut", "ring", "fairing", "physics", "all"})
-      benchmark::RegisterBenchmark((std::string(stage) + "/" + mesh).c_str(),
-                                   [=](benchmark::State& state) { runStage(state, mesh, stage); })
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond)
-          ->Iterations(3);
+  for (const char* mesh : {"penguin.obj", "spot.obj", "koala.obj"}) {
+    benchmark::RegisterBenchmark((std::string("design/") + mesh).c_str(),
+                                 [=](benchmark::State& state) { designBenchmark(state, mesh); })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(2);
+    benchmark::RegisterBenchmark((std::string("recut/") + mesh).c_str(),
+                                 [=](benchmark::State& state) { recutBenchmark(state, mesh); })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(2);
+  }
 }
 
 }  // namespace
