@@ -1,9 +1,10 @@
-// The page's JavaScript API (window.skylantern in DESIGN.md "Browser"), bound with embind.
-// In: calls from web/shell.js (file names, bytes as Uint8Array). Out: JSON strings that the shell parses,
-// and events the C++ side sends to the page. The app implements PageHost; this layer only converts values.
+// The UI module's side of the page API (window.skylantern in DESIGN.md "Browser"), bound with embind.
+// In: calls from web/shell.js — the job's state as the worker reports it, a finished design (the scene bytes
+// of design_scene.h and the report as JSON text), parameter edits. Out: JSON strings that the shell parses,
+// and events the C++ side sends to the page ("ui-ready", "run", "cancel", "open-file", "download:FORMAT").
+// The shell owns the jobs and the output files; the app owns the parameters and draws the design.
 #pragma once
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -11,45 +12,26 @@ namespace sky::web {
 
 using Bytes = std::vector<std::uint8_t>;
 
-// A model file and the files dropped or chosen together with it (a .gltf's external .bin), by file name.
-struct LoadRequest {
-  std::string fileName;
-  Bytes bytes;
-  std::map<std::string, Bytes> sidecars;
-};
-
-// A file the page offers for download (or hands to a test).
-struct ExportedFile {
-  std::string fileName;
-  std::string mimeType;
-  Bytes bytes;
-};
-
 // What the page can ask of the app. Every answer that carries data is a JSON text.
 class PageHost {
  public:
   virtual ~PageHost() = default;
-  // Marks a load as started, so the UI and state() show "loading" before the work blocks the thread.
-  virtual void beginLoad(const std::string& fileName) = 0;
-  // {"ok":true,"report":{…}} or {"ok":false,"error":"what is wrong and what to try"}.
-  virtual std::string load(LoadRequest request) = 0;
-  // {"file","stage":"idle"|"loading"|"done"|"error","progress":0…1,"error":null|"…"}.
-  virtual std::string state() const = 0;
-  // The intake report of the model shown, or "null" before any model is shown.
-  virtual std::string report() const = 0;
+  // {"file","stage","progress","error","running"}: where the job in the worker stands.
+  virtual void setJob(const std::string& jobJson) = 0;
+  // A finished design to show: {"ok":true} or {"ok":false,"error":"…"} (the previous design stays).
+  virtual std::string showDesign(Bytes scene, const std::string& reportJson) = 0;
+  // Every parameter under its JS name (core/params.h paramsToJson).
+  virtual std::string params() const = 0;
+  // Applies {name: value, …} all or nothing: {"ok":true} or {"ok":false,"error":"what is allowed"}.
+  virtual std::string setParams(const std::string& objectJson) = 0;
   // What the panels drew in the last frame, by panel: {"Model": {"rect": [x, y, w, h], "rows": {…}}, …}.
   virtual std::string panels() const = 0;
-  // {"ok":true} with `file` filled, or {"ok":false,"error":"…"} for a format that cannot be exported yet.
-  virtual std::string exportFile(const std::string& format, ExportedFile& file) const = 0;
 };
 
 // The host every binding forwards to; the app sets it once at start-up, before the first frame.
 void setPageHost(PageHost* host);
 
-// Calls Module.onSkylanternEvent(name) in the page, if the shell installed it ("ready", "changed").
+// Calls Module.onSkylanternEvent(name) in the page, if the shell installed it.
 void notifyPage(const std::string& event);
-
-// Hands a file to the page's download helper (Module.onSkylanternDownload(name, mime, bytes)).
-void offerDownload(const ExportedFile& file);
 
 }  // namespace sky::web

@@ -14,3 +14,15 @@ add_custom_target(skylantern_page ALL
   ${SKY_COPY_PUBLIC}
   COMMENT "Copying the page and public/ into ${CMAKE_BINARY_DIR}"
   VERBATIM)
+
+# fflate (the zip of every output file), pinned in package.json and vendored from node_modules: the page
+# loads nothing from another host.
+set(SKY_FFLATE ${CMAKE_SOURCE_DIR}/node_modules/fflate/umd/index.js)
+if(EXISTS ${SKY_FFLATE})
+  add_custom_target(skylantern_fflate ALL
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SKY_FFLATE} ${CMAKE_BINARY_DIR}/fflate.js
+    COMMENT "Vendoring fflate into ${CMAKE_BINARY_DIR}"
+    VERBATIM)
+else()
+  message(WARNING "node_modules/fflate is missing (run npm ci): the page's zip export will not work")
+endif()

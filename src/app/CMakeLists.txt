@@ -3,7 +3,7 @@
 file(GLOB SKY_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(skylantern_app ${SKY_APP_SOURCES})
 target_include_directories(skylantern_app PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(skylantern_app PRIVATE skycore sky::imgui sky_bindings)
+target_link_libraries(skylantern_app PRIVATE skycore sky_scene sky::imgui sky_bindings)
 target_compile_options(skylantern_app PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # Exceptions stay disabled (errors are values); memory grows for large models; only the browser is a target.
 target_link_options(skylantern_app PRIVATE -sENVIRONMENT=web -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2GB

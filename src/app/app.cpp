@@ -1,5 +1,7 @@
 // The skylantern web app: a GLFW window on the page's canvas (WebGL2), Dear ImGui panels over a 3D view,
-// driven by emscripten_set_main_loop. Start-up shows the built-in sample, then announces "ready" to the page.
+// driven by emscripten_set_main_loop. The pipeline runs in the page's design worker (web/worker.js); this
+// module draws the designs it sends and edits the parameters. After its first frame it tells the page
+// ("ui-ready"), which then designs the sample.
 #include <GLFW/glfw3.h>
 #include <emscripten.h>
 #include <emscripten/html5.h>
@@ -10,22 +12,16 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include "app/app_state.h"
 #include "app/page_host.h"
 #include "app/panels.h"
+#include "wasm_bindings/page_api.h"
 
 namespace sky::app {
-
-void showModel(AppState& state, ShownModel model) {
-  state.renderer.upload(model.mesh);
-  state.model = std::move(model);
-  // A new model is seen from the usual three-quarter view; "Fit to view" later keeps the user's direction.
-  const OrbitCamera fresh;
-  state.camera.yaw = fresh.yaw;
-  state.camera.pitch = fresh.pitch;
-  state.fitPending = true;
-}
 
 namespace {
 
@@ -170,12 +166,137 @@ EM_BOOL onWheel(int eventType, const EmscriptenWheelEvent* event, void* userData
 
 void ignoreGlfwScroll(GLFWwindow*, double, double) {}
 
+// The ray under the mouse, in the lantern frame.
+void mouseRay(const AppState& state, float x, float y, Eigen::Vector3f& origin, Eigen::Vector3f& direction) {
+  const Surface& surface = state.surface;
+  const Eigen::Matrix4f inverse =
+      (state.camera.projection(surface.cssWidth / surface.cssHeight) * state.camera.view()).inverse();
+  const float ndcX = 2.0f * x / surface.cssWidth - 1.0f;
+  const float ndcY = 1.0f - 2.0f * y / surface.cssHeight;
+  const Eigen::Vector4f nearPoint = inverse * Eigen::Vector4f(ndcX, ndcY, -1.0f, 1.0f);
+  const Eigen::Vector4f farPoint = inverse * Eigen::Vector4f(ndcX, ndcY, 1.0f, 1.0f);
+  origin = nearPoint.head<3>() / nearPoint.w();
+  direction = (farPoint.head<3>() / farPoint.w() - origin).normalized();
+}
+
+bool showsPieces(PanelId panel) { return panel == PanelId::Pieces; }
+bool showsLantern(PanelId panel) {
+  return panel == PanelId::Pieces || panel == PanelId::Flight || panel == PanelId::Pattern || panel == PanelId::Export;
+}
+
+// Hovering a piece in the Pieces view names it; a click (not a drag) keeps it highlighted.
+void pickPieces(AppState& state) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (!state.design || !showsPieces(state.activePanel) || io.WantCaptureMouse || io.MousePos.x == -FLT_MAX) {
+    if (!io.WantCaptureMouse) state.hoveredPiece = -1;
+    return;
+  }
+  if (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f || ImGui::IsMouseReleased(0)) {
+    Eigen::Vector3f origin, direction;
+    mouseRay(state, io.MousePos.x, io.MousePos.y, origin, direction);
+    state.hoveredPiece = pickPiece(*state.design, origin, direction);
+  }
+  if (ImGui::IsMouseReleased(0) && io.MouseDragMaxDistanceSqr[0] < 16.0f) state.selectedPiece = state.hoveredPiece;
+}
+
+// The cut plane: the design's, or the one the Cut panel's slider is dragging to.
+void cutPlane(const AppState& state, Eigen::Vector3f& normal, float& offset) {
+  const nlohmann::json& cut = state.design->scene.header["cut"];
+  normal = Eigen::Vector3f(cut["normal"][0].get<float>(), cut["normal"][1].get<float>(), cut["normal"][2].get<float>());
+  offset = cut["offset"].get<float>();
+  const CutParams& params = state.params.cut;
+  if (!params.heightFraction) return;
+  const double tilt = params.tiltDegrees * M_PI / 180.0, azimuth = params.tiltAzimuthDegrees * M_PI / 180.0;
+  normal = Eigen::Vector3f(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), std::cos(tilt));
+  const Eigen::Vector3f centre = 0.5f * (state.design->boxMin + state.design->boxMax);
+  offset = normal.dot(Eigen::Vector3f(centre.x(), centre.y(), static_cast<float>(*params.heightFraction)));
+}
+
+void addLine(std::vector<float>& ends, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& colour) {
+  ends.insert(ends.end(), {a.x(), a.y(), a.z(), colour.x(), colour.y(), colour.z(), b.x(), b.y(), b.z(), colour.x(),
+                           colour.y(), colour.z()});
+}
+
+// Uploads what the open panel shows when it changed: the input (Model), the input with the part below the
+// plane greyed and the plane as a grid (Cut), the optimized surface coloured by distance or the cut input
+// (Shape), the pieces each in its colour (Pieces) or the lantern in paper colour (later panels), with seams.
+void updateScene(AppState& state) {
+  if (!state.design) return;
+  const ShownDesign& design = *state.design;
+  const web::DesignScene& scene = design.scene;
+  const PanelId panel = state.activePanel;
+  const Eigen::Vector3f paper = state.style.paperColour;
+  Eigen::Vector3f normal;
+  float offset = 0;
+  cutPlane(state, normal, offset);
+  char key[256];
+  std::snprintf(key, sizeof key, "%d|%d|%d|%d|%.3f,%.3f,%.3f|%.4f,%.4f,%.4f,%.5f", static_cast<int>(panel), state.showOriginal,
+                showsPieces(panel) ? state.hoveredPiece : -2, showsPieces(panel) ? state.selectedPiece : -2, paper.x(),
+                paper.y(), paper.z(), panel == PanelId::Cut ? normal.x() : 0.f, panel == PanelId::Cut ? normal.y() : 0.f,
+                panel == PanelId::Cut ? normal.z() : 0.f, panel == PanelId::Cut ? offset : 0.f);
+  if (state.uploaded == key) return;
+  state.uploaded = key;
+  std::vector<float> lines;
+  auto constant = [](const Eigen::Vector3f& colour) { return [colour](int, int) { return colour; }; };
+  if (panel == PanelId::Model) {
+    state.renderer.upload(scene.input.positions, scene.input.triangles, constant(paper));
+  } else if (panel == PanelId::Cut) {
+    const Eigen::Vector3f below(0.35f, 0.38f, 0.45f);
+    const web::SceneMesh& input = scene.input;
+    state.renderer.upload(input.positions, input.triangles, [&](int triangle, int) {
+      Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const int v = input.triangles[3 * triangle + k];
+        centroid += Eigen::Vector3f(input.positions[3 * v], input.positions[3 * v + 1], input.positions[3 * v + 2]) / 3.0f;
+      }
+      return normal.dot(centroid) < offset ? below : paper;
+    });
+    // The plane as a grid a little wider than the model.
+    const Eigen::Vector3f centre = 0.5f * (design.boxMin + design.boxMax);
+    const Eigen::Vector3f onPlane = centre - (normal.dot(centre) - offset) * normal;
+    Eigen::Vector3f u = normal.cross(Eigen::Vector3f::UnitY());
+    if (u.norm() < 1e-3f) u = normal.cross(Eigen::Vector3f::UnitX());
+    u.normalize();
+    const Eigen::Vector3f v = normal.cross(u).normalized();
+    const float half = 0.65f * (design.boxMax - design.boxMin).head<2>().maxCoeff() + 0.05f;
+    const Eigen::Vector3f colour(0.45f, 0.85f, 1.0f);
+    for (int i = -4; i <= 4; ++i) {
+      const float t = half * i / 4.0f;
+      addLine(lines, onPlane + t * u - half * v, onPlane + t * u + half * v, colour);
+      addLine(lines, onPlane - half * u + t * v, onPlane + half * u + t * v, colour);
+    }
+  } else if (panel == PanelId::Shape) {
+    if (state.showOriginal || scene.optimized.triangleCount() == 0) {
+      state.renderer.upload(scene.cut.positions, scene.cut.triangles, constant(paper));
+    } else {
+      const float largest = std::max(static_cast<float>(scene.header.value("distance_max_mm", 0.0)), 1e-6f);
+      state.renderer.upload(scene.optimized.positions, scene.optimized.triangles, [&](int, int vertex) {
+        const float distance = vertex < static_cast<int>(scene.distanceMm.size()) ? scene.distanceMm[vertex] : 0.0f;
+        return distanceColour(distance / largest);
+      });
+    }
+  } else {
+    const int highlighted = state.hoveredPiece >= 0 ? state.hoveredPiece : state.selectedPiece;
+    state.renderer.upload(scene.developable.positions, scene.developable.triangles, [&](int triangle, int) {
+      const int piece = triangle < static_cast<int>(scene.pieceOfTriangle.size()) ? scene.pieceOfTriangle[triangle] : 0;
+      if (!showsPieces(panel)) return paper;
+      Eigen::Vector3f colour = pieceColour(piece);
+      if (highlighted >= 0 && piece != highlighted) colour *= 0.5f;
+      return colour;
+    });
+    lines = design.seamEnds;
+  }
+  state.lines.upload(lines);
+}
+
 void handlePanelRequests(AppState& state, const PanelRequests& requests) {
   if (requests.openFile) web::notifyPage("open-file");
   if (requests.fitView) state.fitPending = true;
-  if (requests.saveReport && state.model) {
-    const std::string text = state.model->reportJson.dump(2);
-    web::offerDownload(web::ExportedFile{"report.json", "application/json", web::Bytes(text.begin(), text.end())});
+  if (!requests.download.empty()) web::notifyPage("download:" + requests.download);
+  if (requests.cancel) web::notifyPage("cancel");
+  if (state.runRequested) {
+    state.runRequested = false;
+    web::notifyPage("run");
   }
 }
 
@@ -192,18 +313,22 @@ void frame(void* userData) {
 
   PanelRequests requests;
   PanelTrace trace;
-  PanelColumn column;
-  drawModelPanel(state.model, requests, column, trace);
-  drawViewPanel(state.style, requests, column, trace);
-  drawErrorBox(state.status, state.errorBoxOpen, trace);
-  drawStatusLine(state.status, state.model, trace);
+  drawPanels(state, requests, trace);
+  drawFlatViews(state, trace);
+  drawErrorBox(state, trace);
+  drawStatusLine(state, requests, trace);
   state.lastFrame = std::move(trace);
   handleMouse(state);
+  pickPieces(state);
   handlePanelRequests(state, requests);
-  if (state.fitPending && state.model) {
-    fitToView(state.camera, boundingBox(state.model->mesh), state.surface.cssWidth / state.surface.cssHeight);
+  if (state.fitPending && state.design) {
+    BoundingBox box;
+    box.min = state.design->boxMin.cast<double>();
+    box.max = state.design->boxMax.cast<double>();
+    fitToView(state.camera, box, state.surface.cssWidth / state.surface.cssHeight);
     state.fitPending = false;
   }
+  updateScene(state);
   ImGui::Render();
 
   const Surface& surface = state.surface;
@@ -211,13 +336,15 @@ void frame(void* userData) {
   const Eigen::Vector3f& background = state.style.backgroundColour;
   glClearColor(background.x(), background.y(), background.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  state.renderer.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style);
+  if (state.design) {
+    state.renderer.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style);
+    state.lines.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight);
+  }
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
-  // After a frame with the sample drawn, or with the reason there is none.
   if (!state.readyAnnounced) {
     state.readyAnnounced = true;
-    web::notifyPage(state.model ? "ready" : "error:" + state.status.error);
+    web::notifyPage("ui-ready");
   }
 }
 
@@ -255,19 +382,10 @@ int main() {
   ImGui_ImplOpenGL3_Init("#version 300 es");
 
   std::string message;
-  if (!state->renderer.create(message)) {
+  if (!state->renderer.create(message) || !state->lines.create(message)) {
     sky::web::notifyPage("error:" + message);
     return 1;
   }
-  sky::Result<ShownModel> sample = loadSample("classic");
-  if (sample) {
-    showModel(*state, std::move(*sample));
-    state->status = JobStatus{"classic", Stage::Done, 1.0, {}};
-  } else {
-    state->status = JobStatus{"classic", Stage::Error, 0.0, sample.error().message};
-    state->errorBoxOpen = true;
-  }
-
   sky::web::setPageHost(new AppPageHost(*state));
   emscripten_set_wheel_callback(kCanvas, state, EM_TRUE, onWheel);
   emscripten_set_touchstart_callback(kCanvas, state, EM_TRUE, onTouch);

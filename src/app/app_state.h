@@ -1,28 +1,32 @@
-// Everything the running app holds, in one struct: the model shown, where the current job stands, the view.
-// The parameters of each stage will live here as the core's own <Stage>Params structs, which the panels edit
-// in place (immediate mode: no copy of UI state beside them).
+// Everything the running app holds, in one struct: the parameters the panels edit (the core's DesignParams
+// itself: immediate mode, no copy of UI state beside it), the design shown, where the current job stands,
+// the view.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
-#include "app/model.h"
+#include "app/design_view.h"
 #include "app/viewer.h"
+#include "core/params.h"
 
 struct GLFWwindow;
 
 namespace sky::app {
 
-enum class Stage { Idle, Loading, Done, Error };
-
-// What the page reads through skylantern.state(); `file` is the file of the latest job, which is not the
-// model shown when that job failed (a failed load keeps the previous model).
+// What the worker is doing, as the page reports it (web/shell.js owns the jobs). `file` is the file of the
+// latest job, which is not the design shown when that job failed (a failed job keeps the previous design).
 struct JobStatus {
   std::string file;
-  Stage stage = Stage::Idle;
+  std::string stage = "idle";  // a pipeline stage while running; "done" or "error" at the end
   double progress = 0.0;
   std::string error;
+  bool running = false;
 };
+
+// The stage panels, in the order of the pipeline; the open one decides what the 3D view shows.
+enum class PanelId { Model, Cut, Shape, Pieces, Flight, Pattern, Export };
+constexpr int kPanelCount = 7;
 
 // The touch gesture in progress: one finger orbits, two pinch to zoom and move together to pan.
 struct TouchGesture {
@@ -53,31 +57,47 @@ struct Surface {
   float fontPixelRatio = 0.0f;  // the ratio the font atlas was built for
 };
 
-// What the panels drew in the last frame: each panel's rectangle (CSS pixels), its buttons' rectangles and
-// the text of its rows, as {"Model": {"rect": [x, y, width, height], "widgets": {"Save report": [x, y, w, h]},
-// "rows": {"vertices": "3362", …}}, …}. ImGui draws into the
-// canvas, so this is how the page (and the browser tests) can read what a person sees and where.
+// What the panels drew in the last frame: each panel's rectangle (CSS pixels), its widgets' rectangles and
+// the text of its rows, as {"Model": {"rect": [x, y, width, height], "widgets": {"Open model...": [x, y, w, h]},
+// "rows": {"vertices": "3362", …}}, …}. ImGui draws into the canvas, so this is how the page (and the browser
+// tests) can read what a person sees and where.
 struct PanelTrace {
   nlohmann::json panels = nlohmann::json::object();
 };
 
+// A 2D view's pan and zoom: screen = origin + zoom · (sheet mm), fitted again when `fit` is set.
+struct FlatView {
+  float zoom = 1.0f;
+  float originX = 0.0f;
+  float originY = 0.0f;
+  bool fit = true;
+};
+
 struct AppState {
   GLFWwindow* window = nullptr;
-  std::optional<ShownModel> model;
+  DesignParams params;
+  std::optional<ShownDesign> design;
   JobStatus status;
+  PanelId activePanel = PanelId::Export;
+  bool errorBoxOpen = false;
+  std::string errorBoxFor;       // the error the box shows; a new one reopens it
+  bool showOriginal = false;     // Shape: the cut input instead of the optimized surface
+  int hoveredPiece = -1;
+  int selectedPiece = -1;
+  int patternSheet = 0;          // Pattern: the sheet shown
+  FlatView piecesView, sheetView;
   OrbitCamera camera;
   ViewStyle style;
-  MeshRenderer renderer;
+  MeshRenderer renderer;         // the surface the active panel shows
+  LineRenderer lines;            // seams, ring, cut plane
+  std::string uploaded;          // which surface the renderer holds ("input", "cut", ...), to upload on change
   Surface surface;
   PanelTrace lastFrame;
   TouchGesture touch;
   TouchPointer touchPointer;
-  bool errorBoxOpen = false;
-  bool fitPending = false;       // frame the model on the next frame, once the canvas size is known
-  bool readyAnnounced = false;   // the page's skylantern.ready resolves after the first frame with a model
+  bool fitPending = false;       // frame the design on the next frame, once the canvas size is known
+  bool readyAnnounced = false;   // "ui-ready" goes to the page after the first frame
+  bool runRequested = false;     // a panel changed a parameter: the page starts a design
 };
-
-// Shows a freshly loaded model: uploads it and frames it. The previous model stays until this is called.
-void showModel(AppState& state, ShownModel model);
 
 }  // namespace sky::app

@@ -5,62 +5,62 @@ namespace sky::app {
 
 using nlohmann::json;
 
-const char* stageName(Stage stage) {
-  switch (stage) {
-    case Stage::Idle: return "idle";
-    case Stage::Loading: return "loading";
-    case Stage::Done: return "done";
-    case Stage::Error: return "error";
-  }
-  return "idle";
+namespace {
+
+std::string answer(const std::optional<Error>& error) {
+  return error ? json{{"ok", false}, {"error", error->message}}.dump() : json{{"ok", true}}.dump();
 }
 
-void AppPageHost::beginLoad(const std::string& fileName) {
-  state_.status = JobStatus{fileName, Stage::Loading, 0.0, {}};
-  state_.errorBoxOpen = false;
-}
+}  // namespace
 
-std::string AppPageHost::load(web::LoadRequest request) {
-  state_.status = JobStatus{request.fileName, Stage::Loading, 0.0, {}};
-  Result<ShownModel> loaded = loadModel(request);
-  if (!loaded) {
-    state_.status = JobStatus{request.fileName, Stage::Error, 0.0, loaded.error().message};
+void AppPageHost::setJob(const std::string& jobJson) {
+  const json job = json::parse(jobJson, nullptr, false);
+  if (!job.is_object()) return;
+  JobStatus& status = state_.status;
+  status.file = job.value("file", json()).is_string() ? job["file"].get<std::string>() : "";
+  status.stage = job.value("stage", std::string("idle"));
+  status.progress = job.value("progress", 0.0);
+  status.error = job.value("error", json()).is_string() ? job["error"].get<std::string>() : "";
+  status.running = job.value("running", false);
+  // A new error opens the box again; the same one, once dismissed, stays dismissed.
+  if (!status.running && !status.error.empty() && status.error + status.file != state_.errorBoxFor) {
     state_.errorBoxOpen = true;
-    return json{{"ok", false}, {"error", loaded.error().message}}.dump();
+    state_.errorBoxFor = status.error + status.file;
   }
-  const json report = loaded->reportJson;
-  showModel(state_, std::move(*loaded));
-  state_.status = JobStatus{request.fileName, Stage::Done, 1.0, {}};
-  state_.errorBoxOpen = false;
-  return json{{"ok", true}, {"report", report}}.dump();
+  if (status.running || status.stage == "done") {
+    state_.errorBoxOpen = false;
+    state_.errorBoxFor.clear();
+  }
 }
 
-std::string AppPageHost::state() const {
-  const JobStatus& status = state_.status;
-  json answer;
-  answer["file"] = status.file.empty() ? json(nullptr) : json(status.file);
-  answer["stage"] = stageName(status.stage);
-  answer["progress"] = status.progress;
-  answer["error"] = status.error.empty() ? json(nullptr) : json(status.error);
-  return answer.dump();
+std::string AppPageHost::showDesign(web::Bytes scene, const std::string& reportJson) {
+  Result<ShownDesign> shown = shownDesign(std::move(scene), reportJson);
+  if (!shown) return answer(shown.error());
+  const bool newModel = !state_.design || state_.design->fileName != shown->fileName;
+  state_.design = std::move(*shown);
+  state_.uploaded.clear();
+  state_.sheetView.fit = true;
+  state_.piecesView.fit = true;
+  state_.hoveredPiece = state_.selectedPiece = -1;
+  if (newModel) {
+    // A new model is seen from the usual three-quarter view; "Fit to view" later keeps the user's direction.
+    const OrbitCamera fresh;
+    state_.camera.yaw = fresh.yaw;
+    state_.camera.pitch = fresh.pitch;
+    state_.fitPending = true;
+    state_.patternSheet = 0;
+  }
+  return answer(std::nullopt);
 }
 
-std::string AppPageHost::report() const { return state_.model ? state_.model->reportJson.dump() : "null"; }
+std::string AppPageHost::params() const { return paramsToJson(state_.params).dump(); }
+
+std::string AppPageHost::setParams(const std::string& objectJson) {
+  const json object = json::parse(objectJson, nullptr, false);
+  if (object.is_discarded()) return answer(badArgument("setParams takes an object of {name: value}"));
+  return answer(setParamsFromJson(state_.params, object));
+}
 
 std::string AppPageHost::panels() const { return state_.lastFrame.panels.dump(); }
-
-std::string AppPageHost::exportFile(const std::string& format, web::ExportedFile& file) const {
-  if (format != "report") {
-    return json{{"ok", false},
-                {"error", "cannot export '" + format + "' yet: this build exports only 'report' (the intake report)"}}
-        .dump();
-  }
-  if (!state_.model) return json{{"ok", false}, {"error", "there is no model to report on yet"}}.dump();
-  const std::string text = state_.model->reportJson.dump(2);
-  file.fileName = "report.json";
-  file.mimeType = "application/json";
-  file.bytes.assign(text.begin(), text.end());
-  return json{{"ok", true}}.dump();
-}
 
 }  // namespace sky::app

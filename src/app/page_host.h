@@ -1,5 +1,6 @@
-// The app's side of the page API (wasm_bindings/page_api.h): loads into the app state, and answers state()
-// and report() from it. A failed load records its error and leaves the model shown as it was.
+// The app's side of the page API (wasm_bindings/page_api.h): takes the job's state and finished designs
+// from the shell, and answers params(), setParams() and panels() from the app state. A design that cannot be
+// shown leaves the previous one on screen.
 #pragma once
 #include "app/app_state.h"
 #include "wasm_bindings/page_api.h"
@@ -9,17 +10,14 @@ namespace sky::app {
 class AppPageHost final : public web::PageHost {
  public:
   explicit AppPageHost(AppState& state) : state_(state) {}
-  void beginLoad(const std::string& fileName) override;
-  std::string load(web::LoadRequest request) override;
-  std::string state() const override;
-  std::string report() const override;
+  void setJob(const std::string& jobJson) override;
+  std::string showDesign(web::Bytes scene, const std::string& reportJson) override;
+  std::string params() const override;
+  std::string setParams(const std::string& objectJson) override;
   std::string panels() const override;
-  std::string exportFile(const std::string& format, web::ExportedFile& file) const override;
 
  private:
   AppState& state_;
 };
-
-const char* stageName(Stage stage);
 
 }  // namespace sky::app

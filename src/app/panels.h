@@ -1,34 +1,36 @@
-// The ImGui panels. Each draws a value the app already holds and returns whether the user changed it;
-// later stages add one function each (Cut, Shape, Pieces, Flight, Pattern, Export) drawing the core's
-// <Stage>Params in place, and the main loop re-runs the pipeline when one returns true.
+// The ImGui panels, one per stage in the order of the pipeline (Model → Cut → Shape → Pieces → Flight →
+// Pattern → Export), each drawing its part of the core's DesignParams in place and returning true when the
+// user changed a parameter (the main loop then asks the page for a new design); the open panel decides what
+// the 3D view shows. Also the View panel, the 2D views, the status line and the error box.
 #pragma once
 #include "app/app_state.h"
 
 namespace sky::app {
 
-// What the page's "Open model" and the panels' buttons ask the main loop to do.
+// What the panels' buttons ask the main loop (or the page) to do.
 struct PanelRequests {
   bool openFile = false;
   bool fitView = false;
-  bool saveReport = false;
+  bool cancel = false;
+  std::string download;  // an export format: "pdf", "svg:2", "zip", ...
 };
 
-// The stage panels stack in a column down the left edge, each as tall as its content; collapsing one
-// moves the ones below it up.
+// The panels stack in a column down the left edge, each as tall as its content; only the open stage panel
+// is expanded, so opening one collapses the others and the ones below move up.
 struct PanelColumn {
   float left = 10.0f;
   float nextTop = 10.0f;
-  float width = 300.0f;
+  float width = 310.0f;
 };
 
-// "Model": the intake report of the model shown (read only: file, format, counts, topology, up, box).
-void drawModelPanel(const std::optional<ShownModel>& model, PanelRequests& requests, PanelColumn& column,
-                    PanelTrace& trace);
-// "View": how the 3D view draws; true when a style changed.
-bool drawViewPanel(ViewStyle& style, PanelRequests& requests, PanelColumn& column, PanelTrace& trace);
-// The status line along the bottom: the job's stage and file.
-void drawStatusLine(const JobStatus& status, const std::optional<ShownModel>& model, PanelTrace& trace);
-// A load error in words, until dismissed; the previous model stays on screen behind it.
-void drawErrorBox(const JobStatus& status, bool& open, PanelTrace& trace);
+// Every stage panel and the View panel, top to bottom; true when a parameter changed.
+bool drawPanels(AppState& state, PanelRequests& requests, PanelTrace& trace);
+// The flattened pieces (Pieces) or the sheets and pages (Pattern) in a window right of the column.
+void drawFlatViews(AppState& state, PanelTrace& trace);
+// The status line along the bottom: what the job is doing (a progress bar and Cancel while it runs), what
+// to do next, or what is wrong.
+void drawStatusLine(const AppState& state, PanelRequests& requests, PanelTrace& trace);
+// The last job's error in words, until dismissed; the previous design stays on screen behind it.
+void drawErrorBox(AppState& state, PanelTrace& trace);
 
 }  // namespace sky::app

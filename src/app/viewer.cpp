@@ -16,12 +16,15 @@ const char* kVertexShader = R"(#version 300 es
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec3 barycentric;
+layout(location = 3) in vec3 colour;
 uniform mat4 viewProjection;
 out vec3 worldPosition;
 out vec3 worldNormal;
 out vec3 edgeCoordinates;
+out vec3 paperColour;
 void main() {
   worldPosition = position;
+  paperColour = colour;
   worldNormal = normal;
   edgeCoordinates = barycentric;
   gl_Position = viewProjection * vec4(position, 1.0);
@@ -36,8 +39,8 @@ precision highp float;
 in vec3 worldPosition;
 in vec3 worldNormal;
 in vec3 edgeCoordinates;
+in vec3 paperColour;
 uniform vec3 eye;
-uniform vec3 paperColour;
 uniform float showEdges;
 out vec4 fragmentColour;
 void main() {
@@ -173,15 +176,14 @@ bool MeshRenderer::create(std::string& message) {
   }
   viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
   eyeLocation_ = glGetUniformLocation(program_, "eye");
-  colourLocation_ = glGetUniformLocation(program_, "paperColour");
   edgesLocation_ = glGetUniformLocation(program_, "showEdges");
 
   glGenVertexArrays(1, &vertexArray_);
   glGenBuffers(1, &vertexBuffer_);
   glBindVertexArray(vertexArray_);
   glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
-  constexpr GLsizei stride = 9 * sizeof(float);
-  for (GLuint attribute = 0; attribute < 3; ++attribute) {
+  constexpr GLsizei stride = 12 * sizeof(float);
+  for (GLuint attribute = 0; attribute < 4; ++attribute) {
     glEnableVertexAttribArray(attribute);
     glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, stride,
                           reinterpret_cast<const void*>(static_cast<std::uintptr_t>(3 * attribute * sizeof(float))));
@@ -190,22 +192,38 @@ bool MeshRenderer::create(std::string& message) {
   return true;
 }
 
-void MeshRenderer::upload(const Mesh& mesh) {
+void MeshRenderer::upload(const std::vector<float>& positions, const std::vector<std::int32_t>& triangles,
+                          const CornerColour& colour) {
   std::vector<float> vertices;
-  vertices.reserve(mesh.triangles.size() * 27);
+  vertices.reserve(triangles.size() * 12);
   static const float corners[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int triangle = 0; triangle < mesh.triangleCount(); ++triangle) {
-    const Eigen::Vector3f normal = triangleNormal(mesh, triangle).cast<float>();
-    for (int corner = 0; corner < 3; ++corner) {
-      const Eigen::Vector3f position = mesh.positions[mesh.triangles[triangle][corner]].cast<float>();
+  const int vertexTotal = static_cast<int>(positions.size() / 3);
+  auto at = [&](int vertex) { return Eigen::Vector3f(positions[3 * vertex], positions[3 * vertex + 1], positions[3 * vertex + 2]); };
+  for (int triangle = 0; triangle * 3 + 2 < static_cast<int>(triangles.size()); ++triangle) {
+    const int* corner = &triangles[3 * triangle];
+    if (corner[0] < 0 || corner[1] < 0 || corner[2] < 0 || corner[0] >= vertexTotal || corner[1] >= vertexTotal ||
+        corner[2] >= vertexTotal)
+      continue;
+    const Eigen::Vector3f normal = (at(corner[1]) - at(corner[0])).cross(at(corner[2]) - at(corner[0])).normalized();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f position = at(corner[k]);
+      const Eigen::Vector3f shade = colour(triangle, corner[k]);
       vertices.insert(vertices.end(), {position.x(), position.y(), position.z(), normal.x(), normal.y(), normal.z(),
-                                       corners[corner][0], corners[corner][1], corners[corner][2]});
+                                       corners[k][0], corners[k][1], corners[k][2], shade.x(), shade.y(), shade.z()});
     }
   }
   glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
                GL_STATIC_DRAW);
-  vertexCount_ = static_cast<int>(vertices.size() / 9);
+  vertexCount_ = static_cast<int>(vertices.size() / 12);
+}
+
+void MeshRenderer::upload(const Mesh& mesh, const Eigen::Vector3f& colour) {
+  std::vector<float> positions;
+  for (const Vec3& p : mesh.positions) positions.insert(positions.end(), {float(p.x()), float(p.y()), float(p.z())});
+  std::vector<std::int32_t> triangles;
+  for (const Triangle& t : mesh.triangles) triangles.insert(triangles.end(), {t[0], t[1], t[2]});
+  upload(positions, triangles, [&](int, int) { return colour; });
 }
 
 void MeshRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight,
@@ -220,10 +238,89 @@ void MeshRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int fra
   glUseProgram(program_);
   glUniformMatrix4fv(viewProjectionLocation_, 1, GL_FALSE, viewProjection.data());  // Eigen is column-major
   glUniform3f(eyeLocation_, eye.x(), eye.y(), eye.z());
-  glUniform3f(colourLocation_, style.paperColour.x(), style.paperColour.y(), style.paperColour.z());
   glUniform1f(edgesLocation_, style.showEdges ? 1.0f : 0.0f);
   glBindVertexArray(vertexArray_);
   glDrawArrays(GL_TRIANGLES, 0, vertexCount_);
+  glBindVertexArray(0);
+  glDisable(GL_DEPTH_TEST);
+}
+
+const char* kLineVertexShader = R"(#version 300 es
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 colour;
+uniform mat4 viewProjection;
+out vec3 lineColour;
+void main() {
+  lineColour = colour;
+  gl_Position = viewProjection * vec4(position, 1.0);
+  gl_Position.z -= 0.002 * gl_Position.w;  // in front of the surface the line lies on
+}
+)";
+
+const char* kLineFragmentShader = R"(#version 300 es
+precision highp float;
+in vec3 lineColour;
+out vec4 fragmentColour;
+void main() { fragmentColour = vec4(lineColour, 1.0); }
+)";
+
+LineRenderer::~LineRenderer() {
+  if (vertexBuffer_) glDeleteBuffers(1, &vertexBuffer_);
+  if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
+  if (program_) glDeleteProgram(program_);
+}
+
+bool LineRenderer::create(std::string& message) {
+  const GLuint vertexShader = compileShader(GL_VERTEX_SHADER, kLineVertexShader, message);
+  if (!vertexShader) return false;
+  const GLuint fragmentShader = compileShader(GL_FRAGMENT_SHADER, kLineFragmentShader, message);
+  if (!fragmentShader) {
+    glDeleteShader(vertexShader);
+    return false;
+  }
+  program_ = glCreateProgram();
+  glAttachShader(program_, vertexShader);
+  glAttachShader(program_, fragmentShader);
+  glLinkProgram(program_);
+  glDeleteShader(vertexShader);
+  glDeleteShader(fragmentShader);
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program_, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) {
+    message = "line shader program did not link";
+    return false;
+  }
+  viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
+  glGenVertexArrays(1, &vertexArray_);
+  glGenBuffers(1, &vertexBuffer_);
+  glBindVertexArray(vertexArray_);
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  constexpr GLsizei stride = 6 * sizeof(float);
+  for (GLuint attribute = 0; attribute < 2; ++attribute) {
+    glEnableVertexAttribArray(attribute);
+    glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(3 * attribute * sizeof(float))));
+  }
+  glBindVertexArray(0);
+  return true;
+}
+
+void LineRenderer::upload(const std::vector<float>& ends) {
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ends.size() * sizeof(float)), ends.data(), GL_DYNAMIC_DRAW);
+  vertexCount_ = static_cast<int>(ends.size() / 6);
+}
+
+void LineRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight) const {
+  if (!program_ || vertexCount_ == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
+  const float aspect = static_cast<float>(framebufferWidth) / static_cast<float>(framebufferHeight);
+  const Eigen::Matrix4f viewProjection = camera.projection(aspect) * camera.view();
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glUseProgram(program_);
+  glUniformMatrix4fv(viewProjectionLocation_, 1, GL_FALSE, viewProjection.data());
+  glBindVertexArray(vertexArray_);
+  glDrawArrays(GL_LINES, 0, vertexCount_);
   glBindVertexArray(0);
   glDisable(GL_DEPTH_TEST);
 }

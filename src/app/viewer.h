@@ -1,11 +1,16 @@
-// The 3D view: an orbit camera around +Z (the lantern frame's up axis) and a WebGL2 renderer that draws a
-// Mesh flat-shaded with two-sided Blinn–Phong over a sky/ground hemisphere light, edges optional
-// (barycentric wireframe, after Bærentzen et al. 2006, "Single-pass wireframe rendering").
+// The 3D view: an orbit camera around +Z (the lantern frame's up axis), a WebGL2 renderer that draws a
+// mesh flat-shaded with two-sided Blinn–Phong over a sky/ground hemisphere light, coloured per corner (paper,
+// piece or distance colours), edges optional (barycentric wireframe, after Bærentzen et al. 2006,
+// "Single-pass wireframe rendering"), and a line renderer for seams, the ring and the cut plane.
 #pragma once
 #include <Eigen/Core>
 #include <GLES3/gl3.h>
 
+#include <functional>
 #include <string>
+#include <vector>
+
+#include <cstdint>
 
 #include "core/mesh.h"
 
@@ -50,7 +55,10 @@ class MeshRenderer {
   // Compiles the shaders; false (with the log in `message`) when the context refuses them.
   bool create(std::string& message);
   // Replaces what is drawn. Vertices are unshared so each face keeps its own normal: paper is flat.
-  void upload(const Mesh& mesh);
+  // positions: x y z per vertex; triangles: i j k; colour(triangle, vertex) gives each corner's colour.
+  using CornerColour = std::function<Eigen::Vector3f(int triangle, int vertex)>;
+  void upload(const std::vector<float>& positions, const std::vector<std::int32_t>& triangles, const CornerColour& colour);
+  void upload(const Mesh& mesh, const Eigen::Vector3f& colour);
   void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight, const ViewStyle& style) const;
   int triangleCount() const { return vertexCount_ / 3; }
 
@@ -60,8 +68,28 @@ class MeshRenderer {
   GLuint vertexBuffer_ = 0;
   GLint viewProjectionLocation_ = -1;
   GLint eyeLocation_ = -1;
-  GLint colourLocation_ = -1;
   GLint edgesLocation_ = -1;
+  int vertexCount_ = 0;
+};
+
+// Line segments with a colour per end, drawn a hair in front of the surface they lie on.
+class LineRenderer {
+ public:
+  LineRenderer() = default;
+  LineRenderer(const LineRenderer&) = delete;
+  LineRenderer& operator=(const LineRenderer&) = delete;
+  ~LineRenderer();
+  bool create(std::string& message);
+  // Six floats per end: x y z r g b; two ends per segment.
+  void upload(const std::vector<float>& ends);
+  void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight) const;
+  int segmentCount() const { return vertexCount_ / 2; }
+
+ private:
+  GLuint program_ = 0;
+  GLuint vertexArray_ = 0;
+  GLuint vertexBuffer_ = 0;
+  GLint viewProjectionLocation_ = -1;
   int vertexCount_ = 0;
 };
 

@@ -1,7 +1,9 @@
 // End-to-end test of the web app in headless Chromium (Debian's /usr/bin/chromium, driven by playwright-core):
 // serves build/web on 127.0.0.1, opens the page, and checks what a visitor sees and what window.skylantern
-// answers — the sample at start-up, real test meshes chosen through #file-input, a bad file that must show an
-// error and keep the model, and that the page stays on its own host with a clean console.
+// answers — the sample designed at start-up, every stage panel and its view, real test meshes chosen through
+// #file-input and designed in the worker, re-runs that reuse the cached stages, the exports, errors that keep
+// the previous design (a bad file, an impossible cut), cancelling, a page that never freezes while the
+// worker designs, and that the page stays on its own host with a clean console.
 // Run: node --test tests/browser/ (after scripts/build web). Screenshots go to test-output/.
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -26,6 +28,7 @@ const chromiumFlags = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsa
   '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update',
   '--disable-sync'];
 const viewport = { width: 1280, height: 800 };
+const referenceDir = path.join(root, 'tests/browser/reference');
 
 // Expected counts from the manifest's independent parser (welded vertices, triangles).
 function manifestEntry(file) {
@@ -107,13 +110,88 @@ async function settle(page) {
   await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
 }
 
-async function waitForStage(page, file) {
+async function waitForStage(page, file, timeout = 120000) {
   await page.waitForFunction((name) => {
     const state = window.skylantern.state();
     return state.file === name && (state.stage === 'done' || state.stage === 'error');
-  }, file, { timeout: 30000 });
+  }, file, { timeout, polling: 250 });
   await settle(page);
   return page.evaluate(() => window.skylantern.state());
+}
+
+
+// Mean absolute difference per channel of two screenshots, compared in 8 × 8 blocks (block means), so a
+// one-pixel shift of an edge counts little and a blank, black or broken canvas counts a lot.
+function blockDifference(first, second) {
+  assert.equal(first.width, second.width);
+  assert.equal(first.height, second.height);
+  const block = 8;
+  let total = 0;
+  let blocks = 0;
+  for (let top = 0; top + block <= first.height; top += block) {
+    for (let left = 0; left + block <= first.width; left += block) {
+      const sums = [0, 0, 0, 0, 0, 0];
+      for (let y = top; y < top + block; y += 2) {
+        for (let x = left; x < left + block; x += 2) {
+          const a = first.pixel(x, y);
+          const b = second.pixel(x, y);
+          for (let c = 0; c < 3; ++c) {
+            sums[c] += a[c];
+            sums[3 + c] += b[c];
+          }
+        }
+      }
+      for (let c = 0; c < 3; ++c) total += Math.abs(sums[c] - sums[3 + c]) / 16;
+      blocks += 3;
+    }
+  }
+  return total / blocks;
+}
+
+// Pixels of a colour class inside a rectangle [x, y, width, height], sampled every other pixel.
+function countPixels(image, [left, top, width, height], test) {
+  let count = 0;
+  for (let y = Math.max(0, Math.round(top)); y < Math.min(image.height, top + height); y += 2) {
+    for (let x = Math.max(0, Math.round(left)); x < Math.min(image.width, left + width); x += 2) {
+      if (test(image.pixel(x, y))) count += 1;
+    }
+  }
+  return count;
+}
+
+// A closed arch of eight unit cubes: two legs under a 3 × 1 × 2 block, +Z up. A plane at 1% of its height
+// crosses both legs (two openings, like a koala's feet); the automatic cut goes above them.
+function archObj() {
+  const filled = new Set(['0,0,0', '2,0,0', '0,0,1', '1,0,1', '2,0,1', '0,0,2', '1,0,2', '2,0,2']);
+  const vertices = new Map();
+  const lines = [];
+  const faces = [];
+  const vertex = (x, y, z) => {
+    const key = `${x},${y},${z}`;
+    if (!vertices.has(key)) {
+      vertices.set(key, vertices.size + 1);
+      lines.push(`v ${x} ${y} ${z}`);
+    }
+    return vertices.get(key);
+  };
+  // Each face of a filled cube towards an empty one, counter-clockwise seen from outside.
+  const directions = [
+    [[1, 0, 0], [[1, 0, 0], [1, 1, 0], [1, 1, 1], [1, 0, 1]]],
+    [[-1, 0, 0], [[0, 0, 0], [0, 0, 1], [0, 1, 1], [0, 1, 0]]],
+    [[0, 1, 0], [[0, 1, 0], [0, 1, 1], [1, 1, 1], [1, 1, 0]]],
+    [[0, -1, 0], [[0, 0, 0], [1, 0, 0], [1, 0, 1], [0, 0, 1]]],
+    [[0, 0, 1], [[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]],
+    [[0, 0, -1], [[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]]],
+  ];
+  for (const cell of filled) {
+    const [x, y, z] = cell.split(',').map(Number);
+    for (const [[dx, dy, dz], corners] of directions) {
+      if (filled.has(`${x + dx},${y + dy},${z + dz}`)) continue;
+      const ids = corners.map(([cx, cy, cz]) => vertex(x + cx, y + cy, z + cz));
+      faces.push(`f ${ids.join(' ')}`);
+    }
+  }
+  return [...lines, ...faces].join('\n') + '\n';
 }
 
 describe('skylantern web app', () => {
@@ -123,10 +201,35 @@ describe('skylantern web app', () => {
   let baseUrl;
   const consoleErrors = [];
   const requests = [];
+  const figures = {};
+
+  const api = (fn, arg) => page.evaluate(fn, arg);
+  const centreOf = ([left, top, width, height]) => [left + width / 2, top + height / 2];
+
+  // Opens a stage panel by clicking its title, as a person would, and waits for the view to follow.
+  async function openPanel(name) {
+    const panels = await api(() => window.skylantern.panels());
+    await page.mouse.click(...centreOf(panels[name].widgets.header));
+    await settle(page);
+    await settle(page);
+    const after = await api(() => window.skylantern.panels());
+    assert.ok(after[name].rect[3] > 40, `the ${name} panel did not open (${after[name].rect})`);
+    return after;
+  }
+
+  function watchPage(target) {
+    target.on('console', (message) => {
+      if (message.type() === 'error') consoleErrors.push(message.text());
+    });
+    target.on('pageerror', (error) => consoleErrors.push(`uncaught: ${error.message}`));
+    target.on('request', (request) => requests.push(request.url()));
+  }
 
   before(async () => {
     assert.ok(fs.existsSync(path.join(webDir, 'skylantern_app.js')),
       `${webDir}/skylantern_app.js is missing: run scripts/build web first`);
+    assert.ok(fs.existsSync(path.join(webDir, 'skylantern_core.js')),
+      `${webDir}/skylantern_core.js (the design worker's module) is missing: run scripts/build web first`);
     fs.mkdirSync(outputDir, { recursive: true });
     const port = await freePort();
     baseUrl = `http://127.0.0.1:${port}/`;
@@ -138,56 +241,68 @@ describe('skylantern web app', () => {
     browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: chromiumFlags });
     const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
     page = await context.newPage();
-    page.on('console', (message) => {
-      if (message.type() === 'error') consoleErrors.push(message.text());
-    });
-    page.on('pageerror', (error) => consoleErrors.push(`uncaught: ${error.message}`));
-    page.on('request', (request) => requests.push(request.url()));
+    watchPage(page);
   });
 
   after(async () => {
     await browser?.close();
     server?.kill();
+    fs.writeFileSync(path.join(outputDir, 'figures.json'), JSON.stringify(figures, null, 2) + '\n');
   });
 
-  test('the page loads, skylantern.ready resolves and the sample is shown', async (t) => {
+  test('the sample is designed at start-up and its lantern is shown', { timeout: 180000 }, async (t) => {
+    const started = Date.now();
     await page.goto(baseUrl);
     await page.evaluate(() => window.skylantern.ready);
     await settle(page);
-    const shownAfter = await page.evaluate(() => window.skylantern.timings.sampleShownMs);
-    t.diagnostic(`sample shown ${Math.round(shownAfter)} ms after navigation start`);
+    figures.sampleDesignedMs = await api(() => window.skylantern.timings.sampleDesignedMs);
+    figures.sampleDesignedWallMs = Date.now() - started;
+    figures.sampleLongestFrameWhileDesigningMs = await api(() => window.skylantern.timings.longestFrameWhileDesigningMs);
+    t.diagnostic(`sample designed ${Math.round(figures.sampleDesignedMs)} ms after navigation start; longest frame ` +
+      `while designing ${Math.round(figures.sampleLongestFrameWhileDesigningMs)} ms`);
 
-    const state = await page.evaluate(() => window.skylantern.state());
+    const state = await api(() => window.skylantern.state());
     assert.deepEqual(state, { file: 'classic', stage: 'done', progress: 1, error: null });
-    const report = await page.evaluate(() => window.skylantern.report());
+    const report = await api(() => window.skylantern.report());
     assert.equal(report.file, 'classic');
-    assert.equal(report.closed, true);
-    assert.equal(report.genus, 0);
-    assert.ok(report.triangles >= 4000 && report.triangles <= 10000, `sample triangles ${report.triangles}`);
+    assert.equal(report.input.closed, true);
+    assert.equal(report.input.genus, 0);
+    assert.ok(report.input.triangles >= 4000 && report.input.triangles <= 10000, `sample triangles ${report.input.triangles}`);
+    assert.ok(report.approximation.pieces >= 2, `pieces ${report.approximation.pieces}`);
+    assert.equal(report.physics.flies, true, report.physics.verdict);
+    assert.ok(report.pattern.sheets >= 1);
 
     const image = await screenshot(page, 'sample.png');
     assert.equal(image.width, viewport.width);
     assert.ok(distinctColours(image) > 200, 'the canvas looks blank');
     const centre = paperFraction(image, viewport.width / 2, viewport.height / 2, 20);
     assert.ok(centre > 0.9, `only ${(100 * centre).toFixed(0)}% of the centre is lantern-coloured`);
-    // The lantern fills a good part of the view (fit-to-view) without spilling out of it.
     const area = paperPixels(image) / (viewport.width * viewport.height);
     assert.ok(area > 0.1 && area < 0.6, `the lantern covers ${(100 * area).toFixed(0)}% of the view`);
+
+    // Against the reference picture of the finished sample (tests/browser/reference/sample.png).
+    const referenceFile = path.join(referenceDir, 'sample.png');
+    assert.ok(fs.existsSync(referenceFile), `${referenceFile} is missing`);
+    const difference = blockDifference(image, decodePng(fs.readFileSync(referenceFile)));
+    figures.sampleReferenceDifference = difference;
+    t.diagnostic(`mean block difference from the reference: ${difference.toFixed(2)} of 255`);
+    assert.ok(difference < 6, `the start-up view differs from the reference by ${difference.toFixed(2)} of 255 on average`);
   });
 
   test('the Model panel shows the sample\'s report on screen', async () => {
-    const panels = await page.evaluate(() => window.skylantern.panels());
-    const report = await page.evaluate(() => window.skylantern.report());
+    const panels = await openPanel('Model');
+    const report = await api(() => window.skylantern.report());
     const model = panels.Model;
-    assert.ok(model, 'no Model panel was drawn');
     assert.equal(model.rows.file, 'classic');
-    assert.equal(model.rows.vertices, String(report.vertices));
-    assert.equal(model.rows.triangles, String(report.triangles));
+    assert.equal(model.rows.vertices, String(report.input.vertices));
+    assert.equal(model.rows.triangles, String(report.input.triangles));
     assert.equal(model.rows.closed, 'yes');
+    assert.equal(model.rows['up used'], report.up_axis);
     const [x, y, width, height] = model.rect;
     assert.ok(x >= 0 && y >= 0 && x + width <= viewport.width && y + height <= viewport.height,
       `Model panel off screen: ${model.rect}`);
-    assert.match(panels.Status.rows.line, /classic: \d+ vertices, \d+ triangles/);
+    assert.match(panels.Status.rows.line, /classic: flies with \d+% spare lift/);
+    await screenshot(page, 'view-model.png');
   });
 
   test('the canvas is sized in device pixels and follows the window', async () => {
@@ -229,140 +344,306 @@ describe('skylantern web app', () => {
     const zoomedOut = await screenshot(page, 'zoomed-out.png');
     assert.ok(paperPixels(zoomedOut) < 0.8 * areaBefore,
       `zooming out did not shrink the lantern (${paperPixels(zoomedOut)} vs ${areaBefore} pixels)`);
+    const view = (await api(() => window.skylantern.panels())).View;
+    await page.mouse.click(...centreOf(view.widgets['Fit to view']));
+    await settle(page);
   });
 
-  test('penguin.obj chosen through #file-input shows its counts', { skip: noTestdata }, async () => {
-    const expected = manifestEntry('good/odedstein-meshes/penguin.obj');
-    await page.setInputFiles('#file-input', path.join(testdata, 'good/odedstein-meshes/penguin.obj'));
-    const state = await waitForStage(page, 'penguin.obj');
-    assert.deepEqual(state, { file: 'penguin.obj', stage: 'done', progress: 1, error: null });
-    const report = await page.evaluate(() => window.skylantern.report());
-    assert.equal(report.file, 'penguin.obj');
-    assert.equal(report.format, 'obj');
-    assert.equal(report.vertices, Number(expected.welded_vertices));
-    assert.equal(report.triangles, Number(expected.triangles));
-    assert.equal(report.components, Number(expected.components));
-    assert.equal(report.genus, Number(expected.genus));
-    assert.equal(report.closed, true);
-    assert.equal(report.manifold, true);
+  test('each stage panel shows its view', async () => {
+    // Cut: the model with the plane drawn across it (light blue grid lines).
+    let panels = await openPanel('Cut');
+    assert.match(panels.Cut.rows.height, /^\d+(\.\d)?%$/);
+    assert.equal(panels.Cut.rows.auto, 'yes');
+    let image = await screenshot(page, 'view-cut.png');
+    const planeBlue = ([red, green, blue]) => blue > 200 && green > 160 && red < 150;
+    assert.ok(countPixels(image, [330, 0, 950, 760], planeBlue) > 100, 'no cut plane drawn');
 
-    const panels = await page.evaluate(() => window.skylantern.panels());
-    assert.equal(panels.Model.rows.file, 'penguin.obj');
-    assert.equal(panels.Model.rows.vertices, expected.welded_vertices);
-    assert.equal(panels.Model.rows.triangles, expected.triangles);
-    assert.equal(panels.Model.rows.genus, expected.genus);
-    assert.equal(panels.Model.rows['up guess'], report.up_guess);
-    assert.equal(panels.Error, undefined);
+    // Shape: the optimized surface coloured by its distance from the input, with a legend.
+    panels = await openPanel('Shape');
+    assert.match(panels.Shape.rows['legend max'], /^\d+(\.\d)? mm$/);
+    image = await screenshot(page, 'view-shape.png');
+    const ramp = ([red, green, blue]) => (blue > red + 40) || (red > 150 && green > 150 && blue < 120);
+    assert.ok(countPixels(image, [400, 100, 700, 600], ramp) > 2000, 'the surface is not coloured by distance');
+    await page.mouse.click(...centreOf(panels.Shape.widgets['Show the cut input']));
+    await settle(page);
+    assert.equal((await api(() => window.skylantern.panels())).Shape.rows.showing, 'input');
+    image = await screenshot(page, 'view-shape-input.png');
+    assert.ok(paperFraction(image, 640, 400, 10) > 0.9, 'the cut input is not shown in paper colour');
+    await page.mouse.click(...centreOf(panels.Shape.widgets['Show the cut input']));
+    await settle(page);
 
-    const image = await screenshot(page, 'penguin.png');
-    assert.ok(paperFraction(image, viewport.width / 2, viewport.height / 2, 10) > 0.9,
-      'the penguin is not in the centre of the view');
+    // Pieces: each piece its colour, seams drawn, the flattened pieces beside; pointing names a piece.
+    panels = await openPanel('Pieces');
+    const flat = panels['Flattened pieces'];
+    assert.ok(flat, 'no view of the flattened pieces');
+    assert.equal(flat.rows.pieces, panels.Pieces.rows.pieces);
+    await page.mouse.move(560, 420);
+    await settle(page);
+    await page.mouse.move(562, 422);
+    await settle(page);
+    panels = await api(() => window.skylantern.panels());
+    assert.match(panels.Pieces.rows.piece || '', /^[A-Z]+\d+: \d+ x \d+ mm/, 'pointing at the lantern names no piece');
+    image = await screenshot(page, 'view-pieces.png');
+    const hues = new Set();
+    for (let y = 120; y < 700; y += 6) {
+      for (let x = 380; x < 700; x += 6) {
+        const [red, green, blue] = image.pixel(x, y);
+        if (Math.max(red, green, blue) > 120) hues.add(`${red >> 5},${green >> 5},${blue >> 5}`);
+      }
+    }
+    assert.ok(hues.size > 8, `the pieces show only ${hues.size} colours`);
+
+    // Flight: the verdict and the plot of lift and weight against height.
+    panels = await openPanel('Flight');
+    assert.match(panels.Flight.rows.verdict, /flies/);
+    assert.equal(panels.Flight.rows['plot points'], '80');
+    image = await screenshot(page, 'view-flight.png');
+    const lift = ([red, green, blue]) => red > 220 && green > 120 && green < 180 && blue < 100;
+    const weight = ([red, green, blue]) => blue > 230 && green > 150 && red < 150;
+    assert.ok(countPixels(image, panels.Flight.rect, lift) > 20, 'no lift curve');
+    assert.ok(countPixels(image, panels.Flight.rect, weight) > 20, 'no weight curve');
+
+    // Pattern: the sheet with its cut lines, zoomable with the wheel.
+    panels = await openPanel('Pattern');
+    const sheets = panels.Sheets;
+    assert.ok(sheets, 'no view of the sheets');
+    assert.ok(Number(sheets.rows.segments) > 50, `sheet 1 shows ${sheets.rows.segments} segments`);
+    image = await screenshot(page, 'view-pattern.png');
+    const paperSheet = ([red, green, blue]) => red > 240 && green > 240 && blue > 230;
+    assert.ok(countPixels(image, sheets.rect, paperSheet) > 10000, 'no sheet drawn');
+    const zoomBefore = Number(sheets.rows.zoom);
+    await page.mouse.move(...centreOf(sheets.rect));
+    await page.mouse.wheel(0, -240);
+    await settle(page);
+    const zoomAfter = Number((await api(() => window.skylantern.panels())).Sheets.rows.zoom);
+    assert.ok(zoomAfter > 1.2 * zoomBefore, `the wheel did not zoom the sheet (${zoomBefore} → ${zoomAfter})`);
+    await screenshot(page, 'view-pattern-zoomed.png');
+
+    panels = await openPanel('Export');
+    assert.ok(panels.Export.widgets['PDF'] && panels.Export.widgets['SVG 1'], 'no export buttons');
+    await screenshot(page, 'view-export.png');
   });
 
-  test('Duck.glb chosen through #file-input shows its counts', { skip: noTestdata }, async () => {
-    const expected = manifestEntry('good/trimesh/Duck.glb');
-    await page.setInputFiles('#file-input', path.join(testdata, 'good/trimesh/Duck.glb'));
-    const state = await waitForStage(page, 'Duck.glb');
-    assert.equal(state.stage, 'done', state.error);
-    const report = await page.evaluate(() => window.skylantern.report());
-    assert.equal(report.format, 'glb');
-    assert.equal(report.vertices, Number(expected.welded_vertices));
-    assert.equal(report.triangles, Number(expected.triangles));
-    assert.equal(report.closed, true);
-    assert.equal(report.up_guess, '+y');  // glTF is +Y up by specification
-    const panels = await page.evaluate(() => window.skylantern.panels());
-    assert.equal(panels.Model.rows.file, 'Duck.glb');
-    assert.equal(panels.Model.rows.vertices, expected.welded_vertices);
-    assert.equal(panels.Model.rows.triangles, expected.triangles);
-    const image = await screenshot(page, 'duck.png');
-    assert.ok(paperFraction(image, viewport.width / 2, viewport.height / 2, 10) > 0.9,
-      'the duck is not in the centre of the view');
+  test('exports: PDF, SVG, DXF, OBJ, JSON and a zip of everything', async () => {
+    const heads = await api(() => {
+      const text = (bytes, count) => new TextDecoder().decode(bytes.slice(0, count));
+      const { exportFile } = window.skylantern;
+      return {
+        pdf: text(exportFile('pdf'), 5),
+        svg: text(exportFile('svg'), 5),
+        svg2: text(exportFile('svg:2'), 5),
+        dxf: text(exportFile('dxf'), 120),
+        obj: new TextDecoder().decode(exportFile('obj')).includes('\no '),
+        optimized: new TextDecoder().decode(exportFile('optimized-obj')).includes('\nv '),
+        report: JSON.parse(new TextDecoder().decode(exportFile('report'))).model,
+        pattern: JSON.parse(new TextDecoder().decode(exportFile('pattern'))).units,
+        zip: Array.from(exportFile('zip').slice(0, 4)),
+      };
+    });
+    assert.equal(heads.pdf, '%PDF-');
+    assert.ok(heads.svg.startsWith('<?xml') || heads.svg.startsWith('<svg'), heads.svg);
+    assert.ok(heads.svg2.startsWith('<?xml') || heads.svg2.startsWith('<svg'), heads.svg2);
+    assert.match(heads.dxf, /SECTION/);
+    assert.equal(heads.obj, true);
+    assert.equal(heads.optimized, true);
+    assert.equal(heads.report, 'classic');
+    assert.equal(heads.pattern, 'mm');
+    assert.deepEqual(heads.zip, [0x50, 0x4b, 0x03, 0x04]);
+    const refusal = await api(() => {
+      try {
+        window.skylantern.exportFile('png');
+        return 'exported';
+      } catch (error) {
+        return error.message;
+      }
+    });
+    assert.match(refusal, /cannot export 'png'/);
+
+    const [pdf] = await Promise.all([page.waitForEvent('download'), api(() => window.skylantern.download('pdf'))]);
+    assert.equal(pdf.suggestedFilename(), 'pattern.pdf');
+    assert.equal(fs.readFileSync(await pdf.path()).subarray(0, 5).toString(), '%PDF-');
+    const exportPanel = (await api(() => window.skylantern.panels())).Export;
+    const [zip] = await Promise.all([page.waitForEvent('download'),
+      page.mouse.click(...centreOf(exportPanel.widgets['Everything (.zip)']))]);
+    assert.match(zip.suggestedFilename(), /\.zip$/);
+    const zipBytes = fs.readFileSync(await zip.path());
+    assert.ok(zipBytes.includes(Buffer.from('pattern.pdf')) && zipBytes.includes(Buffer.from('sheet-1.svg')));
   });
 
-  test('an empty .obj shows an error in words and keeps the previous model', { skip: noTestdata }, async () => {
-    const before = await page.evaluate(() => window.skylantern.report());
+  test('a layout change re-runs only the later stages; a new cut re-runs from the cut', { timeout: 180000 }, async (t) => {
+    const stagesOf = (report) => Object.fromEntries(report.timings.stages.map((stage) => [stage.stage, stage.cached]));
+    // The printer's page touches only the layout.
+    let report = await api(() => window.skylantern.setParams({ page: 'letter' }));
+    let cached = stagesOf(report);
+    t.diagnostic(`page: ${JSON.stringify(cached)}`);
+    for (const stage of ['read', 'intake', 'prepare', 'cut', 'ring', 'fairing', 'physics', 'pieces', 'physics-built']) {
+      assert.equal(cached[stage], true, `${stage} ran again for a new page size`);
+    }
+    assert.equal(cached.layout, false);
+    assert.deepEqual([...report.pattern.page_mm].sort((a, b) => a - b), [215.9, 279.4]);  // landscape when fewer pages
+
+    // Tab width: the pieces are fitted to the sheet with their tabs, so the core keys them on it too.
+    report = await api(() => window.skylantern.setParams({ tabMm: 10 }));
+    cached = stagesOf(report);
+    t.diagnostic(`tabMm: ${JSON.stringify(cached)}`);
+    for (const stage of ['read', 'intake', 'prepare', 'cut', 'ring', 'fairing', 'physics']) {
+      assert.equal(cached[stage], true, `${stage} ran again for a new tab width`);
+    }
+    assert.equal(cached.layout, false);
+    assert.equal(report.parameters.tabMm, 10);
+
+    report = await api(() => window.skylantern.setParams({ cut: 0.3 }));
+    cached = stagesOf(report);
+    t.diagnostic(`cut: ${JSON.stringify(cached)}`);
+    for (const stage of ['read', 'intake', 'prepare']) assert.equal(cached[stage], true, `${stage} ran again for a new cut`);
+    for (const stage of ['cut', 'ring', 'fairing', 'physics', 'pieces', 'layout']) {
+      assert.equal(cached[stage], false, `${stage} was reused after the cut moved`);
+    }
+    assert.equal(report.cut.height_fraction, 0.3);
+    assert.equal((await api(() => window.skylantern.params())).cut, 0.3);
+    const panels = await api(() => window.skylantern.panels());
+    assert.equal(panels.Cut.rows.height, '30.0%');
+  });
+
+  test('cancel ends the design in progress and keeps the previous design', { timeout: 180000 }, async () => {
+    const before = await api(() => window.skylantern.report());
+    // A finer working resolution re-runs every stage from prepare: long enough to cancel by hand.
+    await api(() => { window.skylantern.setParams({ cut: 'auto', page: 'a4', tabMm: 8, resolution: 80000 }); });
+    await page.waitForFunction(() => ['cut', 'ring', 'fairing'].includes(window.skylantern.state().stage), null,
+      { timeout: 60000, polling: 50 });
+    await settle(page);
+    const panels = await api(() => window.skylantern.panels());
+    assert.ok(panels.Status.widgets.Cancel, 'no Cancel button while designing');
+    await screenshot(page, 'designing.png');
+    await page.mouse.click(...centreOf(panels.Status.widgets.Cancel));
+    await settle(page);
+    const state = await api(() => window.skylantern.state());
+    assert.equal(state.stage, 'error');
+    assert.match(state.error, /^Cancelled/);
+    assert.deepEqual(await api(() => window.skylantern.report()), before);
+    // The restarted worker designs again on request.
+    const report = await api(() => window.skylantern.setParams({ resolution: 20000 }));
+    assert.equal(report.cut.automatic, true);
+    assert.equal((await api(() => window.skylantern.state())).stage, 'done');
+  });
+
+  test('an impossible cut shows what to try and keeps the previous design', { timeout: 120000 }, async () => {
+    const before = await api(() => window.skylantern.report());
+    const failure = await api((text) => {
+      window.skylantern.setParams({ up: '+z', cut: 0.01 });
+      return window.skylantern.load('arch.obj', new TextEncoder().encode(text)).then(() => 'designed', (error) => error.message);
+    }, archObj());
+    const state = await api(() => window.skylantern.state());
+    assert.equal(state.stage, 'error');
+    assert.equal(state.file, 'arch.obj');
+    assert.equal(failure, state.error);
+    assert.match(state.error, /opening/);
+    assert.match(state.error, /tr(y|ies)|above|height/);
+    assert.deepEqual(await api(() => window.skylantern.report()), before);
+    await settle(page);
+    const panels = await api(() => window.skylantern.panels());
+    assert.equal(panels.Error.rows.message, state.error);
+    assert.match(panels.Status.rows.line, /arch\.obj.*Still showing classic/);
+    await screenshot(page, 'impossible-cut.png');
+    await api(() => { window.skylantern.setParams({ up: 'auto', cut: 'auto' }); });
+  });
+
+  test('a lantern too heavy to fly says so and what to try', { timeout: 180000 }, async () => {
+    await api(() => window.skylantern.load('cube.obj', new TextEncoder().encode(
+      'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n' +
+      'f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n')).catch(() => null));
+    const report = await api(() => window.skylantern.setParams({ height: 300, paperGsm: 200 }).catch((error) => error.message));
+    assert.equal(typeof report, 'object', `the heavy design failed: ${report}`);
+    assert.equal(report.physics.flies, false);
+    assert.match(report.physics.verdict, /cannot fly/);
+    await settle(page);
+    const panels = await openPanel('Flight');
+    assert.match(panels.Flight.rows.verdict, /cannot fly.*(try|use|lighter|larger)/);
+    assert.equal(panels.Flight.rows.flies, 'no');
+    assert.match(panels.Status.rows.line, /cannot fly/);
+    await screenshot(page, 'cannot-fly.png');
+    await api(() => window.skylantern.setParams({ height: 'auto', paperGsm: 16 }).catch(() => null));
+  });
+
+  test('skylantern.load resolves with the report, or rejects with the message', { timeout: 180000 }, async () => {
+    const before = await api(() => window.skylantern.report());
+    const failure = await api(() =>
+      window.skylantern.load('nothing.obj', new Uint8Array(0)).then(() => 'resolved', (error) => error.message));
+    const state = await api(() => window.skylantern.state());
+    assert.equal(state.stage, 'error');
+    assert.equal(failure, state.error);
+    assert.match(failure, /empty/);
+    assert.deepEqual(await api(() => window.skylantern.report()), before);
+    // The model before the bad file is still the one designed.
+    const again = await api(() => window.skylantern.run());
+    assert.equal(again.file, before.file);
+  });
+
+  for (const [label, files, name, format] of [
+    ['cube.glb', ['good/trimesh/cube.glb'], 'cube.glb', 'glb'],
+    ['Duck.glb', ['good/trimesh/Duck.glb'], 'Duck.glb', 'glb'],
+    ['BoxTextured.gltf with its .bin', ['good/assimp/BoxTextured-glTF/BoxTextured.gltf',
+      'good/assimp/BoxTextured-glTF/BoxTextured0.bin'], 'BoxTextured.gltf', 'gltf'],
+    ['penguin.obj', ['good/odedstein-meshes/penguin.obj'], 'penguin.obj', 'obj'],
+  ]) {
+    test(`${label} chosen through #file-input is designed`, { skip: noTestdata, timeout: 300000 }, async (t) => {
+      const expected = manifestEntry(files[0]);
+      await api(() => window.skylantern.resetLongestFrame());
+      const started = Date.now();
+      await page.setInputFiles('#file-input', files.map((file) => path.join(testdata, file)));
+      const state = await waitForStage(page, name, 290000);
+      const milliseconds = Date.now() - started;
+      const longest = await api(() => window.skylantern.timings.longestFrameWhileDesigningMs);
+      figures[name] = { designMs: milliseconds, longestFrameWhileDesigningMs: longest, stage: state.stage, error: state.error };
+      t.diagnostic(`${name}: ${state.stage} after ${milliseconds} ms; longest frame while designing ${Math.round(longest)} ms`);
+      await screenshot(page, `design-${name.replace(/\W+/g, '-')}.png`);
+      assert.equal(state.stage, 'done', state.error);
+      const report = await api(() => window.skylantern.report());
+      assert.equal(report.file, name);
+      assert.equal(report.input.format, format);
+      assert.equal(report.input.vertices, Number(expected.welded_vertices));
+      assert.equal(report.input.triangles, Number(expected.triangles));
+      assert.ok(report.approximation.pieces >= 1);
+      const panels = await api(() => window.skylantern.panels());
+      assert.equal(panels.Model.rows.file, name);
+      assert.equal(panels.Model.rows.vertices, expected.welded_vertices);
+      assert.equal(panels.Error, undefined);
+    });
+  }
+
+  test('an empty .obj shows an error in words and keeps the previous design', { skip: noTestdata }, async () => {
+    const before = await api(() => window.skylantern.report());
     await page.setInputFiles('#file-input', path.join(testdata, 'bad/assimp/invalid/empty.obj'));
     const state = await waitForStage(page, 'empty.obj');
     assert.equal(state.stage, 'error');
     assert.ok(typeof state.error === 'string' && state.error.length > 20, `error message: ${state.error}`);
-    assert.deepEqual(await page.evaluate(() => window.skylantern.report()), before);
-
-    const panels = await page.evaluate(() => window.skylantern.panels());
+    assert.deepEqual(await api(() => window.skylantern.report()), before);
+    const panels = await api(() => window.skylantern.panels());
     assert.ok(panels.Error, 'no error box was drawn');
     assert.equal(panels.Error.rows.message, state.error);
     assert.equal(panels.Error.rows.file, 'empty.obj');
     assert.equal(panels.Model.rows.file, before.file);
-    assert.match(panels.Status.rows.line, /empty\.obj.*still showing/);
-
+    assert.match(panels.Status.rows.line, /empty\.obj.*Still showing/);
     const image = await screenshot(page, 'empty-obj-error.png');
-    assert.ok(paperFraction(image, viewport.width / 2, viewport.height / 2, 10) > 0.9,
-      'the previous model is no longer shown');
-    // The error box's border is drawn in its red, down its left edge.
     const [x, y, , height] = panels.Error.rect;
     const edge = [-1, 0, 1, 2].map((dx) => image.pixel(Math.round(x) + dx, Math.round(y + height / 2)));
     assert.ok(edge.some(([red, green]) => red > 200 && green < 150), `error box edge colours ${edge.join(' | ')}`);
   });
 
-  test('skylantern.load resolves with the report, or rejects with the message', async () => {
-    const failure = await page.evaluate(() =>
-      window.skylantern.load('nothing.obj', new Uint8Array(0)).then(() => 'resolved', (error) => error.message));
-    const state = await page.evaluate(() => window.skylantern.state());
-    assert.equal(state.stage, 'error');
-    assert.equal(failure, state.error);
-
-    const cube = 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n' +
-      'f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n';
-    const report = await page.evaluate((text) =>
-      window.skylantern.load('cube.obj', new TextEncoder().encode(text)), cube);
-    assert.equal(report.file, 'cube.obj');
-    assert.equal(report.vertices, 8);
-    assert.equal(report.triangles, 12);
-    assert.equal(report.closed, true);
-    assert.equal(report.genus, 0);
-    assert.deepEqual(await page.evaluate(() => window.skylantern.state()),
-      { file: 'cube.obj', stage: 'done', progress: 1, error: null });
-    await settle(page);
-    assert.equal((await page.evaluate(() => window.skylantern.panels())).Error, undefined);
-  });
-
-  test('a .gltf loads with its external .bin, by API and by choosing both files', { skip: noTestdata },
-    async () => {
-      const folder = path.join(testdata, 'good/assimp/BoxTextured-glTF');
-      const expected = manifestEntry('good/assimp/BoxTextured-glTF/BoxTextured.gltf');
-      const gltf = [...fs.readFileSync(path.join(folder, 'BoxTextured.gltf'))];
-      const bin = [...fs.readFileSync(path.join(folder, 'BoxTextured0.bin'))];
-
-      const missing = await page.evaluate((bytes) => window.skylantern.load('BoxTextured.gltf', new Uint8Array(bytes))
-        .then(() => 'resolved', (error) => error.message), gltf);
-      assert.match(missing, /BoxTextured0\.bin/);
-
-      const report = await page.evaluate(([bytes, buffer]) => window.skylantern.load('BoxTextured.gltf',
-        new Uint8Array(bytes), { sidecars: { 'BoxTextured0.bin': new Uint8Array(buffer) } }), [gltf, bin]);
-      assert.equal(report.format, 'gltf');
-      assert.equal(report.vertices, Number(expected.welded_vertices));
-      assert.equal(report.triangles, Number(expected.triangles));
-      assert.equal(report.closed, true);
-
-      await page.evaluate(() => window.skylantern.load('cube.obj', new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n')));
-      await page.setInputFiles('#file-input', [path.join(folder, 'BoxTextured.gltf'), path.join(folder, 'BoxTextured0.bin')]);
-      const state = await waitForStage(page, 'BoxTextured.gltf');
-      assert.equal(state.stage, 'done', state.error);
-      const panels = await page.evaluate(() => window.skylantern.panels());
-      assert.equal(panels.Model.rows.file, 'BoxTextured.gltf');
-      assert.equal(panels.Model.rows.vertices, expected.welded_vertices);
-      await screenshot(page, 'box-gltf.png');
-    });
-
   test('the panels\' buttons work with the mouse: Save report downloads, Open model opens the chooser', async () => {
-    const centreOf = ([left, top, width, height]) => [left + width / 2, top + height / 2];
-    const model = (await page.evaluate(() => window.skylantern.panels())).Model;
+    const panels = await openPanel('Model');
+    const model = panels.Model;
     const [download] = await Promise.all([
       page.waitForEvent('download'),
       page.mouse.click(...centreOf(model.widgets['Save report'])),
     ]);
     assert.equal(download.suggestedFilename(), 'report.json');
     const saved = JSON.parse(fs.readFileSync(await download.path(), 'utf8'));
-    assert.equal(saved.file, model.rows.file);
+    assert.equal(saved.model, model.rows.file);
+    const shown = await api(() => window.skylantern.report());
+    delete shown.file;
+    delete shown.timings.stages;
+    assert.deepEqual(saved, shown);
     const [chooser] = await Promise.all([
       page.waitForEvent('filechooser'),
       page.mouse.click(...centreOf(model.widgets['Open model...'])),
@@ -371,39 +652,16 @@ describe('skylantern web app', () => {
     await chooser.setFiles([]);
   });
 
-  test('skylantern.download saves the report as a file', async () => {
-    const [download] = await Promise.all([
-      page.waitForEvent('download'),
-      page.evaluate(() => window.skylantern.download('report')),
-    ]);
-    assert.equal(download.suggestedFilename(), 'report.json');
-    const saved = JSON.parse(fs.readFileSync(await download.path(), 'utf8'));
-    assert.deepEqual(saved, await page.evaluate(() => window.skylantern.report()));
-    const refusal = await page.evaluate(() => {
-      try {
-        window.skylantern.exportFile('pdf');
-        return 'exported';
-      } catch (error) {
-        return error.message;
-      }
-    });
-    assert.match(refusal, /cannot export 'pdf'/);
-  });
-
-  test('a high-DPI screen gets a framebuffer at its pixel ratio', async () => {
+  test('a high-DPI screen gets a framebuffer at its pixel ratio', { timeout: 180000 }, async () => {
     const context = await browser.newContext({ viewport: { width: 800, height: 600 }, deviceScaleFactor: 2 });
     const sharp = await context.newPage();
-    sharp.on('console', (message) => {
-      if (message.type() === 'error') consoleErrors.push(message.text());
-    });
-    sharp.on('request', (request) => requests.push(request.url()));
+    watchPage(sharp);
     await sharp.goto(baseUrl);
     await sharp.evaluate(() => window.skylantern.ready);
     await settle(sharp);
     const size = await sharp.evaluate(() => [document.getElementById('canvas').width, document.getElementById('canvas').height]);
     assert.deepEqual(size, [1600, 1200]);
     const panels = await sharp.evaluate(() => window.skylantern.panels());
-    // Panels are laid out in CSS pixels, so they keep their size on screen.
     assert.ok(panels.Model.rect[2] > 250 && panels.Model.rect[2] < 400, `Model panel width ${panels.Model.rect[2]}`);
     const image = await screenshot(sharp, 'sample-dpr2.png');
     assert.equal(image.width, 1600);
@@ -411,14 +669,10 @@ describe('skylantern web app', () => {
     await context.close();
   });
 
-  test('touch: one finger orbits, two fingers pinch to zoom, a tap works the panels', async () => {
+  test('touch: one finger orbits, two fingers pinch to zoom, a tap works the panels', { timeout: 180000 }, async () => {
     const context = await browser.newContext({ viewport: { width: 800, height: 600 }, hasTouch: true });
     const phone = await context.newPage();
-    phone.on('console', (message) => {
-      if (message.type() === 'error') consoleErrors.push(message.text());
-    });
-    phone.on('pageerror', (error) => consoleErrors.push(`uncaught: ${error.message}`));
-    phone.on('request', (request) => requests.push(request.url()));
+    watchPage(phone);
     await phone.goto(baseUrl);
     await phone.evaluate(() => window.skylantern.ready);
     await settle(phone);
@@ -442,16 +696,14 @@ describe('skylantern web app', () => {
     }
     assert.ok(changed > 300, `a one-finger swipe changed only ${changed} sampled pixels`);
 
-    // Fingers 100 px apart spread to 160 px: the lantern should grow by about that ratio.
-    const pinch = [['touchStart', [[460, 300], [560, 300]]]];
-    for (let step = 1; step <= 6; ++step) pinch.push(['touchMove', [[460 - 5 * step, 300], [560 + 5 * step, 300]]]);
+    const pinch = [['touchStart', [[510, 300], [610, 300]]]];
+    for (let step = 1; step <= 6; ++step) pinch.push(['touchMove', [[510 - 5 * step, 300], [610 + 5 * step, 300]]]);
     pinch.push(['touchEnd', []]);
     await gesture(pinch);
     const zoomed = await screenshot(phone, 'touch-pinch.png');
     assert.ok(paperPixels(zoomed) > 1.2 * paperPixels(orbited),
       `spreading two fingers did not zoom in (${paperPixels(zoomed)} vs ${paperPixels(orbited)} lantern pixels)`);
 
-    // A tap on the View panel's "Edges" check box toggles it, and does not move the camera.
     const view = (await phone.evaluate(() => window.skylantern.panels())).View;
     assert.equal(view.rows.edges, 'yes');
     const beforeTap = await screenshot(phone, 'touch-before-tap.png');

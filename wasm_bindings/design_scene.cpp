@@ -1,0 +1,310 @@
+// Building, encoding and decoding the scene of a design (see design_scene.h).
+#include "wasm_bindings/design_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/pipeline.h"
+
+namespace sky::web {
+namespace {
+
+using nlohmann::json;
+
+SceneMesh sceneMesh(const Mesh& mesh, double divideBy = 1.0) {
+  SceneMesh out;
+  out.positions.reserve(mesh.positions.size() * 3);
+  for (const Vec3& position : mesh.positions)
+    for (int axis = 0; axis < 3; ++axis) out.positions.push_back(static_cast<float>(position[axis] / divideBy));
+  out.triangles.reserve(mesh.triangles.size() * 3);
+  for (const Triangle& triangle : mesh.triangles)
+    for (int corner : triangle) out.triangles.push_back(corner);
+  return out;
+}
+
+json vec3(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+void addSegment(std::vector<float>& segments, int sheet, SegmentKind kind, const Vec2& from, const Vec2& to) {
+  segments.insert(segments.end(), {static_cast<float>(sheet), static_cast<float>(kind), static_cast<float>(from.x() * 1000),
+                                   static_cast<float>(from.y() * 1000), static_cast<float>(to.x() * 1000),
+                                   static_cast<float>(to.y() * 1000)});
+}
+
+void addPolyline(std::vector<float>& segments, int sheet, SegmentKind kind, const Polygon2& points, bool closed) {
+  if (points.size() < 2) return;
+  for (size_t i = 0; i + 1 < points.size(); ++i) addSegment(segments, sheet, kind, points[i], points[i + 1]);
+  if (closed) addSegment(segments, sheet, kind, points.back(), points.front());
+}
+
+SegmentKind foldKind(FoldKind kind) {
+  switch (kind) {
+    case FoldKind::Mountain: return SegmentKind::Mountain;
+    case FoldKind::Valley: return SegmentKind::Valley;
+    case FoldKind::Tab: return SegmentKind::TabFold;
+  }
+  return SegmentKind::Valley;
+}
+
+// The flattened pieces side by side in rows about as wide as they are tall together, 10 mm apart.
+void packFlatPieces(const PieceSet& set, DesignScene& scene) {
+  double totalArea = 0;
+  std::vector<std::pair<Vec2, Vec2>> boxes;
+  for (const Piece& piece : set.pieces) {
+    Vec2 low(1e30, 1e30), high(-1e30, -1e30);
+    for (const Vec2& p : piece.positions2d) {
+      low = low.cwiseMin(p * 1000);
+      high = high.cwiseMax(p * 1000);
+    }
+    if (piece.positions2d.empty()) low = high = Vec2::Zero();
+    boxes.push_back({low, high});
+    totalArea += (high - low).prod();
+  }
+  const double gap = 10;
+  const double rowWidth = std::max(1.4 * std::sqrt(totalArea), 1.0);
+  double x = 0, y = 0, rowHeight = 0, widest = 0;
+  for (size_t index = 0; index < set.pieces.size(); ++index) {
+    const Piece& piece = set.pieces[index];
+    const Vec2 size = boxes[index].second - boxes[index].first;
+    if (x > 0 && x + size.x() > rowWidth) {
+      x = 0;
+      y += rowHeight + gap;
+      rowHeight = 0;
+    }
+    // The piece's frame is y up; the view is y down like the sheets, so it is mirrored the way layout does.
+    const Vec2 origin(x - boxes[index].first.x(), y + boxes[index].second.y());
+    for (const Triangle& triangle : piece.triangles) {
+      for (int corner : triangle) {
+        const Vec2 p = piece.positions2d[corner] * 1000;
+        scene.flatTriangles.push_back(static_cast<float>(origin.x() + p.x()));
+        scene.flatTriangles.push_back(static_cast<float>(origin.y() - p.y()));
+      }
+      scene.flatPiece.push_back(static_cast<std::int32_t>(index));
+    }
+    x += size.x() + gap;
+    rowHeight = std::max(rowHeight, size.y());
+    widest = std::max(widest, x - gap);
+  }
+  scene.flatWidthMm = static_cast<float>(widest);
+  scene.flatHeightMm = static_cast<float>(y + rowHeight);
+}
+
+json flightJson(const Design& design) {
+  const Flight& flight = design.builtFlight.heightM > 0 ? design.builtFlight : design.flight;
+  json out;
+  out["verdict"] = flight.verdict;
+  out["flies"] = flight.flies;
+  out["heat_balance_flies"] = flight.fliesWithHeatBalance;
+  out["lift_g"] = flight.liftG;
+  out["weight_g"] = flight.weightG;
+  out["height_m"] = flight.heightM;
+  out["spare_lift"] = flight.spareLift;
+  out["optimal_height_m"] = flight.optimalScale ? json(*flight.optimalScale * flight.unitShape.height) : json(nullptr);
+  out["flyable_m"] = flight.flyableHeightRangeM
+                         ? json::array({flight.flyableHeightRangeM->first, flight.flyableHeightRangeM->second})
+                         : json(nullptr);
+  double top = 2.0 * std::max(flight.heightM, 0.1);
+  if (flight.flyableHeightRangeM) top = std::max(top, 1.25 * flight.flyableHeightRangeM->second);
+  FlightParams params;
+  params.materials = flight.materials;
+  json curve = json::array();
+  if (flight.unitShape.volume > 0)
+    for (const auto& row : liftWeightCurve(flight.unitShape, params, 0.05, top, 80)) curve.push_back({row[0], row[1], row[2]});
+  out["curve"] = curve;
+  return out;
+}
+
+// The array table of the encoding: name, element type and the bytes.
+struct Array {
+  std::string name;
+  std::string type;  // "f32" | "i32"
+  const void* data;
+  std::size_t count;
+};
+
+template <class T>
+bool readArray(const json& table, const std::vector<std::uint8_t>& bytes, std::size_t base, const char* name,
+               std::vector<T>& out) {
+  if (!table.contains(name)) return true;
+  const json& entry = table[name];
+  const std::size_t offset = entry.value("offset", std::size_t{0});
+  const std::size_t count = entry.value("count", std::size_t{0});
+  if (base + offset + count * sizeof(T) > bytes.size()) return false;
+  out.resize(count);
+  if (count) std::memcpy(out.data(), bytes.data() + base + offset, count * sizeof(T));
+  return true;
+}
+
+}  // namespace
+
+DesignScene sceneOfDesign(const Design& design) {
+  DesignScene scene;
+  const double scale = design.flight.scale > 0 ? design.flight.scale : 1.0;
+  scene.input = sceneMesh(design.prepared.mesh);
+  scene.cut = sceneMesh(design.cut.surface);
+  scene.optimized = sceneMesh(design.fairing.surface);
+  scene.distanceMm.reserve(design.fairing.vertexDistance.size());
+  float largest = 0;
+  for (double distance : design.fairing.vertexDistance) {
+    scene.distanceMm.push_back(static_cast<float>(distance * scale * 1000));
+    largest = std::max(largest, scene.distanceMm.back());
+  }
+  scene.developable = sceneMesh(design.pieces.developable, scale);
+  scene.pieceOfTriangle.assign(design.pieces.pieceOfTriangle.begin(), design.pieces.pieceOfTriangle.end());
+
+  const PieceSet& set = design.pieces.pieces;
+  for (const Piece& piece : set.pieces) {
+    ScenePiece info;
+    info.name = piece.name;
+    Vec2 low(1e30, 1e30), high(-1e30, -1e30);
+    for (const Vec2& p : piece.positions2d) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
+    if (!piece.positions2d.empty()) {
+      info.widthMm = (high.x() - low.x()) * 1000;
+      info.heightMm = (high.y() - low.y()) * 1000;
+    }
+    for (const Triangle& t : piece.triangles) {
+      const Vec2 a = piece.positions2d[t[1]] - piece.positions2d[t[0]];
+      const Vec2 b = piece.positions2d[t[2]] - piece.positions2d[t[0]];
+      info.areaM2 += 0.5 * std::abs(a.x() * b.y() - a.y() * b.x());
+    }
+    scene.pieces.push_back(info);
+  }
+  packFlatPieces(set, scene);
+
+  const Pattern& pattern = design.pattern;
+  for (const PatternPiece& placed : pattern.pieces) {
+    if (placed.piece >= 0 && placed.piece < static_cast<int>(scene.pieces.size())) scene.pieces[placed.piece].sheet = placed.sheet;
+    for (const Polygon2& cut : placed.cut) addPolyline(scene.patternSegments, placed.sheet, SegmentKind::Cut, cut, true);
+    for (const FoldLine& fold : placed.folds)
+      addSegment(scene.patternSegments, placed.sheet, foldKind(fold.kind), fold.from, fold.to);
+    for (const Polygon2& mark : placed.marks) addPolyline(scene.patternSegments, placed.sheet, SegmentKind::Mark, mark, false);
+    for (const Label& label : placed.labels)
+      scene.labels.push_back({label.text, placed.sheet, static_cast<float>(label.position.x() * 1000),
+                              static_cast<float>(label.position.y() * 1000), static_cast<float>(label.height * 1000)});
+  }
+  json pages = json::array();
+  for (const Page& page : pattern.pages) {
+    const Vec2 low = page.sheetOrigin;
+    const Vec2 high = page.sheetOrigin + page.contentSize;
+    if (pattern.printMode == "tiled")
+      addPolyline(scene.patternSegments, page.sheet, SegmentKind::Page,
+                  {low, Vec2(high.x(), low.y()), high, Vec2(low.x(), high.y())}, true);
+    pages.push_back({{"number", page.number}, {"sheet", page.sheet}, {"tile", page.tileName},
+                     {"rect_mm", {low.x() * 1000, low.y() * 1000, page.contentSize.x() * 1000, page.contentSize.y() * 1000}}});
+  }
+
+  json& header = scene.header;
+  header["scale"] = scale;
+  header["height_mm"] = design.flight.heightM * 1000;
+  header["cut"] = {{"normal", vec3(design.cut.planeNormal)}, {"offset", design.cut.planeOffset},
+                   {"height_fraction", design.cut.heightFraction}, {"automatic", design.cut.automatic},
+                   {"lantern_radius", design.cut.lanternRadius}};
+  header["ring"] = {{"centre", vec3(design.ring.centre)}, {"radius", design.ring.radius}};
+  header["distance_max_mm"] = largest;
+  header["flight"] = flightJson(design);
+  header["pattern"] = {{"sheet_mm", {pattern.sheetWidth * 1000, pattern.sheetHeight * 1000}},
+                       {"margin_mm", pattern.sheetMargin * 1000},
+                       {"sheets", pattern.sheetCount},
+                       {"print_mode", pattern.printMode},
+                       {"page_mm", {pattern.pageWidth * 1000, pattern.pageHeight * 1000}},
+                       {"pages", pages}};
+  header["approximation"] = {{"mode", design.pieces.modeUsed}, {"hausdorff_mm", design.pieces.hausdorff * 1000},
+                             {"tolerance_mm", design.pieces.tolerance * 1000}, {"max_strain", design.pieces.maxStrain}};
+  return scene;
+}
+
+std::vector<std::uint8_t> encodeScene(const DesignScene& scene) {
+  json header = scene.header;
+  json pieces = json::array();
+  for (const ScenePiece& piece : scene.pieces)
+    pieces.push_back({{"name", piece.name}, {"area_m2", piece.areaM2}, {"size_mm", {piece.widthMm, piece.heightMm}},
+                      {"sheet", piece.sheet}});
+  header["pieces"] = pieces;
+  json labels = json::array();
+  for (const SceneLabel& label : scene.labels) labels.push_back({label.text, label.sheet, label.x, label.y, label.height});
+  header["labels"] = labels;
+  header["flat_mm"] = {scene.flatWidthMm, scene.flatHeightMm};
+
+  const std::vector<Array> arrays = {
+      {"input.positions", "f32", scene.input.positions.data(), scene.input.positions.size()},
+      {"input.triangles", "i32", scene.input.triangles.data(), scene.input.triangles.size()},
+      {"cut.positions", "f32", scene.cut.positions.data(), scene.cut.positions.size()},
+      {"cut.triangles", "i32", scene.cut.triangles.data(), scene.cut.triangles.size()},
+      {"optimized.positions", "f32", scene.optimized.positions.data(), scene.optimized.positions.size()},
+      {"optimized.triangles", "i32", scene.optimized.triangles.data(), scene.optimized.triangles.size()},
+      {"distance", "f32", scene.distanceMm.data(), scene.distanceMm.size()},
+      {"developable.positions", "f32", scene.developable.positions.data(), scene.developable.positions.size()},
+      {"developable.triangles", "i32", scene.developable.triangles.data(), scene.developable.triangles.size()},
+      {"pieceOfTriangle", "i32", scene.pieceOfTriangle.data(), scene.pieceOfTriangle.size()},
+      {"flatTriangles", "f32", scene.flatTriangles.data(), scene.flatTriangles.size()},
+      {"flatPiece", "i32", scene.flatPiece.data(), scene.flatPiece.size()},
+      {"patternSegments", "f32", scene.patternSegments.data(), scene.patternSegments.size()},
+  };
+  json table = json::object();
+  std::size_t offset = 0;
+  for (const Array& array : arrays) {
+    table[array.name] = {{"type", array.type}, {"offset", offset}, {"count", array.count}};
+    offset += array.count * 4;  // both element types are 4 bytes: every array stays 4-byte aligned
+  }
+  header["arrays"] = table;
+  std::string text = header.dump(-1, ' ', false, json::error_handler_t::replace);
+  while ((4 + text.size()) % 4 != 0) text.push_back(' ');
+  std::vector<std::uint8_t> bytes(4 + text.size() + offset);
+  const std::uint32_t length = static_cast<std::uint32_t>(text.size());
+  for (int i = 0; i < 4; ++i) bytes[i] = static_cast<std::uint8_t>(length >> (8 * i));
+  std::memcpy(bytes.data() + 4, text.data(), text.size());
+  std::size_t at = 4 + text.size();
+  for (const Array& array : arrays) {
+    if (array.count) std::memcpy(bytes.data() + at, array.data, array.count * 4);
+    at += array.count * 4;
+  }
+  return bytes;
+}
+
+Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
+  const Error broken = invalidInput("the design sent by the worker is damaged; reload the page");
+  if (bytes.size() < 4) return broken;
+  const std::uint32_t length = bytes[0] | (bytes[1] << 8) | (bytes[2] << 16) | (std::uint32_t(bytes[3]) << 24);
+  if (4 + std::size_t{length} > bytes.size()) return broken;
+  DesignScene scene;
+  scene.header = json::parse(bytes.begin() + 4, bytes.begin() + 4 + length, nullptr, false);
+  if (scene.header.is_discarded() || !scene.header.contains("arrays")) return broken;
+  const json& table = scene.header["arrays"];
+  const std::size_t base = 4 + length;
+  const bool ok = readArray(table, bytes, base, "input.positions", scene.input.positions) &&
+                  readArray(table, bytes, base, "input.triangles", scene.input.triangles) &&
+                  readArray(table, bytes, base, "cut.positions", scene.cut.positions) &&
+                  readArray(table, bytes, base, "cut.triangles", scene.cut.triangles) &&
+                  readArray(table, bytes, base, "optimized.positions", scene.optimized.positions) &&
+                  readArray(table, bytes, base, "optimized.triangles", scene.optimized.triangles) &&
+                  readArray(table, bytes, base, "distance", scene.distanceMm) &&
+                  readArray(table, bytes, base, "developable.positions", scene.developable.positions) &&
+                  readArray(table, bytes, base, "developable.triangles", scene.developable.triangles) &&
+                  readArray(table, bytes, base, "pieceOfTriangle", scene.pieceOfTriangle) &&
+                  readArray(table, bytes, base, "flatTriangles", scene.flatTriangles) &&
+                  readArray(table, bytes, base, "flatPiece", scene.flatPiece) &&
+                  readArray(table, bytes, base, "patternSegments", scene.patternSegments);
+  if (!ok) return broken;
+  for (const json& piece : scene.header.value("pieces", json::array())) {
+    ScenePiece info;
+    info.name = piece.value("name", "");
+    info.areaM2 = piece.value("area_m2", 0.0);
+    info.widthMm = piece["size_mm"][0].get<double>();
+    info.heightMm = piece["size_mm"][1].get<double>();
+    info.sheet = piece.value("sheet", -1);
+    scene.pieces.push_back(info);
+  }
+  for (const json& label : scene.header.value("labels", json::array()))
+    scene.labels.push_back({label[0].get<std::string>(), label[1].get<int>(), label[2].get<float>(), label[3].get<float>(),
+                            label[4].get<float>()});
+  if (scene.header.contains("flat_mm")) {
+    scene.flatWidthMm = scene.header["flat_mm"][0].get<float>();
+    scene.flatHeightMm = scene.header["flat_mm"][1].get<float>();
+  }
+  return scene;
+}
+
+}  // namespace sky::web
