@@ -288,6 +288,8 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
         long long bestScore = 0;
         for (std::size_t option = 0; option < rasters[index].size(); ++option) {
           const Raster& raster = rasters[index][option];
+          // A sheet with fewer free cells than the item covers cannot take it: no scan needed.
+          if (raster.cellCount > gridWidth * gridHeight - sheets[sheet].occupiedCount) continue;
           const int bottomLimit = rule == Rule::LowestBottom && bestRaster >= 0 ? int(bestScore / (gridWidth + 1)) + 1
                                                                                : gridHeight + 1;
           const Position position = firstFit(sheets[sheet], raster, bottomLimit);
