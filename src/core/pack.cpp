@@ -247,10 +247,13 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
     return badArgument("the sheet has no usable area inside its margins (" + millimetres(usable.x()) + " × " +
                        millimetres(usable.y()) + " mm); use a larger sheet or smaller margins");
   }
-  const int gridWidth = static_cast<int>(std::floor(usable.x() / params.cellSize + 1e-9));
-  const int gridHeight = static_cast<int>(std::floor(usable.y() / params.cellSize + 1e-9));
   // Rasters cover every cell their polygons touch, grown by half the spacing (see rasterize).
   const int halo = std::max(0, static_cast<int>(std::ceil(params.spacing / 2 / params.cellSize - 1e-9)));
+  // The grid reaches `halo` cells beyond the usable rectangle on every side: an item's halo may lie in the
+  // margin (the spacing is between items), while what it covers itself stays inside the rectangle.
+  const int gridWidth = static_cast<int>(std::floor(usable.x() / params.cellSize + 1e-9)) + 2 * halo;
+  const int gridHeight = static_cast<int>(std::floor(usable.y() / params.cellSize + 1e-9)) + 2 * halo;
+  const Vec2 gridOrigin = params.usableMin - Vec2::Constant(halo * params.cellSize);
 
   std::vector<std::vector<Raster>> rasters(items.size());
   std::vector<double> itemArea(items.size(), 0);
@@ -315,8 +318,8 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
         if (bestRaster < 0) {
           if (sheets[sheet].occupiedCount == 0) {
             const Raster& upright = rasters[index][0];
-            return cannotBuild("piece " + items[index].name + " (" + millimetres(upright.width * params.cellSize) +
-                               " × " + millimetres(upright.height * params.cellSize) +
+            return cannotBuild("piece " + items[index].name + " (" + millimetres((upright.width - 2 * halo) * params.cellSize) +
+                               " × " + millimetres((upright.height - 2 * halo) * params.cellSize) +
                                " mm with its tabs) does not fit the sheet's usable " + millimetres(usable.x()) +
                                " × " + millimetres(usable.y()) +
                                " mm in any rotation; use a larger sheet or more, smaller pieces");
@@ -329,7 +332,7 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
         placement.sheet = static_cast<int>(sheet);
         placement.rotation = raster.rotation;
         placement.translation =
-            params.usableMin + Vec2(bestPosition.column, bestPosition.row) * params.cellSize - raster.origin;
+            gridOrigin + Vec2(bestPosition.column, bestPosition.row) * params.cellSize - raster.origin;
         placed = true;
       }
     }
