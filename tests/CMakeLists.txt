@@ -4,7 +4,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 set(SKY_TESTDATA_DIR "${CMAKE_SOURCE_DIR}/../shared/testdata" CACHE PATH "The shared test meshes")
 file(GLOB SKY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_library(skytest_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+add_library(skytest_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/shapes.cpp)
 target_link_libraries(skytest_support PUBLIC skycore GTest::gtest)
 target_include_directories(skytest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(skytest_support PUBLIC SKY_TESTDATA_DIR="${SKY_TESTDATA_DIR}"

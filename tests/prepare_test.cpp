@@ -11,46 +11,13 @@
 
 #include "core/decimate.h"
 #include "core/prepare.h"
+#include "support/shapes.h"
 #include "support/test_support.h"
 
 namespace {
 
-// A tiny OBJ reader for these tests (v and f lines; polygons fanned; vertices welded by exact position),
-// so the shape stages can be tested on the real meshes without depending on the intake stage.
-sky::Mesh loadObj(const std::string& relative) {
-  sky::Mesh mesh;
-  auto bytes = skytest::readFile(skytest::testdataPath(relative));
-  if (!bytes) return mesh;
-  std::string text(bytes->begin(), bytes->end());
-  std::istringstream in(text);
-  std::string line;
-  std::vector<int> weld;
-  std::map<std::array<double, 3>, int> byPosition;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string kind;
-    words >> kind;
-    if (kind == "v") {
-      std::array<double, 3> p{};
-      words >> p[0] >> p[1] >> p[2];
-      auto [it, added] = byPosition.emplace(p, mesh.vertexCount());
-      if (added) mesh.positions.emplace_back(p[0], p[1], p[2]);
-      weld.push_back(it->second);
-    } else if (kind == "f") {
-      std::vector<int> polygon;
-      std::string corner;
-      while (words >> corner) {
-        int index = std::stoi(corner.substr(0, corner.find('/')));
-        polygon.push_back(weld[index > 0 ? index - 1 : static_cast<int>(weld.size()) + index]);
-      }
-      for (size_t k = 2; k < polygon.size(); ++k) {
-        sky::Triangle t{polygon[0], polygon[k - 1], polygon[k]};
-        if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) mesh.triangles.push_back(t);
-      }
-    }
-  }
-  return mesh;
-}
+using skytest::loadObj;
+
 
 // A 2 × 3 × 4 box from (1, 2, 3), outward, 12 triangles.
 sky::Mesh box() {
