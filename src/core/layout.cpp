@@ -16,10 +16,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::string millimetres(double metres) { return std::to_string(static_cast<int>(std::lround(metres * 1000))); }
 
-Vec2 rotated(const Vec2& point, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * point.x() - s * point.y(), s * point.x() + c * point.y()};
-}
 
 // Piece frame (y up) to sheet frame (y down) for directions: mirror, then rotate.
 Vec2 directionToSheet(const Vec2& direction, double rotation) {

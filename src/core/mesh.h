@@ -4,6 +4,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +28,12 @@ struct BoundingBox {
   Vec3 extent() const { return max - min; }
   double diagonal() const { return extent().norm(); }
 };
+
+// `point` turned by `angle` radians counter-clockwise about the origin.
+inline Vec2 rotated(const Vec2& point, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * point.x() - s * point.y(), s * point.x() + c * point.y()};
+}
 
 BoundingBox boundingBox(const Mesh& mesh);
 Vec3 triangleNormal(const Mesh& mesh, int triangle);  // unit normal (zero for a degenerate triangle)

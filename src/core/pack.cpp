@@ -15,10 +15,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::string millimetres(double metres) { return std::to_string(static_cast<int>(std::lround(metres * 1000))); }
 
-Vec2 rotated(const Vec2& point, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * point.x() - s * point.y(), s * point.x() + c * point.y()};
-}
 
 // An item in one rotation, as rows of occupied cell spans relative to its own grid origin.
 struct Raster {
