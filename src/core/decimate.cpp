@@ -1,7 +1,6 @@
 #include "core/decimate.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,18 +9,43 @@
 namespace sky {
 namespace {
 
-// The quadric of Garland & Heckbert: the sum of squared distances to a set of planes, xᵀAx + 2bᵀx + c.
+// The quadric of Garland & Heckbert: the sum of squared distances to a set of planes, xᵀAx + 2bᵀx + c, with A
+// symmetric, so kept as its six distinct entries (ten doubles in all: summing quadrics is most of a collapse).
 struct Quadric {
-  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-  Vec3 b = Vec3::Zero();
-  double c = 0;
-  Quadric& operator+=(const Quadric& other) {
-    a += other.a;
-    b += other.b;
-    c += other.c;
+  double axx = 0, axy = 0, axz = 0, ayy = 0, ayz = 0, azz = 0;
+  double bx = 0, by = 0, bz = 0, c = 0;
+  // The plane n·x + d = 0 (unit n) with weight w.
+  static Quadric plane(const Vec3& n, double d, double w) {
+    Quadric q;
+    q.axx = w * n.x() * n.x(), q.axy = w * n.x() * n.y(), q.axz = w * n.x() * n.z();
+    q.ayy = w * n.y() * n.y(), q.ayz = w * n.y() * n.z(), q.azz = w * n.z() * n.z();
+    q.bx = w * d * n.x(), q.by = w * d * n.y(), q.bz = w * d * n.z(), q.c = w * d * d;
+    return q;
+  }
+  Quadric& operator+=(const Quadric& o) {
+    axx += o.axx, axy += o.axy, axz += o.axz, ayy += o.ayy, ayz += o.ayz, azz += o.azz;
+    bx += o.bx, by += o.by, bz += o.bz, c += o.c;
     return *this;
   }
-  double error(const Vec3& x) const { return x.dot(a * x) + 2 * b.dot(x) + c; }
+  double error(const Vec3& p) const {
+    const double x = p.x(), y = p.y(), z = p.z();
+    return x * (axx * x + 2 * (axy * y + axz * z + bx)) + y * (ayy * y + 2 * (ayz * z + by)) +
+           z * (azz * z + 2 * bz) + c;
+  }
+  double trace() const { return axx + ayy + azz; }
+  // The minimiser −A⁻¹b by the adjugate; false when A is too close to singular (relative to its scale), as for
+  // a flat or cylindrical neighbourhood, where the minimiser runs off along the flat direction.
+  bool minimiser(Vec3& out) const {
+    const double cxx = ayy * azz - ayz * ayz, cxy = axz * ayz - axy * azz, cxz = axy * ayz - axz * ayy;
+    const double determinant = axx * cxx + axy * cxy + axz * cxz;
+    const double scale = trace();
+    if (!(scale > 0) || !(std::abs(determinant) > 1e-12 * scale * scale * scale)) return false;
+    const double cyy = axx * azz - axz * axz, cyz = axy * axz - axx * ayz, czz = axx * ayy - axy * axy;
+    const double inverse = -1.0 / determinant;
+    out = Vec3(inverse * (cxx * bx + cxy * by + cxz * bz), inverse * (cxy * bx + cyy * by + cyz * bz),
+               inverse * (cxz * bx + cyz * by + czz * bz));
+    return true;
+  }
 };
 
 // A heap entry, kept small (the heap is most of the work): the position is recomputed when it is popped.
@@ -29,9 +53,55 @@ struct Candidate {
   double cost;
   int keep, remove;                 // `remove` is collapsed into `keep`
   unsigned keepStamp, removeStamp;  // the vertices' versions when this was computed (lazy deletion)
-  bool operator>(const Candidate& other) const {
-    return cost > other.cost;
+};
+
+// A 4-ary min-heap of candidates by cost: half the depth of a binary heap, and a node's four children share a
+// cache line or two, which matters because sifting through ~300k entries is a third of the decimation.
+class CandidateHeap {
+ public:
+  void reserve(size_t n) { entries_.reserve(n); }
+  bool empty() const { return entries_.empty(); }
+  const Candidate& top() const { return entries_.front(); }
+  void clear() { entries_.clear(); }
+  void assign(std::vector<Candidate> all) {
+    entries_ = std::move(all);
+    if (entries_.size() < 2) return;
+    for (size_t i = (entries_.size() - 2) / 4 + 1; i-- > 0;) siftDown(i);
   }
+  void push(const Candidate& c) {
+    entries_.push_back(c);
+    size_t i = entries_.size() - 1;
+    while (i > 0) {
+      size_t parent = (i - 1) / 4;
+      if (!(entries_[parent].cost > c.cost)) break;
+      entries_[i] = entries_[parent];
+      i = parent;
+    }
+    entries_[i] = c;
+  }
+  void pop() {
+    entries_.front() = entries_.back();
+    entries_.pop_back();
+    if (!entries_.empty()) siftDown(0);
+  }
+
+ private:
+  void siftDown(size_t i) {
+    const size_t n = entries_.size();
+    Candidate moving = entries_[i];
+    for (;;) {
+      size_t first = 4 * i + 1;
+      if (first >= n) break;
+      size_t best = first, last = std::min(first + 4, n);
+      for (size_t k = first + 1; k < last; ++k)
+        if (entries_[k].cost < entries_[best].cost) best = k;
+      if (!(entries_[best].cost < moving.cost)) break;
+      entries_[i] = entries_[best];
+      i = best;
+    }
+    entries_[i] = moving;
+  }
+  std::vector<Candidate> entries_;
 };
 
 class Decimator {
@@ -77,11 +147,7 @@ class Decimator {
       if (!(doubleArea > 0)) continue;
       normal /= doubleArea;
       // Area-weighted, so a big face pulls harder than a sliver.
-      Quadric plane;
-      double weight = 0.5 * doubleArea, offset = -normal.dot(p);
-      plane.a = weight * normal * normal.transpose();
-      plane.b = weight * offset * normal;
-      plane.c = weight * offset * offset;
+      Quadric plane = Quadric::plane(normal, -normal.dot(p), 0.5 * doubleArea);
       for (int v : t) quadrics_[v] += plane;
     }
     return true;
@@ -114,7 +180,7 @@ class Decimator {
           pushEdgesOf(candidate.keep);
         }
       }
-      heap_ = {};
+      heap_.clear();
       if (result.collapses == before) break;
     }
     result.mesh = compacted();
@@ -179,13 +245,8 @@ class Decimator {
       bestCost = sum.error(p);
     } else {
       Vec3 middle = 0.5 * (p + q);
-      Eigen::Matrix3d inverse;
-      bool invertible = false;
-      double determinant = 0;
-      double scale = sum.a.trace();
-      if (scale > 0)
-        sum.a.computeInverseAndDetWithCheck(inverse, determinant, invertible, 1e-12 * scale * scale * scale);
-      Vec3 optimum = invertible ? Vec3(-(inverse * sum.b)) : middle;
+      Vec3 optimum;
+      bool invertible = sum.minimiser(optimum);
       // A nearly flat neighbourhood puts the minimiser anywhere along the flat direction: keep it close,
       // else take the best of the ends and the middle.
       if (invertible && (optimum - middle).norm() <= (q - p).norm()) {
@@ -212,7 +273,7 @@ class Decimator {
 
   void fillHeap() {
     std::vector<Candidate> all;
-    all.reserve(3 * liveTriangles_ / 2 + 16);
+    all.reserve(3 * liveTriangles_ + 16);  // room for the pushes that follow, so the heap never reallocates
     for (size_t t = 0; t < triangles_.size(); ++t) {
       if (!alive_[t]) continue;
       const Triangle& tri = triangles_[t];
@@ -226,8 +287,7 @@ class Decimator {
         if (candidate(a, b, c, position)) all.push_back(c);
       }
     }
-    heap_ = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>>(
-        std::greater<Candidate>(), std::move(all));
+    heap_.assign(std::move(all));
   }
 
   void pushEdgesOf(int vertex) {
@@ -340,7 +400,7 @@ class Decimator {
   unsigned markRound_ = 0;
   std::vector<Quadric> quadrics_;
   int liveTriangles_ = 0;
-  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap_;
+  CandidateHeap heap_;
 };
 
 }  // namespace
