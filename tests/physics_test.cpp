@@ -1,5 +1,6 @@
 // Flight physics against the worked numbers of ALGORITHMS.md §6 (Lin et al. 2014's constants), the cubic's
 // root on extreme inputs, and the heat-balance size range.
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -481,6 +482,27 @@ TEST(Materials, Presets) {
   EXPECT_GE(tissue.fuelG, 20);
   EXPECT_LE(tissue.fuelG, 30);
   EXPECT_EQ(sky::presetMaterials("printer-paper")->paperGsm, 80);
+}
+
+// The UI shows where each preset's figures come from: the text must name the preset's own paper weight, fuel
+// and hot-air temperature, so it cannot drift from the numbers.
+TEST(Materials, EveryPresetSaysWhereItsFiguresComeFrom) {
+  for (const std::string& name : sky::presetNames()) {
+    sky::Materials materials = sky::presetMaterials(name).value();
+    std::string text = sky::presetSources(name);
+    ASSERT_FALSE(text.empty()) << name;
+    auto number = [](double value) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%g", value);
+      return std::string(buffer);
+    };
+    EXPECT_NE(text.find(number(materials.paperGsm) + " g/m2"), std::string::npos) << name << ": " << text;
+    if (name != "printer-paper") {  // printer paper takes the tissue preset's fuel and air, and says so
+      EXPECT_NE(text.find(number(materials.fuelG) + " g"), std::string::npos) << name << ": " << text;
+      EXPECT_NE(text.find(number(materials.tHotK) + " K"), std::string::npos) << name << ": " << text;
+    }
+  }
+  EXPECT_EQ(sky::presetSources("silk"), "");
 }
 
 TEST(Materials, JsonRoundTripAndEdits) {

@@ -76,6 +76,27 @@ const std::vector<std::pair<std::string, Materials (*)()>>& presets() {
   return table;
 }
 
+}  // namespace
+
+std::string presetSources(const std::string& name) {
+  if (name == "sky-lantern-tissue")
+    return "16 g/m2 tissue as commercial sky lanterns use (14-20 g/m2), sold in 500 x 750 mm sheets; a 3 x 1.5 mm "
+           "bamboo ring with its hem, 5 g/m; two 0.5 mm steel wires, 1.5 g/m; a 25 g wax fuel cell burning 10 "
+           "minutes (paraffin, 43 MJ/kg); hot air 373 K, kept 20 K below what the flame sustains in a commercial "
+           "lantern (about 395 K just to lift off); heat loss 7 W/(m2 K), the middle of 5-10.";
+  if (name == "lin2014")
+    return "The constants of Lin et al. 2014: 60 g/m2 flame-resistant paper printed on A4, an 18 g/m bamboo "
+           "frame, a 50 g candle, hot air 333 K and ambient 300 K; no tabs or wires, as in the paper. The heat "
+           "balance figures are ours (as the tissue preset's).";
+  if (name == "printer-paper")
+    return "80 g/m2 office paper (ISO 216 A4) printed directly, with the tissue preset's ring, wires and fuel: "
+           "five times heavier than tissue, so the lantern must be large and the flame often cannot heat it; a "
+           "classroom comparison.";
+  return "";
+}
+
+namespace {
+
 std::string joined(const std::vector<std::string>& names) {
   std::string text;
   for (size_t i = 0; i < names.size(); ++i) text += (i ? ", " : "") + names[i];

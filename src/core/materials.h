@@ -63,6 +63,10 @@ std::vector<std::string> presetNames();
 // The named preset. Input: a name from presetNames(). Output: its Materials, or an error that lists the names.
 Result<Materials> presetMaterials(const std::string& name);
 
+// Where a preset's figures come from, in a few plain sentences for the UI (the code comments in materials.cpp
+// give the details). Input: a preset name; output: the text, or an empty string for an unknown name.
+std::string presetSources(const std::string& name);
+
 // "direct" / "tiled", and back (an error names the two choices).
 std::string printModeName(PrintMode mode);
 Result<PrintMode> printModeFromName(const std::string& name);
