@@ -231,6 +231,49 @@ TEST(Physics, HeatBalanceRangeContainsTheOptimumWhenTheFlameIsStrong) {
   EXPECT_EQ(sky::reachableHotK(commercialCylinder(), m, low), m.safetyCapK);
 }
 
+// Spot's unit shape (from its report): the paper's optimum (1.31 m) is smaller than the sizes the 25 g fuel
+// cell can keep at t_hot, so the automatic size moves into the heat-balance range — to its middle, not onto its
+// edge, where the paper actually built (a little more of it: tabs, seams) would fall just outside.
+TEST(Physics, OptimumBelowTheHeatBalanceRangeMovesInsideIt) {
+  sky::ShapeMeasures shape;
+  shape.volume = 0.11505, shape.area = 1.3005, shape.height = 0.8315;
+  shape.ringRadius = 0.2352, shape.frameLength = 2 * kPi * shape.ringRadius;
+  sky::FlightParams params;
+  auto flight = sky::analyseFlight(shape, params);
+  ASSERT_TRUE(flight.ok()) << flight.error().message;
+  ASSERT_TRUE(flight->flyableHeightRangeM);
+  auto [low, high] = *flight->flyableHeightRangeM;
+  ASSERT_LT(*flight->optimalScale * shape.height, low);
+  EXPECT_NEAR(flight->heightM, 0.5 * (low + high), 1e-9);
+  EXPECT_TRUE(flight->fliesWithHeatBalance);
+  EXPECT_EQ(flight->flightTimeS, params.materials.burnTimeS);
+  EXPECT_NE(flight->verdict.find("taller than the paper's optimum"), std::string::npos) << flight->verdict;
+  EXPECT_EQ(flight->verdict.find("can only heat"), std::string::npos) << flight->verdict;
+
+  // The built paper (0.02% more of it) at the chosen, fixed height: still inside its own range, so the verdict
+  // does not warn about the flame, although the air it sustains there is below t_hot — the lift at that
+  // temperature is still (1 + margin) × weight or more.
+  sky::ShapeMeasures built = shape;
+  built.area *= 1.0002;
+  sky::FlightParams fixed = params;
+  fixed.fixedHeight = flight->heightM;
+  auto rebuilt = sky::analyseFlight(built, fixed);
+  ASSERT_TRUE(rebuilt.ok());
+  ASSERT_TRUE(rebuilt->flyableHeightRangeM);
+  EXPECT_GT(rebuilt->heightM, rebuilt->flyableHeightRangeM->first);
+  EXPECT_LT(rebuilt->heightM, rebuilt->flyableHeightRangeM->second);
+  EXPECT_LT(rebuilt->reachableTHotK, params.materials.tHotK);
+  EXPECT_EQ(rebuilt->verdict.find("can only heat"), std::string::npos) << rebuilt->verdict;
+  EXPECT_EQ(rebuilt->verdict.rfind("flies with", 0), 0u) << rebuilt->verdict;
+
+  // The same paper at a size below its range gets the warning and the range to try.
+  fixed.fixedHeight = 0.97 * rebuilt->flyableHeightRangeM->first;
+  auto small = sky::analyseFlight(built, fixed);
+  ASSERT_TRUE(small.ok());
+  EXPECT_NE(small->verdict.find("can only heat"), std::string::npos) << small->verdict;
+  EXPECT_NE(small->verdict.find("try a height between"), std::string::npos) << small->verdict;
+}
+
 TEST(Physics, HeatBalanceRangeIsEmptyWhenTheFlameIsWeak) {
   sky::FlightParams params;
   params.materials.burnTimeS = 3 * 3600;  // a candle: 25 g over three hours is ~100 W

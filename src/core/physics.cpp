@@ -253,7 +253,10 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
   } else if (buildableOptimum) {
     flight.scale = *flight.optimalScale;
     if (scaleRange && (flight.scale < scaleRange->first || flight.scale > scaleRange->second)) {
-      flight.scale = std::clamp(flight.scale, scaleRange->first, scaleRange->second);
+      // To the middle of the range, not its nearest edge: near the edge of what the flame can heat, a little
+      // more paper (the pieces as built, with their tabs) narrows the range past the chosen size (on spot,
+      // 0.02% more area moves the lower end by 1%); the middle is where the flame has most in hand.
+      flight.scale = 0.5 * (scaleRange->first + scaleRange->second);
       movedIntoRange = flight.scale * shape.height <= params.maxBuildableHeight;
       if (!movedIntoRange) flight.scale = *flight.optimalScale;
     }
@@ -321,7 +324,12 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
     else if (flight.spareLift < m.margin - 0.005)  // slack: the built paper differs slightly from the surface
       flight.verdict += " (less than the " + percent(m.margin) + " margin: at " +
                         metres(*flight.optimalScale * shape.height) + " it would have it)";
-    if (!movedIntoRange && flight.reachableTHotK + 1e-9 < m.tHotK) {
+    // Inside the heat-balance range the flame keeps lift ≥ (1 + margin) × weight even where the air it
+    // sustains is below t_hot, so only a size outside the range gets the warning (a hair of slack: the built
+    // paper differs slightly from the surface the size was chosen on).
+    const bool inRange = flight.flyableHeightRangeM && flight.heightM >= flight.flyableHeightRangeM->first * 0.999 &&
+                         flight.heightM <= flight.flyableHeightRangeM->second * 1.001;
+    if (!movedIntoRange && !inRange && flight.reachableTHotK + 1e-9 < m.tHotK) {
       flight.verdict += " if the air reaches " + kelvin(m.tHotK) + ", but the " + grams(m.fuelG) +
                         " fuel cell can only heat it to about " + kelvin(flight.reachableTHotK) + " at that size";
       if (flight.flyableHeightRangeM)
