@@ -108,6 +108,21 @@ std::vector<Entry> makeEntries() {
                      }});
   entries.push_back(number({"tilt", "tilt", "DEG", "Tilt of the cutting plane away from horizontal, in degrees."}, 0, 30,
                            SKY_FIELD(p.cut.tiltDegrees)));
+  entries.push_back({{"ring-radius", "ringRadius", "auto|F", "Radius of the bamboo ring as a fraction of the model's height; auto fits the circle to the opening."},
+                     [](DesignParams& p, const std::string& text) -> std::optional<Error> {
+                       if (lower(text) == "auto") {
+                         p.ring.fixedRadius.reset();
+                         return std::nullopt;
+                       }
+                       auto value = parseNumber(text);
+                       if (!value || *value < 0.01 || *value > 2)
+                         return bad("ring-radius", text, "give auto or a fraction of the height from 0.01 to 2 (e.g. 0.25)");
+                       p.ring.fixedRadius = *value;
+                       return std::nullopt;
+                     },
+                     [](const DesignParams& p) {
+                       return p.ring.fixedRadius ? nlohmann::json(*p.ring.fixedRadius) : nlohmann::json("auto");
+                     }});
   entries.push_back(integer({"resolution", "resolution", "N", "Working resolution in triangles: large models are simplified to it, coarse ones refined."},
                             500, 200000, [](DesignParams& p) -> int& { return p.prepare.targetTriangles; }));
   entries.push_back(number({"smoothing", "smoothing", "F", "How much fine detail the smoothing removes, 0 (none) to 1 (all)."}, 0, 1,
