@@ -48,12 +48,16 @@ struct Quadric {
   }
 };
 
-// A heap entry, kept small (the heap is most of the work): the position is recomputed when it is popped.
+// A heap entry, kept to 16 bytes (sifting through the heap's megabytes is a third of the decimation, bound by
+// cache misses): the position is recomputed when it is popped; the cost is a float (it only orders); the
+// stamps are the endpoints' versions modulo 2¹⁶ when it was computed (lazy deletion). A stale entry that
+// slips through a wrapped stamp is harmless: the pop recomputes the collapse and checks it like any other.
 struct Candidate {
-  double cost;
-  int keep, remove;                 // `remove` is collapsed into `keep`
-  unsigned keepStamp, removeStamp;  // the vertices' versions when this was computed (lazy deletion)
+  float cost;
+  int keep, remove;                         // `remove` is collapsed into `keep`
+  std::uint16_t keepStamp, removeStamp;
 };
+static_assert(sizeof(Candidate) == 16, "heap entries should stay small");
 
 // A 4-ary min-heap of candidates by cost: half the depth of a binary heap, and a node's four children share a
 // cache line or two, which matters because sifting through ~300k entries is a third of the decimation.
@@ -166,7 +170,8 @@ class Decimator {
       while (!heap_.empty() && liveTriangles_ >= target + 2) {
         Candidate candidate = heap_.top();
         heap_.pop();
-        if (stamp_[candidate.keep] != candidate.keepStamp || stamp_[candidate.remove] != candidate.removeStamp)
+        if (static_cast<std::uint16_t>(stamp_[candidate.keep]) != candidate.keepStamp ||
+            static_cast<std::uint16_t>(stamp_[candidate.remove]) != candidate.removeStamp)
           continue;  // stale: an endpoint moved or went since
         Candidate fresh;
         Vec3 position;
@@ -176,7 +181,7 @@ class Decimator {
         else if (refusal == 2) ++result.rejectedNormals;
         else {
           ++result.collapses;
-          result.largestError = std::max(result.largestError, candidate.cost);
+          result.largestError = std::max(result.largestError, static_cast<double>(fresh.cost));
           pushEdgesOf(candidate.keep);
         }
       }
@@ -260,7 +265,8 @@ class Decimator {
         }
       }
     }
-    out = {std::max(bestCost, 0.0), keep, remove, stamp_[keep], stamp_[remove]};
+    out = {static_cast<float>(std::max(bestCost, 0.0)), keep, remove, static_cast<std::uint16_t>(stamp_[keep]),
+           static_cast<std::uint16_t>(stamp_[remove])};
     position = best;
     return true;
   }
