@@ -5,6 +5,8 @@
 //   a koala costs a few runs, not one per stage.
 // - recut/MESH: the model designed once, then each iteration moves the cut (alternating two heights), so only
 //   cut, ring, fairing and the later stages run again: what a user dragging the cut slider waits for.
+// - resheet/MESH, repage/MESH: the model designed once, then each iteration changes the material sheet (500 × 750
+//   ↔ 600 × 800 mm) or the printer's page (A4 ↔ letter): only the pattern stages run again.
 // Meshes come from ../shared/testdata (each benchmark is skipped with a message when it is absent).
 #include <benchmark/benchmark.h>
 
@@ -89,6 +91,46 @@ void recutBenchmark(benchmark::State& state, const std::string& mesh) {
   publish(state, sums);
 }
 
+// The model designed once; then each iteration applies one of two edits, alternating, so that only the stages
+// after the edited parameter run again.
+void changeBenchmark(benchmark::State& state, const std::string& mesh,
+                     void (*edit)(sky::DesignParams&, int which)) {
+  auto bytes = readTestMesh(mesh);
+  if (bytes.empty()) {
+    state.SkipWithError("../shared/testdata is absent");
+    return;
+  }
+  sky::Pipeline pipeline;
+  pipeline.setModel(mesh, bytes);
+  sky::DesignParams params;
+  edit(params, 0);
+  auto first = pipeline.run(params);
+  if (!first) {
+    state.SkipWithError(first.error().message.c_str());
+    return;
+  }
+  std::map<std::string, double> sums;
+  int k = 1;
+  for (auto _ : state) {
+    edit(params, k++ % 2);
+    auto design = pipeline.run(params);
+    if (!design) {
+      state.SkipWithError(design.error().message.c_str());
+      return;
+    }
+    state.SetIterationTime(recordStages(**design, sums) / 1000.0);
+  }
+  publish(state, sums);
+}
+
+void editSheet(sky::DesignParams& params, int which) {
+  params.sheet = *sky::paperSizeFromName(which ? "600x800" : "500x750");
+}
+
+void editPage(sky::DesignParams& params, int which) {
+  params.page = *sky::paperSizeFromName(which ? "letter" : "a4");
+}
+
 void registerAll() {
   for (const char* mesh : {"penguin.obj", "spot.obj", "koala.obj"}) {
     benchmark::RegisterBenchmark((std::string("design/") + mesh).c_str(),
@@ -101,6 +143,16 @@ void registerAll() {
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond)
         ->Iterations(2);
+    benchmark::RegisterBenchmark((std::string("resheet/") + mesh).c_str(),
+                                 [=](benchmark::State& state) { changeBenchmark(state, mesh, editSheet); })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(4);
+    benchmark::RegisterBenchmark((std::string("repage/") + mesh).c_str(),
+                                 [=](benchmark::State& state) { changeBenchmark(state, mesh, editPage); })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(4);
   }
 }
 
