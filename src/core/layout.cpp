@@ -8,13 +8,12 @@
 #include <string>
 
 #include "core/pack.h"
+#include "core/units.h"
 
 namespace sky {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string millimetres(double metres) { return std::to_string(static_cast<int>(std::lround(metres * 1000))); }
 
 
 // Piece frame (y up) to sheet frame (y down) for directions: mirror, then rotate.
@@ -275,27 +274,27 @@ std::vector<FoldLine> pieceFolds(const Piece& piece, double thresholdDegrees) {
   return folds;
 }
 
-// Inputs: the pieces and the layout parameters. Output: the pattern. Method: tabs, packing, labels, pages.
-Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params) {
-  if (pieces.pieces.empty()) return invalidInput("there are no pieces to lay out");
-  if (!(params.sheetWidth > 2 * params.sheetMargin) || !(params.sheetHeight > 2 * params.sheetMargin + params.footerHeight)) {
-    return badArgument("the sheet (" + millimetres(params.sheetWidth) + " × " + millimetres(params.sheetHeight) +
-                       " mm) is smaller than its margins; use a larger sheet or smaller margins");
-  }
+Result<std::string> printModeOf(const LayoutParams& params) {
   const bool sheetFitsPage = (params.sheetWidth <= params.pageWidth + 1e-9 && params.sheetHeight <= params.pageHeight + 1e-9) ||
                              (params.sheetWidth <= params.pageHeight + 1e-9 && params.sheetHeight <= params.pageWidth + 1e-9);
-  std::string mode = params.printMode;
-  if (mode == "auto") mode = sheetFitsPage ? "direct" : "tiled";
-  if (mode != "direct" && mode != "tiled") {
+  if (params.printMode == "auto") return std::string(sheetFitsPage ? "direct" : "tiled");
+  if (params.printMode != "direct" && params.printMode != "tiled") {
     return badArgument("unknown print mode \"" + params.printMode + "\"; use direct, tiled or auto");
   }
-  const bool direct = mode == "direct";
-  if (!direct && !(params.pageWidth - 2 * params.pageMargin > 2 * params.tileOverlap &&
-                   params.pageHeight - 2 * params.pageMargin - params.footerHeight > 2 * params.tileOverlap)) {
-    return badArgument("the page (" + millimetres(params.pageWidth) + " × " + millimetres(params.pageHeight) +
-                       " mm) leaves no room for tiles with " + millimetres(params.tileOverlap) +
-                       " mm overlaps; use a larger page or smaller margins");
+  return params.printMode;
+}
+
+// Inputs: the pieces and the layout parameters. Output: the pattern's sheets, no pages yet. Method: tabs,
+// packing, labels and folds.
+Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params) {
+  if (pieces.pieces.empty()) return invalidInput("there are no pieces to lay out");
+  if (!(params.sheetWidth > 2 * params.sheetMargin) || !(params.sheetHeight > 2 * params.sheetMargin + params.footerHeight)) {
+    return badArgument("the sheet (" + millimetreText(params.sheetWidth) + " × " + millimetreText(params.sheetHeight) +
+                       " mm) is smaller than its margins; use a larger sheet or smaller margins");
   }
+  auto mode = printModeOf(params);
+  if (!mode) return mode.error();
+  const bool direct = *mode == "direct";
 
   TabParams tabParams;
   tabParams.tabWidth = params.tabWidth;
@@ -332,7 +331,7 @@ Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params
   pattern.sheetMargin = params.sheetMargin;
   pattern.sheetCount = packing->sheetCount;
   pattern.sheetFill = packing->sheetFill;
-  pattern.printMode = mode;
+  pattern.printMode = *mode;
   pattern.seamTabCount = tabs->seamTabCount;
   pattern.ringTabCount = tabs->ringTabCount;
   pattern.droppedTabEdges = tabs->droppedEdgeCount;
@@ -435,7 +434,27 @@ Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params
     pattern.pieces.push_back(std::move(placed));
   }
 
-  // Pages.
+  return pattern;
+}
+
+// Inputs: a pattern's sheets and the layout parameters (the page). Output: the pattern with its pages.
+// Method: direct, one page per sheet; tiled, each sheet cut into a grid of overlapping pages with marks.
+Result<Pattern> paginatePattern(Pattern pattern, const LayoutParams& params) {
+  auto mode = printModeOf(params);
+  if (!mode) return mode.error();
+  if (*mode != pattern.printMode) {
+    return badArgument("the sheets were packed for " + pattern.printMode + " printing but the page asks for " + *mode +
+                       "; lay the sheets out again for this page");
+  }
+  const bool direct = *mode == "direct";
+  if (!direct && !(params.pageWidth - 2 * params.pageMargin > 2 * params.tileOverlap &&
+                   params.pageHeight - 2 * params.pageMargin - params.footerHeight > 2 * params.tileOverlap)) {
+    return badArgument("the page (" + millimetreText(params.pageWidth) + " × " + millimetreText(params.pageHeight) +
+                       " mm) leaves no room for tiles with " + millimetreText(params.tileOverlap) +
+                       " mm overlaps; use a larger page or smaller margins");
+  }
+  pattern.pages.clear();
+  pattern.tileRows = pattern.tileColumns = 1;
   if (direct) {
     pattern.pageWidth = params.sheetWidth;
     pattern.pageHeight = params.sheetHeight;
@@ -530,6 +549,13 @@ Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params
     }
   }
   return pattern;
+}
+
+// Inputs: the pieces and the layout parameters. Output: the pattern. Method: sheets, then pages.
+Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params) {
+  auto sheets = layoutSheets(pieces, params);
+  if (!sheets) return sheets.error();
+  return paginatePattern(std::move(*sheets), params);
 }
 
 }  // namespace sky

@@ -2,8 +2,8 @@
 // In: a PieceSet (metres at the final size) and LayoutParams. Out: a Pattern — sheets of placed pieces
 // (origin top-left, y down, like SVG) and the pages to print, direct (page = sheet) or tiled (each sheet cut
 // into a grid of overlapping pages with alignment marks). Method: tabs (tabs.h), then bottom-left packing on
-// an occupancy raster (pack.h), then labels and folds placed on each piece; papercraft practice (Pepakura,
-// rodrigorc/papercraft) for what a pattern shows.
+// an occupancy raster (pack.h), then labels and folds placed on each piece (layoutSheets), then the pages
+// (paginatePattern); papercraft practice (Pepakura, rodrigorc/papercraft) for what a pattern shows.
 #pragma once
 #include <string>
 #include <vector>
@@ -122,8 +122,17 @@ struct Pattern {
 };
 
 // Inputs: the pieces and the layout parameters. Output: the pattern, or an error (a piece larger than the
-// sheet, an unknown print mode, a sheet smaller than its margins). Method: see the top of this file.
+// sheet, an unknown print mode, a sheet smaller than its margins). Method: layoutSheets, then paginatePattern.
 Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params = {});
+
+// The two halves of layoutPattern, so a new page re-prints without re-packing.
+// layoutSheets: tabs, packing, labels and folds; the pattern's sheets, `pages` empty. It depends on the page
+// only through the print mode (a direct sheet keeps room for the page's legend), see printModeOf.
+Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params = {});
+// paginatePattern: the pages for sheets laid out with the same print mode (an error otherwise).
+Result<Pattern> paginatePattern(Pattern sheets, const LayoutParams& params = {});
+// "direct" or "tiled": auto is direct when the sheet fits the page (either way round).
+Result<std::string> printModeOf(const LayoutParams& params);
 
 // Fold lines of one piece, in its own frame: interior edges whose dihedral angle exceeds the threshold,
 // mountain where the surface bends outward seen from the lantern's outside, valley where it bends inward.

@@ -3,42 +3,45 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <optional>
 #include <string>
 
+#include "core/units.h"
 
 namespace sky {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string millimetres(double metres) { return std::to_string(static_cast<int>(std::lround(metres * 1000))); }
+using Span = std::pair<int, int>;  // [first, last] cell, inclusive
 
+// A row's spans, as a view into a raster's flat span list.
+struct SpanRange {
+  const Span* first = nullptr;
+  const Span* past = nullptr;
+  const Span* begin() const { return first; }
+  const Span* end() const { return past; }
+};
 
 // An item in one rotation, as rows of occupied cell spans relative to its own grid origin.
 struct Raster {
   double rotation = 0;
   Vec2 origin = Vec2::Zero();  // the rotated frame's point at the corner of cell (0, 0)
   int width = 0, height = 0;   // cells
-  std::vector<std::vector<std::pair<int, int>>> rows;  // per row: [first, last] cell, inclusive
+  std::vector<Span> spans;     // row by row, each row's spans sorted and disjoint
+  std::vector<int> rowStart;   // row r holds spans[rowStart[r] … rowStart[r + 1])
   int cellCount = 0;
-};
+  int widestRow = 0, widestSpan = 0;  // the row holding the longest span, and its length in cells
+  // Rows worth a cheap look first: (row, its longest span), the longest spans first.
+  std::vector<std::pair<int, int>> screeningRows;
+  // The order in which a candidate position tests the rows: spread out over the item (a blocker is found
+  // after a few rows instead of after walking down to it).
+  std::vector<int> probeOrder;
 
-// Intervals [first, last] of cells, merged where they overlap or touch.
-void mergeSpans(std::vector<std::pair<int, int>>& spans) {
-  if (spans.empty()) return;
-  std::sort(spans.begin(), spans.end());
-  std::size_t kept = 0;
-  for (std::size_t i = 1; i < spans.size(); ++i) {
-    if (spans[i].first <= spans[kept].second + 1) {
-      spans[kept].second = std::max(spans[kept].second, spans[i].second);
-    } else {
-      spans[++kept] = spans[i];
-    }
-  }
-  spans.resize(kept + 1);
-}
+  SpanRange row(int index) const { return {spans.data() + rowStart[index], spans.data() + rowStart[index + 1]}; }
+};
 
 // Marks every cell the rotated polygons touch, then every cell within `halo` cells of those (a square
 // dilation), so two rasters that do not share a cell keep their polygons at least 2·halo cells apart.
@@ -48,20 +51,23 @@ void mergeSpans(std::vector<std::pair<int, int>>& spans) {
 Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int halo, double cellSize) {
   Raster raster;
   raster.rotation = rotation;
-  std::vector<Polygon2> turned;
+  const double cosine = std::cos(rotation), sine = std::sin(rotation);
+  std::vector<Vec2> turned;
+  std::vector<std::size_t> polygonEnd;
   double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
   for (const Polygon2& polygon : polygons) {
     if (polygon.size() < 3) continue;
-    turned.emplace_back();
     for (const Vec2& point : polygon) {
-      const Vec2 p = rotated(point, rotation);
-      turned.back().push_back(p);
+      const Vec2 p(cosine * point.x() - sine * point.y(), sine * point.x() + cosine * point.y());
+      turned.push_back(p);
       minX = std::min(minX, p.x());
       maxX = std::max(maxX, p.x());
       minY = std::min(minY, p.y());
       maxY = std::max(maxY, p.y());
     }
+    polygonEnd.push_back(turned.size());
   }
+  raster.rowStart.assign(1, 0);
   if (turned.empty()) return raster;
   // The grid starts `halo` cells before the polygons' corner, so the dilation stays inside it.
   raster.origin = Vec2(minX, minY) - Vec2::Constant(halo * cellSize);
@@ -69,21 +75,34 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
   const int innerHeight = std::max(1, static_cast<int>(std::ceil((maxY - minY) / cellSize - 1e-9)));
   raster.width = innerWidth + 2 * halo;
   raster.height = innerHeight + 2 * halo;
+  const int height = raster.height;
   auto column = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - raster.origin.x()) / cellSize)), 0, raster.width - 1); };
   const double top = raster.origin.y();
-  std::vector<std::vector<std::pair<int, int>>> cover(raster.height);
-  std::vector<std::vector<double>> crossings(raster.height + 1);  // per row boundary
-  for (const Polygon2& polygon : turned) {
-    for (auto& list : crossings) list.clear();
-    int lowestBoundary = raster.height, highestBoundary = 0;
-    for (std::size_t i = 0; i < polygon.size(); ++i) {
-      const Vec2& a = polygon[i];
-      const Vec2& b = polygon[(i + 1) % polygon.size()];
+  struct RowSpan {
+    int row, first, last;
+    bool operator<(const RowSpan& other) const {
+      return row != other.row ? row < other.row : (first != other.first ? first < other.first : last < other.last);
+    }
+  };
+  std::vector<RowSpan> cover;
+  struct Crossing {
+    int boundary;
+    double x;
+    bool operator<(const Crossing& other) const { return boundary != other.boundary ? boundary < other.boundary : x < other.x; }
+  };
+  std::vector<Crossing> crossings;
+  std::size_t polygonBegin = 0;
+  for (std::size_t end : polygonEnd) {
+    crossings.clear();
+    const std::size_t count = end - polygonBegin;
+    for (std::size_t i = 0; i < count; ++i) {
+      const Vec2& a = turned[polygonBegin + i];
+      const Vec2& b = turned[polygonBegin + (i + 1) % count];
       const double low = std::min(a.y(), b.y()), high = std::max(a.y(), b.y());
-      const int firstRow = std::clamp(static_cast<int>(std::floor((low - top) / cellSize)), 0, raster.height - 1);
-      const int lastRow = std::clamp(static_cast<int>(std::floor((high - top) / cellSize)), 0, raster.height - 1);
+      const int firstRow = std::clamp(static_cast<int>(std::floor((low - top) / cellSize)), 0, height - 1);
+      const int lastRow = std::clamp(static_cast<int>(std::floor((high - top) / cellSize)), 0, height - 1);
       for (int row = firstRow; row <= lastRow; ++row) {
-        // The edge's part inside this band, and where it crosses the band's lower boundary.
+        // The edge's part inside this band.
         const double y0 = top + row * cellSize, y1 = y0 + cellSize;
         double x0 = a.x(), x1 = b.x();
         if (high > low) {
@@ -92,114 +111,250 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
           x0 = a.x() + t0 * (b.x() - a.x());
           x1 = a.x() + t1 * (b.x() - a.x());
         }
-        cover[row].emplace_back(column(std::min(x0, x1)), column(std::max(x0, x1)));
+        cover.push_back({row, column(std::min(x0, x1)), column(std::max(x0, x1))});
       }
       // Crossings of the row boundaries y = top + k·cell (half-open, so a vertex on a boundary counts once).
       if (high > low) {
         const int firstBoundary = static_cast<int>(std::ceil((low - top) / cellSize));
-        for (int boundary = std::max(firstBoundary, 0); boundary <= raster.height; ++boundary) {
+        for (int boundary = std::max(firstBoundary, 0); boundary <= height; ++boundary) {
           const double y = top + boundary * cellSize;
           if (y >= high) break;
           if (y < low) continue;
-          crossings[boundary].push_back(a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
-          lowestBoundary = std::min(lowestBoundary, boundary);
-          highestBoundary = std::max(highestBoundary, boundary);
+          crossings.push_back({boundary, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x())});
         }
       }
     }
-    for (int boundary = lowestBoundary; boundary <= highestBoundary; ++boundary) {
-      auto& list = crossings[boundary];
-      std::sort(list.begin(), list.end());
-      for (std::size_t i = 0; i + 1 < list.size(); i += 2) {
-        const std::pair<int, int> span(column(list[i]), column(list[i + 1]));
-        if (boundary < raster.height) cover[boundary].push_back(span);  // the top of band `boundary`
-        if (boundary > 0) cover[boundary - 1].push_back(span);          // the bottom of the band above
+    // Between pairs of crossings of one boundary the polygon is inside: the band above and the one below
+    // both hold that cross-section.
+    std::sort(crossings.begin(), crossings.end());
+    for (std::size_t i = 0; i < crossings.size();) {
+      std::size_t j = i;
+      while (j < crossings.size() && crossings[j].boundary == crossings[i].boundary) ++j;
+      const int boundary = crossings[i].boundary;
+      for (std::size_t k = i; k + 1 < j; k += 2) {
+        const int first = column(crossings[k].x), last = column(crossings[k + 1].x);
+        if (boundary < height) cover.push_back({boundary, first, last});
+        if (boundary > 0) cover.push_back({boundary - 1, first, last});
       }
+      i = j;
+    }
+    polygonBegin = end;
+  }
+  // Bucket the cover by row (a counting sort: rows are few), and merge each row's spans.
+  auto mergeInPlace = [](std::vector<Span>& spans, std::size_t from) {
+    std::sort(spans.begin() + from, spans.end());
+    std::size_t kept = from;
+    for (std::size_t i = from + 1; i < spans.size(); ++i) {
+      if (spans[i].first <= spans[kept].second + 1) {
+        spans[kept].second = std::max(spans[kept].second, spans[i].second);
+      } else {
+        spans[++kept] = spans[i];
+      }
+    }
+    if (spans.size() > from) spans.resize(kept + 1);
+  };
+  std::vector<int> start(height + 1, 0);
+  for (const RowSpan& span : cover) ++start[span.row + 1];
+  for (int row = 0; row < height; ++row) start[row + 1] += start[row];
+  std::vector<Span> byRow(cover.size());
+  {
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (const RowSpan& span : cover) byRow[next[span.row]++] = Span(span.first, span.last);
+  }
+  std::vector<Span> merged;
+  std::vector<int> mergedStart(height + 1, 0);
+  for (int row = 0; row < height; ++row) {
+    const std::size_t from = merged.size();
+    merged.insert(merged.end(), byRow.begin() + start[row], byRow.begin() + start[row + 1]);
+    mergeInPlace(merged, from);
+    mergedStart[row + 1] = static_cast<int>(merged.size());
+  }
+  // Square dilation by `halo` cells: each row takes the spans of the rows within `halo`, grown sideways.
+  raster.rowStart.assign(height + 1, 0);
+  for (int row = 0; row < height; ++row) {
+    const std::size_t from = raster.spans.size();
+    for (int other = std::max(0, row - halo); other <= std::min(height - 1, row + halo); ++other) {
+      for (int i = mergedStart[other]; i < mergedStart[other + 1]; ++i) {
+        raster.spans.emplace_back(std::max(0, merged[i].first - halo), std::min(raster.width - 1, merged[i].second + halo));
+      }
+    }
+    mergeInPlace(raster.spans, from);
+    raster.rowStart[row + 1] = static_cast<int>(raster.spans.size());
+  }
+  std::vector<int> widestOfRow(height, 0);
+  for (int row = 0; row < height; ++row) {
+    for (const auto& [first, last] : raster.row(row)) {
+      raster.cellCount += last - first + 1;
+      widestOfRow[row] = std::max(widestOfRow[row], last - first + 1);
+    }
+    if (widestOfRow[row] > raster.widestSpan) {
+      raster.widestSpan = widestOfRow[row];
+      raster.widestRow = row;
     }
   }
-  for (auto& spans : cover) mergeSpans(spans);
-  // Square dilation by `halo` cells: spans grow sideways, then each row takes its neighbours' spans.
-  raster.rows.assign(raster.height, {});
-  for (int row = 0; row < raster.height; ++row) {
-    auto& out = raster.rows[row];
-    for (int other = std::max(0, row - halo); other <= std::min(raster.height - 1, row + halo); ++other) {
-      for (const auto& [first, last] : cover[other]) {
-        out.emplace_back(std::max(0, first - halo), std::min(raster.width - 1, last + halo));
-      }
+  std::vector<std::pair<int, int>> longest;
+  for (int row = 0; row < height; ++row) {
+    if (widestOfRow[row] > 0) longest.emplace_back(widestOfRow[row], row);
+  }
+  const std::size_t screening = std::min<std::size_t>(6, longest.size());
+  std::partial_sort(longest.begin(), longest.begin() + screening, longest.end(), std::greater<>());
+  for (std::size_t i = 0; i < screening; ++i) raster.screeningRows.emplace_back(longest[i].second, longest[i].first);
+  // Probe order: the widest row, then halves, quarters, eighths … of the height (each row once).
+  std::vector<char> taken(height, 0);
+  auto take = [&](int row) {
+    if (row >= 0 && row < height && !taken[row] && widestOfRow[row] > 0) {
+      taken[row] = 1;
+      raster.probeOrder.push_back(row);
     }
-    mergeSpans(out);
-    for (const auto& [first, last] : out) raster.cellCount += last - first + 1;
+  };
+  take(raster.widestRow);
+  for (int step = 1 << 14; step >= 1; step /= 2) {
+    for (int row = step / 2; row < height; row += step) take(row);
   }
   return raster;
 }
 
-// One sheet's occupancy; `lastOccupied[row][column]` is the largest occupied column ≤ column (or -1), which
-// lets a failed position jump straight past the cell that blocked it.
-struct SheetGrid {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> occupied;
-  std::vector<int> lastOccupied;
-  int occupiedCount = 0;
+// Bit rows: bit (x mod 64) of word (x / 64) is cell x.
+using Word = std::uint64_t;
 
-  SheetGrid(int gridWidth, int gridHeight)
-      : width(gridWidth), height(gridHeight), occupied(std::size_t(gridWidth) * gridHeight, 0),
-        lastOccupied(std::size_t(gridWidth) * gridHeight, -1) {}
-
-  // -1 when the raster fits at (column, row); otherwise the next column worth trying.
-  int conflict(const Raster& raster, int column, int row, int& hintRow) const {
-    for (int step = 0; step < raster.height; ++step) {
-      const int itemRow = (hintRow + step) % raster.height;
-      const int* last = &lastOccupied[std::size_t(row + itemRow) * width];
-      for (const auto& [first, lastCell] : raster.rows[itemRow]) {
-        const int blocker = last[column + lastCell];
-        if (blocker >= column + first) {
-          hintRow = itemRow;
-          return blocker - first + 1;
-        }
-      }
-    }
-    return -1;
-  }
-
-  void place(const Raster& raster, int column, int row) {
-    for (int itemRow = 0; itemRow < raster.height; ++itemRow) {
-      const std::size_t base = std::size_t(row + itemRow) * width;
-      for (const auto& [first, lastCell] : raster.rows[itemRow]) {
-        for (int cell = column + first; cell <= column + lastCell; ++cell) {
-          if (!occupied[base + cell]) ++occupiedCount;
-          occupied[base + cell] = 1;
-        }
-      }
-      int last = -1;
-      for (int cell = 0; cell < width; ++cell) {
-        if (occupied[base + cell]) last = cell;
-        lastOccupied[base + cell] = last;
-      }
-    }
-  }
-};
-
-struct Position {
-  int column = -1, row = -1;
-};
-
-// The first position in scan order (top row first, then leftmost) whose bottom stays above `bottomLimit`.
-Position firstFit(const SheetGrid& grid, const Raster& raster, int bottomLimit) {
-  if (raster.width > grid.width || raster.height > grid.height) return {};
-  int hintRow = 0;
-  for (int row = 0; row + raster.height <= grid.height && row + raster.height < bottomLimit; ++row) {
-    int column = 0;
-    while (column + raster.width <= grid.width) {
-      const int next = grid.conflict(raster, column, row, hintRow);
-      if (next < 0) return {column, row};
-      column = std::max(next, column + 1);
-    }
-  }
-  return {};
+// Cells x + shift … x + shift + 63 of a bit row, as one word (zeros past the end).
+inline Word wordAt(const Word* row, int words, int index, int shift) {
+  const int source = index + (shift >> 6), bit = shift & 63;
+  if (source >= words) return 0;
+  Word value = row[source] >> bit;
+  if (bit && source + 1 < words) value |= row[source + 1] << (64 - bit);
+  return value;
 }
 
-std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons) {
+// One sheet's occupancy as bit rows, with a dilation pyramid per row (level k: cell x is set when any of
+// cells x … x + 2^k − 1 is occupied), so the columns where a span of any length meets an occupied cell are
+// two shifted words away, and each row's longest free run (a cheap test that a row can take a span at all).
+struct SheetGrid {
+  int width = 0, height = 0, words = 0, levels = 1;
+  std::vector<Word> pyramid;  // [row][level][word]
+  std::vector<int> longestFree;
+  int occupiedCount = 0;
+  int longestFreeAnywhere = 0;
+
+  SheetGrid(int gridWidth, int gridHeight)
+      : width(gridWidth), height(gridHeight), words((gridWidth + 63) / 64), longestFree(gridHeight, gridWidth),
+        longestFreeAnywhere(gridWidth) {
+    while ((1 << levels) <= gridWidth) ++levels;
+    pyramid.assign(std::size_t(gridHeight) * levels * words, 0);
+  }
+
+  const Word* level(int rowIndex, int k) const { return &pyramid[(std::size_t(rowIndex) * levels + k) * words]; }
+  Word* level(int rowIndex, int k) { return &pyramid[(std::size_t(rowIndex) * levels + k) * words]; }
+  bool occupied(int rowIndex, int cell) const { return (level(rowIndex, 0)[cell >> 6] >> (cell & 63)) & 1; }
+
+  void place(const Raster& raster, int column, int rowIndex) {
+    for (int itemRow = 0; itemRow < raster.height; ++itemRow) {
+      const int sheetRow = rowIndex + itemRow;
+      Word* target = level(sheetRow, 0);
+      for (const auto& [first, last] : raster.row(itemRow)) {
+        for (int cell = column + first; cell <= column + last; ++cell) {
+          const Word mask = Word(1) << (cell & 63);
+          if (!(target[cell >> 6] & mask)) ++occupiedCount;
+          target[cell >> 6] |= mask;
+        }
+      }
+      for (int k = 1; k < levels; ++k) {
+        const Word* below = level(sheetRow, k - 1);
+        Word* out = level(sheetRow, k);
+        for (int i = 0; i < words; ++i) out[i] = below[i] | wordAt(below, words, i, 1 << (k - 1));
+      }
+      int run = 0, longest = 0;
+      for (int cell = 0; cell < width; ++cell) {
+        run = occupied(sheetRow, cell) ? 0 : run + 1;
+        longest = std::max(longest, run);
+      }
+      longestFree[sheetRow] = longest;
+    }
+    longestFreeAnywhere = *std::max_element(longestFree.begin(), longestFree.end());
+  }
+};
+
+// Finds the first free position of one rotation on one sheet in scan order (top row first, then leftmost),
+// with its top row below `rowLimit`. Per candidate row every item row rules out, in one sweep of bit
+// operations, every column where one of its spans meets an occupied cell: a span first … last of length L
+// meets one at column x exactly when level k = ⌊log₂ L⌋ of the pyramid is set at x + first or at
+// x + last − 2^k + 1 (two windows of 2^k cells cover the span). A candidate row is dead as soon as no column
+// is left, which on a full sheet is after a few item rows (probed spread out over the item).
+class Finder {
+ public:
+  struct Position {
+    int column = -1, row = -1;
+  };
+
+  Position firstFit(const SheetGrid& grid, const Raster& raster, int rowLimit) {
+    grid_ = &grid;
+    if (raster.width > grid.width || raster.height > grid.height) return {};
+    if (raster.widestSpan > grid.longestFreeAnywhere) return {};
+    allowed_.resize(grid.words);
+    const int lastColumn = grid.width - raster.width;
+    int hint = -1;
+    const int lastRow = std::min(grid.height - raster.height, rowLimit - 1);
+    for (int row = 0; row <= lastRow; ++row) {
+      bool screened = true;
+      for (const auto& [itemRow, span] : raster.screeningRows) screened = screened && grid.longestFree[row + itemRow] >= span;
+      if (!screened) continue;
+      // Columns 0 … lastColumn are candidates.
+      for (int i = 0; i < grid.words; ++i) {
+        const int low = i * 64;
+        allowed_[i] = low > lastColumn ? 0 : (lastColumn - low >= 63 ? ~Word(0) : (Word(2) << (lastColumn - low)) - 1);
+      }
+      // The row that ended the last candidate first: blockers are usually where they were one row up.
+      bool alive = hint < 0 || narrow(raster.row(hint), row + hint);
+      for (std::size_t step = 0; step < raster.probeOrder.size() && alive; ++step) {
+        const int itemRow = raster.probeOrder[step];
+        if (itemRow == hint) continue;
+        alive = narrow(raster.row(itemRow), row + itemRow);
+        if (!alive) hint = itemRow;
+      }
+      if (!alive) continue;
+      for (int i = 0; i < grid.words; ++i) {
+        if (allowed_[i]) return {i * 64 + __builtin_ctzll(allowed_[i]), row};
+      }
+    }
+    return {};
+  }
+
+ private:
+  // allowed &= columns where none of the spans meets an occupied cell of sheet row `sheetRow`; false when
+  // no column is left.
+  bool narrow(const SpanRange& spans, int sheetRow) {
+    const int words = grid_->words;
+    for (const auto& [first, last] : spans) {
+      const int length = last - first + 1;
+      int k = 0;
+      while ((2 << k) <= length) ++k;
+      const Word* dilated = grid_->level(sheetRow, k);
+      const int second = last - (1 << k) + 1;
+      Word any = 0;
+      for (int i = 0; i < words; ++i) {
+        allowed_[i] &= ~(wordAt(dilated, words, i, first) | wordAt(dilated, words, i, second));
+        any |= allowed_[i];
+      }
+      if (!any) return false;
+    }
+    return true;
+  }
+
+  const SheetGrid* grid_ = nullptr;
+  std::vector<Word> allowed_;
+};
+
+// Quarter turns of the item's own frame and of its principal axes, and every `stepDegrees` in between for
+// items long and thin enough that a slanted placement can matter (curved gores and bands).
+std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, double stepDegrees) {
   std::vector<double> rotations = {0, kPi / 2, kPi, 3 * kPi / 2};
+  auto add = [&](double angle) {
+    angle = std::fmod(angle + 4 * kPi, 2 * kPi);
+    for (double existing : rotations) {
+      if (std::abs(std::remainder(angle - existing, 2 * kPi)) < 1e-3) return;
+    }
+    rotations.push_back(angle);
+  };
   Vec2 mean = Vec2::Zero();
   int count = 0;
   for (const auto& polygon : polygons) {
@@ -208,26 +363,95 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons) {
       ++count;
     }
   }
-  if (count >= 3) {
-    mean /= count;
-    Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-    for (const auto& polygon : polygons) {
-      for (const auto& point : polygon) covariance += (point - mean) * (point - mean).transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);
-    const Vec2 major = solver.eigenvectors().col(1);
-    const double alignMajorWithX = -std::atan2(major.y(), major.x());
-    for (int quarter = 0; quarter < 4; ++quarter) {
-      double angle = std::fmod(alignMajorWithX + quarter * kPi / 2 + 4 * kPi, 2 * kPi);
-      bool known = false;
-      for (double existing : rotations) {
-        const double difference = std::abs(std::remainder(angle - existing, 2 * kPi));
-        known = known || difference < 1e-3;
-      }
-      if (!known) rotations.push_back(angle);
-    }
+  if (count < 3) return rotations;
+  mean /= count;
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for (const auto& polygon : polygons) {
+    for (const auto& point : polygon) covariance += (point - mean) * (point - mean).transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);
+  const Vec2 major = solver.eigenvectors().col(1);
+  const double alignMajorWithX = -std::atan2(major.y(), major.x());
+  for (int quarter = 0; quarter < 4; ++quarter) add(alignMajorWithX + quarter * kPi / 2);
+  const double elongation = std::sqrt(std::max(solver.eigenvalues()(1), 0.0) / std::max(solver.eigenvalues()(0), 1e-30));
+  if (stepDegrees > 0 && elongation > 2) {
+    const int steps = std::max(4, static_cast<int>(std::lround(360 / stepDegrees)));
+    for (int step = 1; step < steps; ++step) add(alignMajorWithX + step * 2 * kPi / steps);
   }
   return rotations;
+}
+
+enum class Rule { ScanOrder, LowestBottom };
+
+// One complete packing in the given order with one placement rule: every item on the first sheet that takes
+// it, in the rotation the rule likes best there.
+Result<PackResult> packOnce(const std::vector<PackItem>& items, const std::vector<std::vector<Raster>>& rasters,
+                            const std::vector<double>& itemArea, const std::vector<std::size_t>& order, Rule rule,
+                            const PackParams& params, int gridWidth, int gridHeight, int halo, const Vec2& gridOrigin) {
+  const Vec2 usable = params.usableMax - params.usableMin;
+  PackResult result;
+  result.placements.resize(items.size());
+  std::vector<SheetGrid> sheets;
+  Finder finder;
+  for (std::size_t index : order) {
+    bool placed = false;
+    for (std::size_t sheet = 0; sheet <= sheets.size() && !placed; ++sheet) {
+      if (sheet == sheets.size()) {
+        if (static_cast<int>(sheets.size()) >= params.maximumSheets) {
+          return cannotBuild("the pieces need more than " + std::to_string(params.maximumSheets) +
+                             " sheets; use a larger sheet or a smaller lantern");
+        }
+        sheets.emplace_back(gridWidth, gridHeight);
+      }
+      int bestRaster = -1;
+      Finder::Position bestPosition;
+      long long bestScore = 0;
+      const int freeCells = gridWidth * gridHeight - sheets[sheet].occupiedCount;
+      for (std::size_t option = 0; option < rasters[index].size(); ++option) {
+        const Raster& raster = rasters[index][option];
+        if (raster.cellCount > freeCells) continue;  // cannot fit: no scan needed
+        // Lowest bottom: a rotation only wins by ending higher up, so its top row must be above that.
+        const int rowLimit = rule == Rule::LowestBottom && bestRaster >= 0
+                                 ? static_cast<int>(bestScore / (gridWidth + 1)) - raster.height + 1
+                                 : gridHeight + 1;
+        const Finder::Position position = finder.firstFit(sheets[sheet], raster, rowLimit);
+        if (position.column < 0) continue;
+        const long long score = rule == Rule::LowestBottom
+                                    ? (long long)(position.row + raster.height) * (gridWidth + 1) + position.column
+                                    : (long long)position.row * (gridWidth + 1) + position.column;
+        if (bestRaster < 0 || score < bestScore) {
+          bestScore = score;
+          bestPosition = position;
+          bestRaster = static_cast<int>(option);
+        }
+      }
+      if (bestRaster < 0) {
+        if (sheets[sheet].occupiedCount == 0) {
+          const Raster& upright = rasters[index][0];
+          return cannotBuild("piece " + items[index].name + " (" +
+                             millimetreText((upright.width - 2 * halo) * params.cellSize) + " × " +
+                             millimetreText((upright.height - 2 * halo) * params.cellSize) +
+                             " mm with its tabs) does not fit the sheet's usable " + millimetreText(usable.x()) +
+                             " × " + millimetreText(usable.y()) +
+                             " mm in any rotation; use a larger sheet or more, smaller pieces");
+        }
+        continue;
+      }
+      const Raster& raster = rasters[index][bestRaster];
+      sheets[sheet].place(raster, bestPosition.column, bestPosition.row);
+      PackPlacement& placement = result.placements[index];
+      placement.sheet = static_cast<int>(sheet);
+      placement.rotation = raster.rotation;
+      placement.translation = gridOrigin + Vec2(bestPosition.column, bestPosition.row) * params.cellSize - raster.origin;
+      placed = true;
+    }
+  }
+  result.sheetCount = static_cast<int>(sheets.size());
+  result.sheetFill.assign(sheets.size(), 0);
+  for (std::size_t index = 0; index < items.size(); ++index) {
+    result.sheetFill[result.placements[index].sheet] += itemArea[index] / (usable.x() * usable.y());
+  }
+  return result;
 }
 
 }  // namespace
@@ -235,13 +459,13 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons) {
 Vec2 PackPlacement::apply(const Vec2& point) const { return rotated(point, rotation) + translation; }
 
 // Inputs: items (polygons in their frames) and the sheet's usable rectangle. Output: a placement per item.
-// Method: bottom-left fill on an occupancy raster, larger items first, several rotations, first sheet that
-// takes the item (see the header).
+// Method: first-fit on bit-row occupancy rasters, several orders and placement rules, the fewest sheets
+// kept (see the header).
 Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackParams& params) {
   const Vec2 usable = params.usableMax - params.usableMin;
   if (!(params.cellSize > 0) || !(usable.x() > params.cellSize) || !(usable.y() > params.cellSize)) {
-    return badArgument("the sheet has no usable area inside its margins (" + millimetres(usable.x()) + " × " +
-                       millimetres(usable.y()) + " mm); use a larger sheet or smaller margins");
+    return badArgument("the sheet has no usable area inside its margins (" + millimetreText(usable.x()) + " × " +
+                       millimetreText(usable.y()) + " mm); use a larger sheet or smaller margins");
   }
   // Rasters cover every cell their polygons touch, grown by half the spacing (see rasterize).
   const int halo = std::max(0, static_cast<int>(std::ceil(params.spacing / 2 / params.cellSize - 1e-9)));
@@ -252,96 +476,30 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
   const Vec2 gridOrigin = params.usableMin - Vec2::Constant(halo * params.cellSize);
 
   std::vector<std::vector<Raster>> rasters(items.size());
-  std::vector<double> itemArea(items.size(), 0);
+  std::vector<double> itemArea(items.size(), 0), boxArea(items.size(), 1e300);
   for (std::size_t index = 0; index < items.size(); ++index) {
-    for (double rotation : candidateRotations(items[index].polygons)) {
+    for (double rotation : candidateRotations(items[index].polygons, params.rotationStepDegrees)) {
       rasters[index].push_back(rasterize(items[index].polygons, rotation, halo, params.cellSize));
+      boxArea[index] = std::min(boxArea[index], double(rasters[index].back().width) * rasters[index].back().height);
     }
     for (const auto& polygon : items[index].polygons) itemArea[index] += std::abs(signedArea(polygon));
   }
+  // Largest first by the smallest box the item fits in, not by its own area: a long curved band has little
+  // area but needs an emptier sheet than its area says (on penguin's 264 pieces, area order took 40 sheets
+  // of tissue, box order 36).
   std::vector<std::size_t> order(items.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return itemArea[a] > itemArea[b]; });
-
-  // Bottom-left fill decides well for some shapes and badly for others (it likes to lay a tall piece down),
-  // so three placement rules run and the one with the fewest sheets (then the emptiest last sheet) wins.
-  enum class Rule { LowestBottom, ScanOrder, LeftmostRight };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return boxArea[a] > boxArea[b]; });
   std::optional<PackResult> best;
-  double bestLastFill = 0;
-  for (Rule rule : {Rule::ScanOrder, Rule::LowestBottom, Rule::LeftmostRight}) {
-    PackResult result;
-    result.placements.resize(items.size());
-    std::vector<SheetGrid> sheets;
-    for (std::size_t index : order) {
-      bool placed = false;
-      for (std::size_t sheet = 0; sheet <= sheets.size() && !placed; ++sheet) {
-        if (sheet == sheets.size()) {
-          if (static_cast<int>(sheets.size()) >= params.maximumSheets) {
-            return cannotBuild("the pieces need more than " + std::to_string(params.maximumSheets) +
-                               " sheets; use a larger sheet or a smaller lantern");
-          }
-          sheets.emplace_back(gridWidth, gridHeight);
-        }
-        int bestRaster = -1;
-        Position bestPosition;
-        long long bestScore = 0;
-        for (std::size_t option = 0; option < rasters[index].size(); ++option) {
-          const Raster& raster = rasters[index][option];
-          // A sheet with fewer free cells than the item covers cannot take it: no scan needed.
-          if (raster.cellCount > gridWidth * gridHeight - sheets[sheet].occupiedCount) continue;
-          const int bottomLimit = rule == Rule::LowestBottom && bestRaster >= 0 ? int(bestScore / (gridWidth + 1)) + 1
-                                                                               : gridHeight + 1;
-          const Position position = firstFit(sheets[sheet], raster, bottomLimit);
-          if (position.column < 0) continue;
-          long long score = 0;
-          switch (rule) {
-            case Rule::LowestBottom:
-              score = (long long)(position.row + raster.height) * (gridWidth + 1) + position.column;
-              break;
-            case Rule::ScanOrder:
-              score = (long long)position.row * (gridWidth + 1) + position.column;
-              break;
-            case Rule::LeftmostRight:
-              score = (long long)(position.column + raster.width) * (gridHeight + 1) + position.row;
-              break;
-          }
-          if (bestRaster < 0 || score < bestScore) {
-            bestScore = score;
-            bestPosition = position;
-            bestRaster = static_cast<int>(option);
-          }
-        }
-        if (bestRaster < 0) {
-          if (sheets[sheet].occupiedCount == 0) {
-            const Raster& upright = rasters[index][0];
-            return cannotBuild("piece " + items[index].name + " (" + millimetres((upright.width - 2 * halo) * params.cellSize) +
-                               " × " + millimetres((upright.height - 2 * halo) * params.cellSize) +
-                               " mm with its tabs) does not fit the sheet's usable " + millimetres(usable.x()) +
-                               " × " + millimetres(usable.y()) +
-                               " mm in any rotation; use a larger sheet or more, smaller pieces");
-          }
-          continue;
-        }
-        const Raster& raster = rasters[index][bestRaster];
-        sheets[sheet].place(raster, bestPosition.column, bestPosition.row);
-        PackPlacement& placement = result.placements[index];
-        placement.sheet = static_cast<int>(sheet);
-        placement.rotation = raster.rotation;
-        placement.translation =
-            gridOrigin + Vec2(bestPosition.column, bestPosition.row) * params.cellSize - raster.origin;
-        placed = true;
+  {
+    for (Rule rule : {Rule::ScanOrder, Rule::LowestBottom}) {
+      auto result = packOnce(items, rasters, itemArea, order, rule, params, gridWidth, gridHeight, halo, gridOrigin);
+      if (!result) return result.error();
+      // Fewest sheets; then the emptiest last sheet (the others fuller).
+      if (!best || result->sheetCount < best->sheetCount ||
+          (result->sheetCount == best->sheetCount && result->sheetFill.back() < best->sheetFill.back())) {
+        best = std::move(*result);
       }
-    }
-    result.sheetCount = static_cast<int>(sheets.size());
-    result.sheetFill.assign(sheets.size(), 0);
-    for (std::size_t index = 0; index < items.size(); ++index) {
-      result.sheetFill[result.placements[index].sheet] += itemArea[index] / (usable.x() * usable.y());
-    }
-    const double lastFill = result.sheetFill.empty() ? 0 : result.sheetFill.back();
-    if (!best || result.sheetCount < best->sheetCount ||
-        (result.sheetCount == best->sheetCount && lastFill < bestLastFill)) {
-      best = std::move(result);
-      bestLastFill = lastFill;
     }
   }
   return std::move(*best);

@@ -1,10 +1,14 @@
 // Packing pieces (with their tabs) onto sheets.
 // In: items, each a set of polygons (a piece's outline and its tabs) in one frame; the usable rectangle of a
-// sheet. Out: per item a sheet and a rigid placement (rotation, then translation). Method: bottom-left fill
-// on a raster occupancy grid (default 1 mm cells; each item covers every cell it touches, grown by half the
-// spacing, so placed items keep the spacing between them), larger items first, rotations 0/90/180/270° of the item's
-// own frame and of its principal axes; an item goes on the first sheet where it fits, so sheets are few.
-// Candidate positions skip ahead past the blocking cell of each row (a per-row "last occupied" table).
+// sheet. Out: per item a sheet and a rigid placement (rotation, then translation). Method: first-fit
+// decreasing with bottom-left placement on raster occupancy grids (each item covers every cell its real
+// outline touches, grown by half the spacing, so placed items keep the spacing and nest into each other's
+// hollows), rotations 0/90/180/270° of the item's own frame and of its principal axes plus every
+// `rotationStepDegrees` for long items; an item goes on the first sheet where it fits, so sheets are few.
+// Sheets are rows of 64-bit words with a dilation pyramid per row (level k marks cells within 2^k of an
+// occupied one): one candidate row is tested against all columns at once, two shifted words per item span,
+// and rows that cannot hold the item's widest spans are skipped from a per-row longest-free-run table. Items go largest bounding box first; two placement rules
+// (scan order, lowest bottom) are packed and the fewest sheets kept.
 #pragma once
 #include <string>
 #include <vector>
@@ -20,6 +24,7 @@ struct PackParams {
   double cellSize = 0.001;            // metres, the occupancy grid's resolution
   double spacing = 0.002;             // metres kept free between items
   int maximumSheets = 500;
+  double rotationStepDegrees = 15;    // extra rotations for elongated items (0: quarter turns and principal axes only)
 };
 
 struct PackItem {

@@ -9,6 +9,7 @@
 #include "core/export/pdf.h"
 #include "core/export/svg.h"
 #include "core/measure.h"
+#include "core/units.h"
 
 namespace sky {
 namespace {
@@ -47,12 +48,6 @@ Mesh scaled(const Mesh& surface, double scale) {
   return out;
 }
 
-std::string millimetres(double metres) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.0f mm", metres * 1000);
-  return text;
-}
-
 // What the assembly guide says about the frame and the flight.
 GuideInfo guideOf(const Design& design) {
   const Flight& flight = design.builtFlight;
@@ -62,10 +57,10 @@ GuideInfo guideOf(const Design& design) {
   guide.ringDiameter = flight.frame.ringDiameterM;
   guide.ringLength = flight.frame.ringLengthM + 0.03;  // 3 cm of overlap to bind the ends
   for (double wire : flight.frame.wireLengthsM)
-    guide.wires.push_back("a cross wire of " + millimetres(wire) + " across the ring through its centre, "
+    guide.wires.push_back("a cross wire of " + millimetreText(wire) + " mm across the ring through its centre, "
                           "its ends twisted round the ring");
-  guide.fuelCell = "at the centre of the ring, where the wires cross, " + millimetres(flight.frame.fuelCellPositionM[2]) +
-                   " above the lantern's lowest point, hanging below the opening";
+  guide.fuelCell = "at the centre of the ring, where the wires cross, " + millimetreText(flight.frame.fuelCellPositionM[2]) +
+                   " mm above the lantern's lowest point, hanging below the opening";
   guide.flightVerdict = flight.verdict;
   char line[256];
   std::snprintf(line, sizeof line, "lift %.0f g against a weight of %.0f g (paper %.0f g, tabs and glue %.0f g, "
@@ -239,9 +234,17 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
   layoutParams.pageHeight = params.page.heightMm / 1000;
   layoutParams.tabWidth = params.tabMm / 1000;
   layoutParams.modelName = name_;
-  if (auto error = stage("layout", 0.05,
-                         nlohmann::json{sheet.widthMm, sheet.heightMm, all["page"], all["print"], all["tabMm"]}.dump(),
-                         pattern_, [&]() { return layoutPattern(pieces_.value->pieces, layoutParams); }))
+  // Packing depends on the page only through the print mode (direct sheets keep room for the legend), so a
+  // new page size that keeps the mode re-runs the pages alone.
+  auto printMode = printModeOf(layoutParams);
+  if (!printMode) return printMode.error();
+  if (auto error = stage("layout", 0.04,
+                         nlohmann::json{sheet.widthMm, sheet.heightMm, params.materials.sheetMarginMm, *printMode,
+                                        all["tabMm"]}.dump(),
+                         sheets_, [&]() { return layoutSheets(pieces_.value->pieces, layoutParams); }))
+    return *error;
+  if (auto error = stage("pages", 0.01, nlohmann::json{all["page"], all["print"]}.dump(), pattern_,
+                         [&]() { return paginatePattern(*sheets_.value, layoutParams); }))
     return *error;
   design->pattern = *pattern_.value;
   for (const std::string& warning : design->intake.report.warnings) design->warnings.push_back(warning);
@@ -300,23 +303,58 @@ nlohmann::json reportJson(const Design& design) {
   return report;
 }
 
+std::vector<std::string> designFileNames(const Design& design) {
+  std::vector<std::string> names = {"report.json", "optimized.obj", "lantern.obj", "pattern.json", "pattern.pdf"};
+  for (int sheet = 1; sheet <= design.pattern.sheetCount; ++sheet) names.push_back("sheet-" + std::to_string(sheet) + ".svg");
+  names.push_back("pattern.dxf");
+  return names;
+}
+
+Result<OutputFile> designFile(const Design& design, const std::string& name) {
+  if (name == "report.json") {
+    return OutputFile{name, bytesOf(reportJson(design).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")};
+  }
+  if (name == "optimized.obj") {
+    return OutputFile{name, bytesOf(writeObj(finalSizeMillimetres(design.fairing.surface, design.flight.scale), "optimized"))};
+  }
+  if (name == "lantern.obj") {
+    std::vector<std::pair<std::string, Mesh>> objects;
+    for (const Piece& piece : design.pieces.pieces.pieces) objects.push_back({piece.name, Mesh{piece.positions3d, piece.triangles}});
+    return OutputFile{name, bytesOf(writeObjObjects(objects, 1000.0))};
+  }
+  if (name == "pattern.json") {
+    nlohmann::json pattern = patternJson(design.pattern);
+    pattern["print"]["guide_pages"] = 1;  // the PDF opens with the assembly guide, then the pattern pages
+    return OutputFile{name, bytesOf(pattern.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")};
+  }
+  if (name == "pattern.pdf") {
+    auto pdf = writePdf(design.pattern, guideOf(design));
+    if (!pdf) return pdf.error();
+    return OutputFile{name, std::move(*pdf)};
+  }
+  if (name == "pattern.dxf") return OutputFile{name, bytesOf(writeDxf(design.pattern))};
+  const std::string prefix = "sheet-", suffix = ".svg";
+  if (name.size() > prefix.size() + suffix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    const std::string number = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    const bool digits = std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const int sheet = digits && number.size() < 6 ? std::stoi(number) : 0;
+    if (sheet >= 1 && sheet <= design.pattern.sheetCount) {
+      return OutputFile{name, bytesOf(writeSheetSvg(design.pattern, sheet - 1))};
+    }
+  }
+  return badArgument("there is no output file \"" + name + "\"; the design has report.json, optimized.obj, "
+                     "lantern.obj, pattern.json, pattern.pdf, pattern.dxf and sheet-1.svg … sheet-" +
+                     std::to_string(design.pattern.sheetCount) + ".svg");
+}
+
 Result<std::vector<OutputFile>> designFiles(const Design& design) {
   std::vector<OutputFile> files;
-  files.push_back({"report.json", bytesOf(reportJson(design).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")});
-  files.push_back({"optimized.obj", bytesOf(writeObj(finalSizeMillimetres(design.fairing.surface, design.flight.scale),
-                                                     "optimized"))});
-  std::vector<std::pair<std::string, Mesh>> objects;
-  for (const Piece& piece : design.pieces.pieces.pieces) objects.push_back({piece.name, Mesh{piece.positions3d, piece.triangles}});
-  files.push_back({"lantern.obj", bytesOf(writeObjObjects(objects, 1000.0))});
-  nlohmann::json pattern = patternJson(design.pattern);
-  pattern["print"]["guide_pages"] = 1;  // the PDF opens with the assembly guide, then the pattern pages
-  files.push_back({"pattern.json", bytesOf(pattern.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")});
-  auto pdf = writePdf(design.pattern, guideOf(design));
-  if (!pdf) return pdf.error();
-  files.push_back({"pattern.pdf", std::move(*pdf)});
-  std::vector<std::string> svgs = writeSheetSvgs(design.pattern);
-  for (size_t i = 0; i < svgs.size(); ++i) files.push_back({"sheet-" + std::to_string(i + 1) + ".svg", bytesOf(svgs[i])});
-  files.push_back({"pattern.dxf", bytesOf(writeDxf(design.pattern))});
+  for (const std::string& name : designFileNames(design)) {
+    auto file = designFile(design, name);
+    if (!file) return file.error();
+    files.push_back(std::move(*file));
+  }
   return files;
 }
 

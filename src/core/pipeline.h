@@ -73,7 +73,8 @@ class Pipeline {
   Cached<Flight> flight_;
   Cached<StripsResult> pieces_;
   Cached<Flight> builtFlight_;
-  Cached<Pattern> pattern_;
+  Cached<Pattern> sheets_;   // packed sheets: depend on the sheet, the tabs and the print mode
+  Cached<Pattern> pattern_;  // the sheets with their pages: a new page size re-runs only this
 };
 
 // report.json: input summary, cut and ring, shape measures before/after, physics, timings (DESIGN.md).
@@ -85,5 +86,10 @@ struct OutputFile {
 };
 // Every output file of DESIGN.md that the design has reached, lengths in mm at the final size.
 Result<std::vector<OutputFile>> designFiles(const Design& design);
+// The names designFiles would write, in its order, without making any of them ("sheet-1.svg" … per sheet).
+std::vector<std::string> designFileNames(const Design& design);
+// One file of designFiles by name, made only now: an app renders the PDF when it is downloaded, not on
+// every parameter change. Error: a name that is not one of designFileNames.
+Result<OutputFile> designFile(const Design& design, const std::string& name);
 
 }  // namespace sky

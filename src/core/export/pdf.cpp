@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <string>
 
+#include "core/units.h"
+
 namespace sky {
 namespace {
 
@@ -125,6 +127,9 @@ class Canvas {
   // Text centred on `centre` (when centred) or starting there, its baseline along `direction`.
   void text(const std::string& text, const Vec2& at, double size, Vec2 direction = Vec2(1, 0), bool centred = true) {
     const std::string encoded = winAnsi(text);
+    // libharu refuses a font size of 0 (and an error poisons the document); an empty text draws nothing.
+    if (encoded.empty() || !(size > 0) || !std::isfinite(at.x()) || !std::isfinite(at.y())) return;
+    if (direction.squaredNorm() < 1e-24 || !direction.allFinite()) direction = Vec2(1, 0);
     HPDF_Page_BeginText(page_);
     HPDF_Page_SetFontAndSize(page_, font_, HPDF_REAL(size * kPointsPerMetre));
     const double shift = centred ? HPDF_Page_TextWidth(page_, encoded.c_str()) / kPointsPerMetre / 2 : 0;
@@ -181,12 +186,6 @@ HPDF_Page addPage(HPDF_Doc pdf, double width, double height) {
   HPDF_Page_SetWidth(page, HPDF_REAL(width * kPointsPerMetre));
   HPDF_Page_SetHeight(page, HPDF_REAL(height * kPointsPerMetre));
   return page;
-}
-
-std::string millimetres(double metres) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.0f", metres * 1000);
-  return buffer;
 }
 
 // The pieces in 3D, seen from above the side (azimuth 35°, elevation 20°), fitted into the box.
@@ -265,8 +264,8 @@ void drawGuide(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const Guide
   y += 0.011;
   const int pieceCount = static_cast<int>(pattern.pieces.size());
   y = canvas.paragraph(std::to_string(pieceCount) + " pieces on " + std::to_string(pattern.sheetCount) + " sheet" +
-                           (pattern.sheetCount == 1 ? "" : "s") + " of " + millimetres(pattern.sheetWidth) + " x " +
-                           millimetres(pattern.sheetHeight) + " mm; " + std::to_string(pattern.pages.size()) +
+                           (pattern.sheetCount == 1 ? "" : "s") + " of " + millimetreText(pattern.sheetWidth) + " x " +
+                           millimetreText(pattern.sheetHeight) + " mm; " + std::to_string(pattern.pages.size()) +
                            " pages to print after this one (" + pattern.printMode + ": " +
                            (pattern.printMode == "direct" ? "print straight onto the lantern paper"
                                                           : "tape the tiles together at their marks into full-size templates") +
@@ -295,9 +294,9 @@ void drawGuide(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const Guide
   heading("Frame");
   std::string frame;
   if (guide.ringDiameter > 0) {
-    frame += "Bamboo ring of " + millimetres(guide.ringDiameter) + " mm diameter";
+    frame += "Bamboo ring of " + millimetreText(guide.ringDiameter) + " mm diameter";
     const double length = guide.ringLength > 0 ? guide.ringLength : guide.ringDiameter * kPi + 0.03;
-    frame += " (cut " + millimetres(length) + " mm of bamboo strip, overlap the ends and bind them). ";
+    frame += " (cut " + millimetreText(length) + " mm of bamboo strip, overlap the ends and bind them). ";
   }
   for (const std::string& wire : guide.wires) frame += wire + ". ";
   if (!guide.fuelCell.empty()) frame += guide.fuelCell + ". ";

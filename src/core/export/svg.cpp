@@ -60,47 +60,49 @@ void addText(std::string& out, const Label& label) {
 
 // Inputs: the pattern. Output: one SVG per sheet. Method: every element of a piece goes to the group of its
 // kind; the sheet's border and legend are in the label group, so a cutter can ignore them.
+std::string writeSheetSvg(const Pattern& pattern, int sheet) {
+  std::string cut, mountain, valley, tab, label;
+  for (const PatternPiece& piece : pattern.pieces) {
+    if (piece.sheet != sheet) continue;
+    for (const Polygon2& line : piece.cut) cut += "<path d=\"" + pathData(line, true) + "\"/>\n";
+    for (const PlacedTab& placed : piece.tabs) tab += "<path d=\"" + pathData(placed.polygon, true) + "\"/>\n";
+    for (const FoldLine& fold : piece.folds) {
+      // A tab folds away from the printed side, like a mountain fold.
+      addLine(fold.kind == FoldKind::Valley ? valley : mountain, fold.from, fold.to);
+    }
+    for (const Label& text : piece.labels) addText(label, text);
+    for (const Polygon2& mark : piece.marks) label += "<path fill=\"none\" d=\"" + pathData(mark, false) + "\"/>\n";
+  }
+  label += "<rect fill=\"none\" stroke=\"#bbb\" x=\"0\" y=\"0\" width=\"" + mm(pattern.sheetWidth) + "\" height=\"" +
+           mm(pattern.sheetHeight) + "\"/>\n";
+  Label legend;
+  legend.text = (pattern.modelName.empty() ? std::string("sky lantern") : pattern.modelName) + " - sheet " +
+                std::to_string(sheet + 1) + " of " + std::to_string(pattern.sheetCount);
+  legend.height = 0.004;
+  legend.position = Vec2(pattern.sheetWidth / 2, pattern.sheetHeight - pattern.sheetMargin / 2);
+  addText(label, legend);
+
+  std::string svg;
+  svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + mm(pattern.sheetWidth) +
+         "mm\" height=\"" + mm(pattern.sheetHeight) + "mm\" viewBox=\"0 0 " + mm(pattern.sheetWidth) + " " +
+         mm(pattern.sheetHeight) + "\">\n";
+  svg += "<title>" + escaped(legend.text) + "</title>\n";
+  svg += "<g id=\"tab\" fill=\"#e6e6e6\" stroke=\"none\">\n" + tab + "</g>\n";
+  svg += "<g id=\"fold-mountain\" fill=\"none\" stroke=\"#c03030\" stroke-width=\"0.2\" "
+         "stroke-dasharray=\"3 1 0.6 1\">\n" + mountain + "</g>\n";
+  svg += "<g id=\"fold-valley\" fill=\"none\" stroke=\"#3050c0\" stroke-width=\"0.2\" "
+         "stroke-dasharray=\"2 1.2\">\n" + valley + "</g>\n";
+  svg += "<g id=\"cut\" fill=\"none\" stroke=\"#000\" stroke-width=\"0.25\">\n" + cut + "</g>\n";
+  svg += "<g id=\"label\" fill=\"#333\" stroke=\"#333\" stroke-width=\"0.25\" font-family=\"Helvetica, Arial, "
+         "sans-serif\" text-anchor=\"middle\">\n" + label + "</g>\n";
+  svg += "</svg>\n";
+  return svg;
+}
+
 std::vector<std::string> writeSheetSvgs(const Pattern& pattern) {
   std::vector<std::string> documents;
-  for (int sheet = 0; sheet < pattern.sheetCount; ++sheet) {
-    std::string cut, mountain, valley, tab, label;
-    for (const PatternPiece& piece : pattern.pieces) {
-      if (piece.sheet != sheet) continue;
-      for (const Polygon2& line : piece.cut) cut += "<path d=\"" + pathData(line, true) + "\"/>\n";
-      for (const PlacedTab& placed : piece.tabs) tab += "<path d=\"" + pathData(placed.polygon, true) + "\"/>\n";
-      for (const FoldLine& fold : piece.folds) {
-        // A tab folds away from the printed side, like a mountain fold.
-        addLine(fold.kind == FoldKind::Valley ? valley : mountain, fold.from, fold.to);
-      }
-      for (const Label& text : piece.labels) addText(label, text);
-      for (const Polygon2& mark : piece.marks) label += "<path fill=\"none\" d=\"" + pathData(mark, false) + "\"/>\n";
-    }
-    label += "<rect fill=\"none\" stroke=\"#bbb\" x=\"0\" y=\"0\" width=\"" + mm(pattern.sheetWidth) + "\" height=\"" +
-             mm(pattern.sheetHeight) + "\"/>\n";
-    Label legend;
-    legend.text = (pattern.modelName.empty() ? std::string("sky lantern") : pattern.modelName) + " - sheet " +
-                  std::to_string(sheet + 1) + " of " + std::to_string(pattern.sheetCount);
-    legend.height = 0.004;
-    legend.position = Vec2(pattern.sheetWidth / 2, pattern.sheetHeight - pattern.sheetMargin / 2);
-    addText(label, legend);
-
-    std::string svg;
-    svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + mm(pattern.sheetWidth) +
-           "mm\" height=\"" + mm(pattern.sheetHeight) + "mm\" viewBox=\"0 0 " + mm(pattern.sheetWidth) + " " +
-           mm(pattern.sheetHeight) + "\">\n";
-    svg += "<title>" + escaped(legend.text) + "</title>\n";
-    svg += "<g id=\"tab\" fill=\"#e6e6e6\" stroke=\"none\">\n" + tab + "</g>\n";
-    svg += "<g id=\"fold-mountain\" fill=\"none\" stroke=\"#c03030\" stroke-width=\"0.2\" "
-           "stroke-dasharray=\"3 1 0.6 1\">\n" + mountain + "</g>\n";
-    svg += "<g id=\"fold-valley\" fill=\"none\" stroke=\"#3050c0\" stroke-width=\"0.2\" "
-           "stroke-dasharray=\"2 1.2\">\n" + valley + "</g>\n";
-    svg += "<g id=\"cut\" fill=\"none\" stroke=\"#000\" stroke-width=\"0.25\">\n" + cut + "</g>\n";
-    svg += "<g id=\"label\" fill=\"#333\" stroke=\"#333\" stroke-width=\"0.25\" font-family=\"Helvetica, Arial, "
-           "sans-serif\" text-anchor=\"middle\">\n" + label + "</g>\n";
-    svg += "</svg>\n";
-    documents.push_back(std::move(svg));
-  }
+  for (int sheet = 0; sheet < pattern.sheetCount; ++sheet) documents.push_back(writeSheetSvg(pattern, sheet));
   return documents;
 }
 

@@ -13,5 +13,7 @@ namespace sky {
 
 // Inputs: the pattern. Output: sheet-1.svg, sheet-2.svg, ... contents, in sheet order.
 std::vector<std::string> writeSheetSvgs(const Pattern& pattern);
+// One of them: sheet `sheet` (0-based).
+std::string writeSheetSvg(const Pattern& pattern, int sheet);
 
 }  // namespace sky
