@@ -1,0 +1,110 @@
+// The pipeline's layout stages: packing (sheets) and printing (pages) are cached apart, so a new page size
+// re-prints without re-packing, and output files are made one at a time, when they are asked for.
+// On the project's own sample model (public/models/classic.obj, made by `skylantern sample`).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "core/pipeline.h"
+#include "support/test_support.h"
+
+namespace {
+
+const sky::StageTiming* timingOf(const sky::Design& design, const std::string& stage) {
+  for (const auto& timing : design.timings)
+    if (timing.stage == stage) return &timing;
+  return nullptr;
+}
+
+sky::Pipeline classicPipeline() {
+  auto bytes = skytest::readFile(std::string(SKY_SOURCE_DIR) + "/public/models/classic.obj");
+  EXPECT_TRUE(bytes.has_value());
+  sky::Pipeline pipeline;
+  pipeline.setModel("classic.obj", bytes ? *bytes : std::vector<std::uint8_t>{});
+  return pipeline;
+}
+
+}  // namespace
+
+TEST(Pipeline, APageChangeReprintsWithoutRepacking) {
+  sky::Pipeline pipeline = classicPipeline();
+  sky::DesignParams params;
+  params.sheet = sky::PaperSize{"500x750", 500, 750};  // tissue, printed tiled on A4
+  auto first = pipeline.run(params);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  const sky::Pattern& before = (*first)->pattern;
+  ASSERT_EQ(before.printMode, "tiled");
+  ASSERT_FALSE(timingOf(**first, "layout")->cached);
+
+  params.page = sky::PaperSize{"a3", 297, 420};
+  auto second = pipeline.run(params);
+  ASSERT_TRUE(second.ok()) << second.error().message;
+  EXPECT_TRUE(timingOf(**second, "pieces")->cached);
+  EXPECT_TRUE(timingOf(**second, "layout")->cached) << "a new page must not re-pack the sheets";
+  EXPECT_FALSE(timingOf(**second, "pages")->cached);
+  const sky::Pattern& after = (*second)->pattern;
+  // The same sheets, placed the same way; fewer, larger tiles.
+  ASSERT_EQ(after.pieces.size(), before.pieces.size());
+  EXPECT_EQ(after.sheetCount, before.sheetCount);
+  for (std::size_t i = 0; i < after.pieces.size(); ++i) {
+    EXPECT_EQ(after.pieces[i].sheet, before.pieces[i].sheet);
+    EXPECT_EQ(after.pieces[i].translation, before.pieces[i].translation);
+  }
+  EXPECT_LT(after.pages.size(), before.pages.size());
+  for (const sky::Page& page : after.pages) {
+    EXPECT_NEAR(std::min(page.width, page.height), 0.297, 1e-9);
+    EXPECT_NEAR(std::max(page.width, page.height), 0.420, 1e-9);
+  }
+
+  // A page that turns tiled into direct printing re-packs: a direct sheet keeps room for the page legend.
+  params.sheet = sky::PaperSize{"a4", 210, 297};
+  params.page = sky::PaperSize{"a4", 210, 297};
+  auto direct = pipeline.run(params);
+  ASSERT_TRUE(direct.ok()) << direct.error().message;
+  EXPECT_EQ((*direct)->pattern.printMode, "direct");
+  EXPECT_EQ((*direct)->pattern.pages.size(), static_cast<std::size_t>((*direct)->pattern.sheetCount));
+  params.page = sky::PaperSize{"a3", 297, 420};  // A4 sheets fit A3 pages: still direct, no re-pack
+  auto directOnA3 = pipeline.run(params);
+  ASSERT_TRUE(directOnA3.ok()) << directOnA3.error().message;
+  EXPECT_TRUE(timingOf(**directOnA3, "layout")->cached);
+}
+
+TEST(Pipeline, FilesAreMadeOneAtATimeByName) {
+  sky::Pipeline pipeline = classicPipeline();
+  auto design = pipeline.run(sky::DesignParams{});
+  ASSERT_TRUE(design.ok()) << design.error().message;
+  const std::vector<std::string> names = sky::designFileNames(**design);
+  const int sheets = (*design)->pattern.sheetCount;
+  ASSERT_GE(sheets, 1);
+  EXPECT_EQ(names.size(), 6u + sheets);
+  for (const char* name : {"report.json", "optimized.obj", "lantern.obj", "pattern.json", "pattern.pdf", "pattern.dxf"})
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  EXPECT_NE(std::find(names.begin(), names.end(), "sheet-" + std::to_string(sheets) + ".svg"), names.end());
+
+  auto pdf = sky::designFile(**design, "pattern.pdf");
+  ASSERT_TRUE(pdf.ok()) << pdf.error().message;
+  ASSERT_GT(pdf->bytes.size(), 1000u);
+  EXPECT_EQ(std::string(pdf->bytes.begin(), pdf->bytes.begin() + 5), "%PDF-");
+  auto svg = sky::designFile(**design, "sheet-1.svg");
+  ASSERT_TRUE(svg.ok()) << svg.error().message;
+  EXPECT_NE(std::string(svg->bytes.begin(), svg->bytes.end()).find("<g id=\"cut\""), std::string::npos);
+
+  // The whole set is the same files, byte for byte (the PDF aside: libharu stamps the time into it).
+  auto files = sky::designFiles(**design);
+  ASSERT_TRUE(files.ok()) << files.error().message;
+  ASSERT_EQ(files->size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ((*files)[i].name, names[i]);
+    if (names[i] == "pattern.pdf") continue;
+    auto one = sky::designFile(**design, names[i]);
+    ASSERT_TRUE(one.ok()) << names[i];
+    EXPECT_EQ(one->bytes, (*files)[i].bytes) << names[i];
+  }
+
+  for (const char* wrong : {"sheet-0.svg", "sheet-999.svg", "sheet-x.svg", "pattern.png"}) {
+    auto missing = sky::designFile(**design, wrong);
+    ASSERT_FALSE(missing.ok()) << wrong;
+    EXPECT_NE(missing.error().message.find("no output file"), std::string::npos) << missing.error().message;
+  }
+}
