@@ -1,11 +1,14 @@
 // The whole pipeline on every good test mesh, checked against the output contract of DESIGN.md from the
 // written files themselves (not from the stages' own measures): report keys, physics recomputed by hand from
 // optimized.obj, and pattern.json's pieces — isometric, unflipped, inside their sheets' margins, conforming
-// seams that close the lantern up to its ring.
+// seams that close the lantern up to its ring (no edge covered more than twice, the unglued edges exactly
+// the ring).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -19,14 +22,11 @@ struct Case {
   const char* path;
 };
 
-const Case kCases[] = {{"good/odedstein-meshes/spot.obj"}, {"good/odedstein-meshes/penguin.obj"},
-                       {"good/odedstein-meshes/koala.obj"}, {"good/trimesh/capsule.obj"}};
-// Known defects of the pieces stage (issue 5), kept visible as disabled tests until fixed: on these meshes
-// some seams are not conforming (unglued edges beyond the ring: T-junctions) or cover an edge twice
-// (fandisk, quadknot, Duck, BoxTextured), and cube.glb has pieces with flipped triangles.
-const Case kKnownFailures[] = {{"good/common-3d-test-models/fandisk.obj"}, {"good/trimesh/quadknot.obj"},
-                               {"good/trimesh/cube.glb"}, {"good/trimesh/Duck.glb"},
-                               {"good/assimp/BoxTextured-glTF/BoxTextured.gltf"}};
+const Case kCases[] = {{"good/odedstein-meshes/spot.obj"},           {"good/odedstein-meshes/penguin.obj"},
+                       {"good/odedstein-meshes/koala.obj"},          {"good/trimesh/capsule.obj"},
+                       {"good/common-3d-test-models/fandisk.obj"},   {"good/trimesh/quadknot.obj"},
+                       {"good/trimesh/cube.glb"},                    {"good/trimesh/Duck.glb"},
+                       {"good/assimp/BoxTextured-glTF/BoxTextured.gltf"}};
 
 std::string nameOf(const testing::TestParamInfo<Case>& info) {
   std::string name = info.param.path;
@@ -136,9 +136,12 @@ TEST_P(Design, MeetsTheOutputContract) {
   ASSERT_GT(pattern["pieces"].size(), 0u);
   // 3D points of all pieces, welded by position, to count how often each edge is used.
   std::map<std::array<long long, 3>, int> pointIndex;
+  std::vector<sky::Vec3> weldedPoints;
   auto weld = [&](const sky::Vec3& p) {
     std::array<long long, 3> key{std::llround(p.x() * 1e3), std::llround(p.y() * 1e3), std::llround(p.z() * 1e3)};
-    return pointIndex.emplace(key, static_cast<int>(pointIndex.size())).first->second;
+    auto inserted = pointIndex.emplace(key, static_cast<int>(pointIndex.size()));
+    if (inserted.second) weldedPoints.push_back(p);
+    return inserted.first->second;
   };
   std::map<std::pair<int, int>, int> edgeUse;
   double worstFileError = 0;
@@ -179,15 +182,34 @@ TEST_P(Design, MeetsTheOutputContract) {
         worstStrain = std::max(worstStrain, std::abs(l2 - l3) / l3);
       }
   EXPECT_LT(worstStrain, 1e-9) << "the flattening must be isometric";
-  // Closed up to the ring: every edge is used twice (glued) except the ones on the opening.
-  int boundaryEdges = 0, overused = 0;
-  for (const auto& [edge, count] : edgeUse) boundaryEdges += count == 1, overused += count > 2;
-  EXPECT_EQ(overused, 0);
-  EXPECT_NEAR(boundaryEdges, static_cast<double>(loops[0].size()), 0.5 * loops[0].size())
-      << "unglued edges should be only the ring's";
+  // Closed up to the ring: every edge is used twice (glued) except the ones on the opening. The pieces may
+  // split long ring edges (so a triangle fits its sheet), so the unglued edges are checked by where they lie
+  // and by their total length, not by their count: each lies on the ring of optimized.obj (both ends within
+  // 2 µm of it: the file rounds to 1 µm) and together they are the ring's length.
+  auto distanceToRing = [&](const sky::Vec3& p) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < loops[0].size(); ++i) {
+      const sky::Vec3& a = optimized.positions[loops[0][i]];
+      const sky::Vec3& b = optimized.positions[loops[0][(i + 1) % loops[0].size()]];
+      double t = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-30), 0.0, 1.0);
+      nearest = std::min(nearest, (a + t * (b - a) - p).norm());
+    }
+    return nearest;
+  };
+  int overused = 0, offRing = 0;
+  double ungluedLength = 0;
+  for (const auto& [edge, count] : edgeUse) {
+    overused += count > 2;
+    if (count != 1) continue;
+    const sky::Vec3 &a = weldedPoints[edge.first], &b = weldedPoints[edge.second];
+    ungluedLength += (a - b).norm();
+    if (distanceToRing(a) > 0.002 || distanceToRing(b) > 0.002 || distanceToRing(0.5 * (a + b)) > 0.002) ++offRing;
+  }
+  EXPECT_EQ(overused, 0) << "edges covered by more than two triangles";
+  EXPECT_EQ(offRing, 0) << "unglued edges should be only the ring's";
+  EXPECT_NEAR(ungluedLength, ringLength, 1e-3 * ringLength) << "the unglued edges should make up the whole ring";
 }
 
 INSTANTIATE_TEST_SUITE_P(GoodMeshes, Design, testing::ValuesIn(kCases), nameOf);
-INSTANTIATE_TEST_SUITE_P(DISABLED_KnownFailures, Design, testing::ValuesIn(kKnownFailures), nameOf);
 
 }  // namespace

@@ -334,3 +334,57 @@ TEST(Strips, CylinderGoresSpanItsCircumference) {
 }
 
 }  // namespace
+
+namespace {
+
+// A dome with a sharp ridge over its top along x = 0 (two curved regions meeting at a feature line), so bands
+// cross the region border between their levels. Regression: the loft of a band part once joined the two ends
+// of a side (the level points around a border vertex between levels) and both regions then got the same
+// triangle folded over the border, an edge covered four times (fandisk, Duck, cube, BoxTextured); and a rung
+// along a side made sliver triangles that flipped once written to 1 µm (cube).
+TEST(Strips, RidgedDomeCoversEveryEdgeAtMostTwice) {
+  Revolution dome = sphereCap(0.3, 0.3, 30, 32);  // rows finer than the bands: border vertices between levels
+  double top = 0;
+  for (const Vec3& p : dome.mesh.positions) top = std::max(top, p.z());
+  for (Vec3& p : dome.mesh.positions) p.z() += 0.8 * std::abs(p.x()) * p.z() / top;  // the ring stays planar
+  auto topology = sky::edgeTopology(dome.mesh);
+  std::vector<char> features(topology.edges.size(), 0);
+  int featureCount = 0;
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    const Vec3 &a = dome.mesh.positions[topology.edges[e][0]], &b = dome.mesh.positions[topology.edges[e][1]];
+    if (std::abs(a.x()) < 1e-12 && std::abs(b.x()) < 1e-12) features[e] = 1, ++featureCount;
+  }
+  ASSERT_GE(featureCount, 60);  // both meridians in the plane x = 0, from the ring to the apex
+  for (sky::StripMode mode : {sky::StripMode::Bands, sky::StripMode::Gores}) {
+    sky::StripParams params;
+    params.mode = mode;
+    auto result = sky::developablePieces(dome.mesh, dome.opening, features, params);
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    expectValidPieces(*result, params);
+    // Every edge of the developable mesh is shared by at most two triangles; the unglued ones are the ring's.
+    const Mesh& developable = result->developable;
+    auto developableTopology = sky::edgeTopology(developable);
+    int overused = 0, offRing = 0;
+    for (size_t e = 0; e < developableTopology.edges.size(); ++e) {
+      size_t users = developableTopology.edgeTriangles[e].size();
+      overused += users > 2;
+      if (users == 1)
+        for (int v : developableTopology.edges[e]) offRing += std::abs(developable.positions[v].z()) > 1e-12;
+    }
+    EXPECT_EQ(overused, 0) << result->modeUsed;
+    EXPECT_EQ(offRing, 0) << result->modeUsed;
+    // No sliver: every paper triangle is at least 5 µm high (the files round to 1 µm).
+    int slivers = 0;
+    for (const auto& piece : result->pieces.pieces)
+      for (const auto& t : piece.triangles) {
+        Vec2 p = piece.positions2d[t[0]], q = piece.positions2d[t[1]], r = piece.positions2d[t[2]];
+        double doubleArea = std::abs((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x());
+        double longest = std::max({(q - p).norm(), (r - q).norm(), (p - r).norm()});
+        slivers += doubleArea / longest < 5e-6;
+      }
+    EXPECT_EQ(slivers, 0) << result->modeUsed;
+    EXPECT_GE(result->featureEdgesOnSeams, 0.999) << result->modeUsed;
+  }
+}
+
+}  // namespace

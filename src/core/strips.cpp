@@ -242,8 +242,11 @@ struct LoftContext {
 // triangles (1 − cos of the dihedral angle) plus a small rung-length term, so flat bands get their shortest
 // rungs. Only rungs whose arc-length positions along P and Q are within a corridor are considered: the two
 // borders of a band run side by side, and the corridor keeps the cost near linear in the chain lengths.
+// `sideOfP`/`sideOfQ` (optional) give each chain vertex a bit per side of the part it lies on; a rung joining
+// two vertices of one side is never used (its triangle would fold over the side). Empty when no loft exists.
 std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::vector<int>& P,
-                                 const std::vector<int>& Q) {
+                                 const std::vector<int>& Q, const std::vector<char>& sideOfP = {},
+                                 const std::vector<char>& sideOfQ = {}) {
   const int n = static_cast<int>(P.size()) - 1, m = static_cast<int>(Q.size()) - 1;
   std::vector<Triangle> result;
   if (n < 0 || m < 0 || n + m == 0) return result;
@@ -286,7 +289,15 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   for (int i = 0; i <= n; ++i) rowStart[i + 1] = rowStart[i] + (lastColumn[i] - firstColumn[i] + 1);
   const size_t cells = rowStart[n + 1];
   const double infinity = std::numeric_limits<double>::infinity();
-  auto inside = [&](int i, int j) { return i >= 0 && i <= n && j >= firstColumn[i] && j <= lastColumn[i]; };
+  // A rung may not join two vertices of one side (a side's vertices and the level vertices at its ends)
+  // except the first and last rungs, which are border edges.
+  auto sameSide = [&](int i, int j) {
+    if (sideOfP.empty() || sideOfQ.empty() || (i == 0 && j == 0) || (i == n && j == m)) return false;
+    return (sideOfP[i] & sideOfQ[j]) != 0;
+  };
+  auto inside = [&](int i, int j) {
+    return i >= 0 && i <= n && j >= firstColumn[i] && j <= lastColumn[i] && !sameSide(i, j);
+  };
   auto cell = [&](int i, int j) { return rowStart[i] + (j - firstColumn[i]); };
   std::vector<double> cost(2 * cells, infinity);
   std::vector<unsigned char> from(2 * cells, 0);
@@ -340,7 +351,8 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
         if (j < m) relax(i, j, 1, last, here, true);
       }
   int last = cost[2 * cell(n, m)] <= cost[2 * cell(n, m) + 1] ? 0 : 1;
-  if (cost[2 * cell(n, m) + last] == infinity) return result;  // cannot happen: the corridor is connected
+  // No path: the corridor is connected, but the sides may block every path (a tongue with one level edge).
+  if (cost[2 * cell(n, m) + last] == infinity) return result;
   int i = n, j = m;
   std::vector<Triangle> reversed;
   while (i > 0 || j > 0) {
@@ -377,14 +389,103 @@ int backMost(const std::vector<Vec3>& positions, const std::vector<int>& loop) {
   return best;
 }
 
+// For a part with one border cycle that crosses its band: the cycle split into the two chains to loft.
+// P runs from the first vertex on the band's low level through the low level run and the side after it up to
+// the high level run; Q runs backwards from the vertex before P's start through the other side and the high
+// run. Returns false unless the vertices on each level form one run (a vertex counts as on a level within a
+// thousandth of the band's width; the pole of an angle field counts as low). A part touching only one level
+// in one run (a tongue ending at a side) lofts that run against the rest of its border.
+// Where a border vertex of a part in `band` lies: 1 on the band's low level, 2 on its high level, 0 neither
+// (a side: region border or ring). Within a thousandth of the band's width; an angle field's pole is low.
+std::vector<char> levelKinds(const Refined& refined, const FieldSpec& field, int band, const std::vector<int>& cycle) {
+  std::vector<char> kind(cycle.size(), 0);
+  const int bandCount = static_cast<int>(field.levels.size()) - 1;
+  if (band < 0 || band >= bandCount) return kind;
+  const double lowLevel = field.levels[band], highLevel = field.levels[band + 1];
+  const double near = 1e-3 * (highLevel - lowLevel);
+  auto at = [&](double value, double level) {
+    double difference = value - level;
+    if (field.period > 0) difference = std::remainder(difference, field.period);
+    return std::abs(difference) <= near;
+  };
+  for (size_t i = 0; i < cycle.size(); ++i) {
+    int v = cycle[i];
+    bool pole = field.period > 0 && v < static_cast<int>(field.pole.size()) && field.pole[v];
+    if (pole || at(refined.value[v], lowLevel))
+      kind[i] = 1;
+    else if (at(refined.value[v], highLevel))
+      kind[i] = 2;
+  }
+  return kind;
+}
+
+bool levelChains(const Refined& refined, const FieldSpec& field, int band, const std::vector<int>& cycle,
+                 std::vector<int>* P, std::vector<int>* Q, std::vector<char>* sideOfP, std::vector<char>* sideOfQ) {
+  const int n = static_cast<int>(cycle.size());
+  if (n < 3) return false;
+  std::vector<char> kind = levelKinds(refined, field, band, cycle);
+  // Each level's vertices must form one cyclic run.
+  auto runStart = [&](char which, int* start) {
+    int starts = 0, count = 0;
+    for (int i = 0; i < n; ++i) {
+      count += kind[i] == which;
+      if (kind[i] == which && kind[(i + n - 1) % n] != which) {
+        ++starts;
+        *start = i;
+      }
+    }
+    return count > 0 && count < n && starts == 1;
+  };
+  int lowStart = -1, highStart = -1;
+  bool lowRun = runStart(1, &lowStart), highRun = runStart(2, &highStart);
+  P->clear();
+  Q->clear();
+  std::vector<int> indexP, indexQ;
+  std::vector<char> side(n, 0);  // bit 1: the side after the low run, bit 2: the side after the high run
+  if (lowRun != highRun) {
+    // A tongue: one level run, the rest of the border a side. Loft the run against the side.
+    int start = lowRun ? lowStart : highStart;
+    char which = lowRun ? 1 : 2;
+    for (int i = start; kind[i] == which; i = (i + 1) % n) indexP.push_back(i);
+    for (int i = (start + n - 1) % n; kind[i] != which; i = (i + n - 1) % n) indexQ.push_back(i);
+    for (int i : indexQ) side[i] = 1;
+    if (!indexP.empty()) side[indexP.front()] = side[indexP.back()] = 1;
+  } else {
+    if (!lowRun) return false;
+    for (int i = lowStart; i != highStart; i = (i + 1) % n) indexP.push_back(i);
+    for (int i = (lowStart + n - 1) % n;; i = (i + n - 1) % n) {
+      indexQ.push_back(i);
+      if (i == highStart) break;
+    }
+    // The first side runs from the last low vertex to the first high one, the second from the last high
+    // vertex to the first low one.
+    for (int i = lowStart;; i = (i + 1) % n) {
+      if (kind[i] == 1 && kind[(i + 1) % n] == 1) continue;
+      if (kind[i] == 2) break;
+      side[i] |= 1;
+      if (kind[(i + 1) % n] == 2) side[(i + 1) % n] |= 1;
+    }
+    for (int i = highStart;; i = (i + 1) % n) {
+      if (kind[i] == 2 && kind[(i + 1) % n] == 2) continue;
+      if (kind[i] == 1) break;
+      side[i] |= 2;
+      if (kind[(i + 1) % n] == 1) side[(i + 1) % n] |= 2;
+    }
+  }
+  for (int i : indexP) P->push_back(cycle[i]), sideOfP->push_back(side[i]);
+  for (int i : indexQ) Q->push_back(cycle[i]), sideOfQ->push_back(side[i]);
+  return !P->empty() && !Q->empty();
+}
+
 struct PartBuild {
   std::vector<Strip> strips;
   int fallbackParts = 0;
 };
 
 // Turns every part (connected triangles of one band and region) into a strip.
+// `keepPart` (may be null) flags parts, in the order their strips are made, that keep their own triangles.
 PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
-                      double maxEdgeLength) {
+                      double maxEdgeLength, const std::vector<char>* keepPart = nullptr) {
   PartBuild build;
   Mesh mesh;
   mesh.positions = refined.positions;
@@ -450,6 +551,11 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       }
       build.strips.push_back(strip);
     };
+    size_t partIndex = build.strips.size();
+    if (keepPart && partIndex < keepPart->size() && (*keepPart)[partIndex] && !interior.empty() && !flat) {
+      keep(true);
+      continue;
+    }
     if (interior.empty() || flat || cycles.empty()) {
       keep(false);
       continue;
@@ -466,8 +572,15 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       bandMiddle = 0.5 * (low + high);
       if (low == high) bandMiddle = low + 1;  // every border vertex on one level: all "low"
     }
-    if (cycles.size() == 2) {
-      // A closed band: loft between its two loops, cut along the ruling at the back.
+    auto wholeLoopOn = [&](const std::vector<int>& cycle) {  // the level a whole loop lies on, or 0
+      std::vector<char> kind = levelKinds(refined, field, strip.band, cycle);
+      for (char k : kind)
+        if (k != kind[0]) return 0;
+      return static_cast<int>(kind[0]);
+    };
+    // A closed band: two loops, one on each level (a part with an island inside keeps its own triangles).
+    if (cycles.size() == 2 && wholeLoopOn(cycles[0]) * wholeLoopOn(cycles[1]) == 2) {
+      // Loft between its two loops, cut along the ruling at the back.
       auto meanValue = [&](const std::vector<int>& cycle) {
         double sum = 0;
         for (int v : cycle) sum += refined.value[v];
@@ -525,24 +638,20 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         continue;
       }
       if (transitions == 2) {
-        int lowStart = -1;
-        for (int i = 0; i < n; ++i)
-          if (!high[i] && high[(i + n - 1) % n]) lowStart = i;
+        // A band crossing the region: its border is the low level run, a side (region border or ring), the
+        // high level run and the other side. The loft runs from the low run plus the first side to the
+        // high run plus the second side, so no rung joins two vertices of one side: such a rung would be a
+        // chord along the border, its triangle a sliver, and the neighbour across the side would get the
+        // same chord (an edge covered four times); nor does a rung join the two ends of one side.
         std::vector<int> P, Q;
-        int i = lowStart;
-        while (!high[i]) {
-          P.push_back(cycle[i]);
-          i = (i + 1) % n;
+        std::vector<char> sideOfP, sideOfQ;
+        if (levelChains(refined, field, strip.band, cycle, &P, &Q, &sideOfP, &sideOfQ)) {
+          strip.triangles = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
+          emit();
+          continue;
         }
-        // Q: the high run walked backwards from the vertex before the low run.
-        int j = (lowStart + n - 1) % n;
-        while (high[j]) {
-          Q.push_back(cycle[j]);
-          j = (j + n - 1) % n;
-        }
-        strip.triangles = loftChains(refined.positions, P, Q);
-        emit();
-        continue;
+        // Otherwise (a level touched in several runs, or no level at all) the part keeps its own triangles:
+        // splitting its border at the band's middle would put rungs along its sides.
       }
     }
     keep(true);
@@ -868,6 +977,7 @@ struct Attempt {
   StripsResult result;
   std::vector<double> bandError;  // per band, measured
   std::vector<char> bandFallback; // per band: a part kept the input's triangles (a saddle of the field)
+  std::vector<double> stripError; // per strip, measured (only where measured)
   bool ok = false;
   Error error;
 };
@@ -886,13 +996,15 @@ struct Inputs {
 };
 
 // Builds strips and pieces for one set of levels and measures them.
-// `measureBand` (may be null: all) limits the distance measurement to the bands flagged.
+// `measureBand` (may be null: all) limits the distance measurement to the bands flagged; `keepPart` (may be
+// null) is passed to buildStrips.
 Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces,
-                  const std::vector<char>* measureBand = nullptr) {
+                  const std::vector<char>* measureBand = nullptr, const std::vector<char>* keepPart = nullptr) {
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
-  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength);
+  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, keepPart);
+  attempt.stripError.assign(parts.strips.size(), 0);
   result.fallbackParts = parts.fallbackParts;
   attempt.bandFallback.assign(std::max(static_cast<int>(field.levels.size()) - 1, 1), 0);
   for (const Strip& strip : parts.strips)
@@ -919,7 +1031,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
     band = std::max(0, std::min(bandCount - 1, band));
     if (measureBand && !(*measureBand)[band]) continue;
-    double d = developableTree.distance(in.surfaceSamples[i]);
+    int nearest = -1;
+    double d = developableTree.distance(in.surfaceSamples[i], &nearest);
+    if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
     attempt.bandError[band] = std::max(attempt.bandError[band], d);
     result.hausdorff = std::max(result.hausdorff, d);
     sumSquares += d * d;
@@ -932,6 +1046,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
     for (const Vec3& p : {Vec3((a + b + c) / 3), Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2)}) {
       double d = in.surfaceTree.distance(p);
+      attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
       attempt.bandError[band] = std::max(attempt.bandError[band], d);
       result.hausdorff = std::max(result.hausdorff, d);
       sumSquares += d * d;
@@ -1619,6 +1734,16 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     }
     attempt = buildOnce(inputs, field, params, true);  // the pieces, once, for the levels kept
     if (!attempt.ok) return attempt.error;
+    if (attempt.result.hausdorff > tolerance) {
+      // Lofts that splitting their band did not bring within the tolerance (a band part with a long side,
+      // such as a tongue ending at a feature line) keep the surface's own triangles instead: exact, at the
+      // price of more pieces there.
+      std::vector<char> keepPart(attempt.stripError.size(), 0);
+      for (size_t k = 0; k < keepPart.size(); ++k) keepPart[k] = attempt.stripError[k] > 0.95 * tolerance;
+      Attempt exact = buildOnce(inputs, field, params, true, nullptr, &keepPart);
+      if (!exact.ok) return exact.error;
+      if (exact.result.hausdorff < attempt.result.hausdorff) attempt = std::move(exact);
+    }
     attempt.result.tolerance = tolerance;
     return attempt.result;
   };
