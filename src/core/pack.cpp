@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <optional>
 #include <string>
 
 #include "core/units.h"
@@ -28,6 +27,7 @@ struct SpanRange {
 // An item in one rotation, as rows of occupied cell spans relative to its own grid origin.
 struct Raster {
   double rotation = 0;
+  bool fine = false;           // one of the in-between angles, tried only where the quarter turns fail
   Vec2 origin = Vec2::Zero();  // the rotated frame's point at the corner of cell (0, 0)
   int width = 0, height = 0;   // cells
   std::vector<Span> spans;     // row by row, each row's spans sorted and disjoint
@@ -346,7 +346,8 @@ class Finder {
 
 // Quarter turns of the item's own frame and of its principal axes, and every `stepDegrees` in between for
 // items long and thin enough that a slanted placement can matter (curved gores and bands).
-std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, double stepDegrees) {
+// `coarseCount` says how many of the returned angles (the first ones) are quarter turns.
+std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, double stepDegrees, std::size_t& coarseCount) {
   std::vector<double> rotations = {0, kPi / 2, kPi, 3 * kPi / 2};
   auto add = [&](double angle) {
     angle = std::fmod(angle + 4 * kPi, 2 * kPi);
@@ -363,6 +364,7 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, do
       ++count;
     }
   }
+  coarseCount = rotations.size();
   if (count < 3) return rotations;
   mean /= count;
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
@@ -373,6 +375,7 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, do
   const Vec2 major = solver.eigenvectors().col(1);
   const double alignMajorWithX = -std::atan2(major.y(), major.x());
   for (int quarter = 0; quarter < 4; ++quarter) add(alignMajorWithX + quarter * kPi / 2);
+  coarseCount = rotations.size();
   const double elongation = std::sqrt(std::max(solver.eigenvalues()(1), 0.0) / std::max(solver.eigenvalues()(0), 1e-30));
   if (stepDegrees > 0 && elongation > 2) {
     const int steps = std::max(4, static_cast<int>(std::lround(360 / stepDegrees)));
@@ -381,12 +384,10 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, do
   return rotations;
 }
 
-enum class Rule { ScanOrder, LowestBottom };
-
-// One complete packing in the given order with one placement rule: every item on the first sheet that takes
-// it, in the rotation the rule likes best there.
+// One complete packing in the given order: every item on the first sheet that takes it, in the rotation
+// that puts it highest up there (then leftmost).
 Result<PackResult> packOnce(const std::vector<PackItem>& items, const std::vector<std::vector<Raster>>& rasters,
-                            const std::vector<double>& itemArea, const std::vector<std::size_t>& order, Rule rule,
+                            const std::vector<double>& itemArea, const std::vector<std::size_t>& order,
                             const PackParams& params, int gridWidth, int gridHeight, int halo, const Vec2& gridOrigin) {
   const Vec2 usable = params.usableMax - params.usableMin;
   PackResult result;
@@ -407,22 +408,25 @@ Result<PackResult> packOnce(const std::vector<PackItem>& items, const std::vecto
       Finder::Position bestPosition;
       long long bestScore = 0;
       const int freeCells = gridWidth * gridHeight - sheets[sheet].occupiedCount;
-      for (std::size_t option = 0; option < rasters[index].size(); ++option) {
-        const Raster& raster = rasters[index][option];
+      // Quarter turns (of the item and of its principal axes) first; in-between angles only where none of
+      // those fits this sheet: a slanted piece is harder to cut along the sheet's edge and only worth it
+      // when it saves a sheet.
+      for (std::size_t option = 0; option < 2 * rasters[index].size(); ++option) {
+        const bool finePass = option >= rasters[index].size();
+        if (finePass && bestRaster >= 0) break;
+        const Raster& raster = rasters[index][option % rasters[index].size()];
+        if (raster.fine != finePass) continue;
         if (raster.cellCount > freeCells) continue;  // cannot fit: no scan needed
-        // Lowest bottom: a rotation only wins by ending higher up, so its top row must be above that.
-        const int rowLimit = rule == Rule::LowestBottom && bestRaster >= 0
-                                 ? static_cast<int>(bestScore / (gridWidth + 1)) - raster.height + 1
-                                 : gridHeight + 1;
+        // A later rotation only wins by starting higher up (or as high and further left): no need to look
+        // below the best so far.
+        const int rowLimit = bestRaster >= 0 ? bestPosition.row + 1 : gridHeight + 1;
         const Finder::Position position = finder.firstFit(sheets[sheet], raster, rowLimit);
         if (position.column < 0) continue;
-        const long long score = rule == Rule::LowestBottom
-                                    ? (long long)(position.row + raster.height) * (gridWidth + 1) + position.column
-                                    : (long long)position.row * (gridWidth + 1) + position.column;
+        const long long score = (long long)position.row * (gridWidth + 1) + position.column;
         if (bestRaster < 0 || score < bestScore) {
           bestScore = score;
           bestPosition = position;
-          bestRaster = static_cast<int>(option);
+          bestRaster = static_cast<int>(option % rasters[index].size());
         }
       }
       if (bestRaster < 0) {
@@ -478,8 +482,11 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
   std::vector<std::vector<Raster>> rasters(items.size());
   std::vector<double> itemArea(items.size(), 0), boxArea(items.size(), 1e300);
   for (std::size_t index = 0; index < items.size(); ++index) {
-    for (double rotation : candidateRotations(items[index].polygons, params.rotationStepDegrees)) {
-      rasters[index].push_back(rasterize(items[index].polygons, rotation, halo, params.cellSize));
+    std::size_t coarseCount = 0;
+    const std::vector<double> rotations = candidateRotations(items[index].polygons, params.rotationStepDegrees, coarseCount);
+    for (std::size_t option = 0; option < rotations.size(); ++option) {
+      rasters[index].push_back(rasterize(items[index].polygons, rotations[option], halo, params.cellSize));
+      rasters[index].back().fine = option >= coarseCount;
       boxArea[index] = std::min(boxArea[index], double(rasters[index].back().width) * rasters[index].back().height);
     }
     for (const auto& polygon : items[index].polygons) itemArea[index] += std::abs(signedArea(polygon));
@@ -490,19 +497,9 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
   std::vector<std::size_t> order(items.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return boxArea[a] > boxArea[b]; });
-  std::optional<PackResult> best;
-  {
-    for (Rule rule : {Rule::ScanOrder, Rule::LowestBottom}) {
-      auto result = packOnce(items, rasters, itemArea, order, rule, params, gridWidth, gridHeight, halo, gridOrigin);
-      if (!result) return result.error();
-      // Fewest sheets; then the emptiest last sheet (the others fuller).
-      if (!best || result->sheetCount < best->sheetCount ||
-          (result->sheetCount == best->sheetCount && result->sheetFill.back() < best->sheetFill.back())) {
-        best = std::move(*result);
-      }
-    }
-  }
-  return std::move(*best);
+  // (A second rule, lowest bottom edge first, packed penguin and spot into as many or more sheets at twice
+  // the time, so scan order alone is used.)
+  return packOnce(items, rasters, itemArea, order, params, gridWidth, gridHeight, halo, gridOrigin);
 }
 
 }  // namespace sky
