@@ -343,3 +343,47 @@ TEST(Pdf, NoPagesIsAnError) {
   ASSERT_FALSE(pdf.ok());
   EXPECT_NE(pdf.error().message.find("no pages"), std::string::npos);
 }
+
+TEST(Pdf, DegenerateDrawingsKeepLibharusGraphicsModeValid) {
+  // libharu checks the graphics mode of every operator (a path painted with no path open, a path or text op
+  // out of place) and one INVALID_GMODE error (0x1051) fails the whole document, as it did on the web build
+  // for penguin and koala. Everything a real pattern can hold that draws nothing must leave the mode alone:
+  // a cut line of one point, an empty tab, a zero-length fold, a mark of one point, empty or zero-size text,
+  // a label with no direction, and a tile that shows none of its sheet's pieces.
+  sky::Pattern pattern = laidOut(cylinderLantern(6, 0.08, 0.3, 2));
+  ASSERT_FALSE(pattern.pieces.empty());
+  sky::PatternPiece& piece = pattern.pieces.front();
+  piece.cut.push_back({piece.positions2d.front()});
+  piece.cut.push_back({});
+  sky::PlacedTab empty;
+  empty.polygon = {piece.positions2d.front(), piece.positions2d.front()};
+  piece.tabs.push_back(empty);
+  piece.folds.push_back({piece.positions2d.front(), piece.positions2d.front(), sky::FoldKind::Valley, 20});
+  piece.folds.push_back({piece.positions2d.front(), piece.positions2d.front(), sky::FoldKind::Mountain, 20});
+  piece.marks.push_back({piece.positions2d.front()});
+  piece.marks.push_back({});
+  sky::Label blank;
+  blank.position = piece.positions2d.front();
+  piece.labels.push_back(blank);                 // no text
+  blank.text = "7";
+  blank.height = 0;                              // no size
+  piece.labels.push_back(blank);
+  blank.height = 0.004;
+  blank.direction = sky::Vec2::Zero();           // no direction
+  piece.labels.push_back(blank);
+  sky::Page far = pattern.pages.back();          // a tile far off the sheet shows nothing of it
+  far.sheetOrigin = sky::Vec2(10, 10);
+  far.marks.clear();
+  far.number = static_cast<int>(pattern.pages.size()) + 1;
+  pattern.pages.push_back(far);
+  auto pdf = sky::writePdf(pattern, {});
+  ASSERT_TRUE(pdf.ok()) << pdf.error().message;
+  if (!haveTool("pdfinfo")) GTEST_SKIP() << "pdfinfo (poppler-utils) is not installed";
+  const std::string directory = temporaryDirectory();
+  writeBytes(directory + "/degenerate.pdf", pdf->data(), pdf->size());
+  const std::string info = run("pdfinfo " + directory + "/degenerate.pdf 2>&1");
+  std::smatch pages;
+  ASSERT_TRUE(std::regex_search(info, pages, std::regex(R"(Pages:\s+(\d+))"))) << info;
+  EXPECT_EQ(std::stoul(pages[1].str()), pattern.pages.size() + 1) << info;
+  std::system(("rm -rf " + directory).c_str());
+}
