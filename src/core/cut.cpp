@@ -115,7 +115,9 @@ bool isKept(const Triangle& t, const std::vector<signed char>& side) {
   return side[t[0]] > 0 || side[t[1]] > 0 || side[t[2]] > 0;
 }
 
-CutCount countWith(const CutContext& context, double fraction) {
+// boundaryOnly: count only the boundary loops (openings, holes above, pinches) and leave components and genus
+// at 0 — the search's first look at a height, since the loops alone rule out most heights.
+CutCount countWith(const CutContext& context, double fraction, bool boundaryOnly = false) {
   const Mesh& mesh = context.mesh;
   const FlatTopology& topology = context.topology;
   std::vector<double> distance;
@@ -128,7 +130,7 @@ CutCount countWith(const CutContext& context, double fraction) {
   for (int t = 0; t < triangleCount; ++t) kept[t] = isKept(mesh.triangles[t], side);
 
   // Parts: kept triangles joined through an edge that survives the cut.
-  UnionFind parts(triangleCount);
+  UnionFind parts(boundaryOnly ? 0 : triangleCount);
   // Boundary graph: nodes are vertices, then one crossing point per edge.
   UnionFind boundary(vertexCount + edgeCount);
   std::vector<unsigned char> onBoundary(vertexCount + edgeCount, 0);  // segments at each node
@@ -153,7 +155,7 @@ CutCount countWith(const CutContext& context, double fraction) {
     bool survives = side[a] > 0 || side[b] > 0 || (side[a] == 0 && side[b] == 0);
     if (survives) ++outEdges;
     if (side[a] * side[b] < 0) ++outVertices;  // a crossing point
-    if (survives && keptFaces >= 2)
+    if (survives && keptFaces >= 2 && !boundaryOnly)
       for (int k = 0; k < faceCount; ++k)
         if (kept[faces[k]]) parts.unite(firstKept, faces[k]);
     if (side[a] == 0 && side[b] == 0 && keptFaces == 1) segment(a, b);  // an opening edge on the plane
@@ -215,6 +217,7 @@ CutCount countWith(const CutContext& context, double fraction) {
       ++count.openings;
     }
   }
+  if (boundaryOnly) return count;
   std::vector<char> partSeen(triangleCount, 0);
   for (int t = 0; t < triangleCount; ++t)
     if (kept[t]) {
@@ -238,12 +241,20 @@ std::string percent(double fraction) {
 
 const double kLowest = 0.02, kHighest = 0.95, kStep = 0.01;
 
+// The count the search uses: the boundary loops first (on a quadruped every height through the legs has
+// several openings, and the loops alone say so), the whole count only where they leave one clean opening.
+CutCount searchCount(const CutContext& context, double fraction) {
+  CutCount loops = countWith(context, fraction, true);
+  if (loops.openings != 1 || loops.holesAbove != 0 || loops.pinches != 0) return loops;
+  return countWith(context, fraction);
+}
+
 // The lowest good height in [from, kHighest]: scan in 1% steps, then bisect the last step to the boundary
 // and round up to a clean half percent when that is still good.
 std::optional<double> lowestGood(const CutContext& context, double from, std::vector<std::pair<double, int>>& tried) {
   double previous = -1;
   for (double f = from; f <= kHighest + 1e-9; f += kStep) {
-    CutCount count = countWith(context, f);
+    CutCount count = searchCount(context, f);
     tried.push_back({f, count.openings});
     if (!count.good()) {
       previous = f;
@@ -253,10 +264,10 @@ std::optional<double> lowestGood(const CutContext& context, double from, std::ve
     double bad = previous, good = f;
     for (int i = 0; i < 6; ++i) {
       double middle = 0.5 * (bad + good);
-      (countWith(context, middle).good() ? good : bad) = middle;
+      (searchCount(context, middle).good() ? good : bad) = middle;
     }
     double clean = std::ceil(good * 200 - 1e-9) / 200;
-    if (clean < f - 1e-12 && countWith(context, clean).good()) return clean;
+    if (clean < f - 1e-12 && searchCount(context, clean).good()) return clean;
     return f;
   }
   return std::nullopt;
@@ -265,7 +276,7 @@ std::optional<double> lowestGood(const CutContext& context, double from, std::ve
 // The highest good height in [kLowest, below], scanning down (for suggestions when nothing above works).
 std::optional<double> highestGoodBelow(const CutContext& context, double below) {
   for (double f = below - kStep; f >= kLowest - 1e-9; f -= kStep)
-    if (countWith(context, f).good()) return f;
+    if (searchCount(context, f).good()) return f;
   return std::nullopt;
 }
 
