@@ -225,14 +225,21 @@ class Decimator {
       newIndex[order[i].second] = i;
       positions_[i] = mesh.positions[order[i].second];
     }
-    triangles_.reserve(mesh.triangles.size());
+    // Triangles by their smallest vertex, with a counting sort (a comparison sort of 100k triangles cost as much
+    // as a tenth of the decimation); each rotated so that vertex comes first: the same triangle, the same
+    // orientation.
+    std::vector<int> bucketStart(vertexCount + 1, 0);
+    std::vector<Triangle> renumbered;
+    renumbered.reserve(mesh.triangles.size());
     for (const Triangle& t : mesh.triangles) {
-      Triangle renumbered{newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
-      // Rotated so the smallest index comes first: the same triangle, the same orientation.
-      std::rotate(renumbered.begin(), std::min_element(renumbered.begin(), renumbered.end()), renumbered.end());
-      triangles_.push_back(renumbered);
+      Triangle r{newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
+      std::rotate(r.begin(), std::min_element(r.begin(), r.end()), r.end());
+      renumbered.push_back(r);
+      ++bucketStart[r[0] + 1];
     }
-    std::sort(triangles_.begin(), triangles_.end());
+    for (int v = 0; v < vertexCount; ++v) bucketStart[v + 1] += bucketStart[v];
+    triangles_.resize(renumbered.size());
+    for (const Triangle& r : renumbered) triangles_[bucketStart[r[0]]++] = r;
   }
 
   // The collapse of this edge that the quadrics like best: onto a locked endpoint if there is one, else the
