@@ -123,42 +123,76 @@ std::vector<OutlineChain> seamChains(const Piece& piece) {
   return chains;
 }
 
-// Seam number labels, in the piece frame: at the middle of each chain (by arc length), just inside.
-std::vector<Label> seamLabels(const Piece& piece, const Polygon2& outline) {
-  std::vector<Label> labels;
+// Seam number labels, in the piece frame, just inside each chain: per chain the places worth trying, best
+// first (the middle by arc length, then further along either way, then smaller), so the caller can take the
+// first that stays clear of the labels already on the piece (on a narrow strip the numbers of its two long
+// sides and its id otherwise print over each other).
+std::vector<std::vector<Label>> seamLabelChoices(const Piece& piece, const Polygon2& outline) {
+  std::vector<std::vector<Label>> choices;
   const int count = static_cast<int>(outline.size());
   for (const OutlineChain& chain : seamChains(piece)) {
     double total = 0;
     for (int edge : chain.edges) total += (outline[(edge + 1) % count] - outline[edge]).norm();
-    double walked = 0;
-    Vec2 middle = outline[chain.edges.front()], along(1, 0);
-    for (int edge : chain.edges) {
-      const Vec2& a = outline[edge];
-      const Vec2& b = outline[(edge + 1) % count];
-      const double length = (b - a).norm();
-      if (walked + length >= total / 2 && length > 0) {
-        middle = a + (b - a) * ((total / 2 - walked) / length);
-        along = (b - a) / length;
-        break;
+    auto pointAt = [&](double position, Vec2& along) {
+      double walked = 0;
+      along = Vec2(1, 0);
+      for (int edge : chain.edges) {
+        const Vec2& a = outline[edge];
+        const Vec2& b = outline[(edge + 1) % count];
+        const double length = (b - a).norm();
+        if (walked + length >= position && length > 0) {
+          along = (b - a) / length;
+          return Vec2(a + (b - a) * ((position - walked) / length));
+        }
+        walked += length;
       }
-      walked += length;
+      return outline[chain.edges.front()];
+    };
+    choices.emplace_back();
+    for (double scale : {1.0, 0.7}) {
+      for (double fraction : {0.5, 0.3, 0.7, 0.15, 0.85}) {
+        Vec2 along;
+        const Vec2 at = pointAt(total * fraction, along);
+        const Vec2 inward(-along.y(), along.x());
+        Label label;
+        label.kind = LabelKind::Seam;
+        label.seam = chain.seam;
+        label.text = std::to_string(chain.seam);
+        label.direction = along;
+        // Large enough to read, small enough to stay near its edge; shrink inward for narrow pieces.
+        label.height = scale * std::clamp(0.3 * total, 0.0025, 0.006);
+        label.position = at + inward * (0.0025 + label.height / 2);
+        for (int attempt = 0; attempt < 4 && clearance(outline, label.position) < label.height * 0.4; ++attempt) {
+          label.height *= 0.8;
+          label.position = at + inward * (0.0015 + label.height / 2);
+        }
+        choices.back().push_back(label);
+      }
     }
-    const Vec2 inward(-along.y(), along.x());
-    Label label;
-    label.kind = LabelKind::Seam;
-    label.seam = chain.seam;
-    label.text = std::to_string(chain.seam);
-    label.direction = along;
-    // Large enough to read, small enough to stay near its edge; shrink inward for narrow pieces.
-    label.height = std::clamp(0.3 * total, 0.0025, 0.006);
-    label.position = middle + inward * (0.0025 + label.height / 2);
-    for (int attempt = 0; attempt < 4 && clearance(outline, label.position) < label.height * 0.4; ++attempt) {
-      label.height *= 0.8;
-      label.position = middle + inward * (0.0015 + label.height / 2);
-    }
-    labels.push_back(label);
   }
-  return labels;
+  return choices;
+}
+
+// Whether two labels' boxes (text width by about the cap height, with a little room) overlap: separating
+// axes of two rectangles.
+bool labelsCollide(const Label& first, const Label& second) {
+  struct Box {
+    Vec2 centre, along, across;
+    double halfLength, halfHeight;
+  };
+  auto boxOf = [](const Label& label) {
+    const Vec2 along = label.direction.norm() > 0 ? Vec2(label.direction.normalized()) : Vec2(1, 0);
+    return Box{label.position, along, Vec2(-along.y(), along.x()),
+               0.5 * 0.58 * label.height * double(label.text.size()) + 0.0005, 0.5 * 0.8 * label.height + 0.0003};
+  };
+  const Box a = boxOf(first), b = boxOf(second);
+  const Vec2 offset = b.centre - a.centre;
+  for (const Vec2& axis : {a.along, a.across, b.along, b.across}) {
+    const double reachA = a.halfLength * std::abs(a.along.dot(axis)) + a.halfHeight * std::abs(a.across.dot(axis));
+    const double reachB = b.halfLength * std::abs(b.along.dot(axis)) + b.halfHeight * std::abs(b.across.dot(axis));
+    if (std::abs(offset.dot(axis)) > reachA + reachB) return false;
+  }
+  return true;
 }
 
 // Top piece first; then always the highest piece glued to one already placed, so the lantern grows from
@@ -386,12 +420,6 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
 
     const Polygon2 outline = outlinePolygon(piece);
     pattern.paperArea += std::abs(signedArea(outline));
-    for (Label label : seamLabels(piece, outline)) {
-      label.position = placed.toSheet(label.position);
-      label.direction = readable(directionToSheet(label.direction, placed.rotation));
-      placed.labels.push_back(label);
-    }
-
     // The piece id where there is most room, upright on the lantern, with an up arrow above it.
     double room = 0;
     const Vec2 centre = roomiestPoint(piece, outline, room);
@@ -407,6 +435,25 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
     idLabel.position = placed.toSheet(centre);
     if (!hasUp) idLabel.direction = Vec2(1, 0);
     placed.labels.push_back(idLabel);
+    // Seam numbers, each at the first of its places that stays clear of the labels before it.
+    for (const std::vector<Label>& choices : seamLabelChoices(piece, outline)) {
+      std::vector<Label> onSheet;
+      for (Label label : choices) {
+        label.position = placed.toSheet(label.position);
+        label.direction = readable(directionToSheet(label.direction, placed.rotation));
+        onSheet.push_back(label);
+      }
+      const Label* chosen = &onSheet.front();
+      for (const Label& label : onSheet) {
+        const bool clear = std::none_of(placed.labels.begin(), placed.labels.end(),
+                                        [&](const Label& other) { return labelsCollide(label, other); });
+        if (clear) {
+          chosen = &label;
+          break;
+        }
+      }
+      placed.labels.push_back(*chosen);
+    }
     if (hasUp) {
       const double arrowLength = std::clamp(room * 0.8, 0.004, 0.02);
       for (double side : {1.0, -1.0}) {
