@@ -268,13 +268,15 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     meanRung = std::max(meanRung / samples, 1e-12);
   }
   // Corridor per row i: the columns j with |arcP[i] − arcQ[j]| ≤ width (always at least a few cells).
-  const double width = 0.25;
+  // A closed band's two loops run side by side all the way round: a narrow corridor. A band with sides
+  // needs a wide one (its fans at the corners stray far from equal arc fractions).
+  const double width = sideOfP.empty() ? 0.08 : 0.25;
   std::vector<int> firstColumn(n + 1), lastColumn(n + 1);
   for (int i = 0; i <= n; ++i) {
     int lowJ = static_cast<int>(std::lower_bound(arcQ.begin(), arcQ.end(), arcP[i] - width) - arcQ.begin());
     int highJ = static_cast<int>(std::upper_bound(arcQ.begin(), arcQ.end(), arcP[i] + width) - arcQ.begin()) - 1;
-    firstColumn[i] = std::max(0, std::min(lowJ, m) - 2);
-    lastColumn[i] = std::min(m, std::max(highJ, 0) + 2);
+    firstColumn[i] = std::max(0, std::min(lowJ, m) - 3);
+    lastColumn[i] = std::min(m, std::max(highJ, 0) + 3);
   }
   // Keep the corridor monotone and connected so (0,0) reaches (n,m).
   firstColumn[0] = 0;
