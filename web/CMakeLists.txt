@@ -26,3 +26,23 @@ if(EXISTS ${SKY_FFLATE})
 else()
   message(WARNING "node_modules/fflate is missing (run npm ci): the page's zip export will not work")
 endif()
+
+# The samples designed at build time with the worker's own module (web/make_sample_designs.mjs), so a first
+# visit shows a finished lantern at once; the worker designs it again in the background for its caches.
+find_program(SKY_NODE node NO_CMAKE_FIND_ROOT_PATH)
+if(SKY_NODE AND EXISTS ${SKY_FFLATE})
+  set(SKY_SAMPLE_NAMES classic)
+  set(SKY_SAMPLE_DESIGNS)
+  foreach(name ${SKY_SAMPLE_NAMES})
+    list(APPEND SKY_SAMPLE_DESIGNS ${CMAKE_BINARY_DIR}/samples/${name}.design)
+  endforeach()
+  add_custom_command(OUTPUT ${SKY_SAMPLE_DESIGNS}
+    COMMAND ${SKY_NODE} --no-experimental-fetch ${CMAKE_CURRENT_SOURCE_DIR}/make_sample_designs.mjs
+      ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/samples ${SKY_SAMPLE_NAMES}
+    DEPENDS skylantern_core skylantern_fflate ${CMAKE_CURRENT_SOURCE_DIR}/make_sample_designs.mjs
+    COMMENT "Designing the samples for the page (${SKY_SAMPLE_NAMES})"
+    VERBATIM)
+  add_custom_target(skylantern_sample_designs ALL DEPENDS ${SKY_SAMPLE_DESIGNS})
+else()
+  message(WARNING "node or node_modules/fflate is missing: the page designs its sample at start-up instead")
+endif()

@@ -2,15 +2,22 @@
 // WebAssembly) and the design worker (worker.js: the pipeline, off this thread), feeds them files from the
 // file input and from drops on the canvas, saves the files they offer, and publishes window.skylantern
 // (DESIGN.md "Browser"). The app owns the parameters (its panels edit them); this file owns the jobs: which
-// model the worker has, which design is shown, and the output files of that design.
+// model the worker has, which design is shown, and the output files of that design — and, with keeping.js,
+// the work kept: undo and redo of the parameters, the address that carries them, the last session, projects.
 'use strict';
 
 (function () {
   const canvas = document.getElementById('canvas');
   const fileInput = document.getElementById('file-input');
   const message = document.getElementById('message');
-  const modelFile = /\.(gltf|glb|obj|stl|ply|off)$/i;
+  const notice = document.getElementById('notice');
+  const modelFile = /\.(gltf|glb|obj|stl|ply|off|skylantern)$/i;
+  const projectFile = /\.skylantern$/i;
   const sampleName = 'classic';
+  const keeping = window.SkylanternKeeping;
+  // The worker's wasm memory ends at 2 GB (web/CMakeLists.txt); a model file takes several times its size
+  // there (the bytes, the parsed mesh, the welded copy), so larger files are refused before they are read.
+  const modelLimitBytes = 150 * 1024 * 1024;
 
   let resolveReady;
   let rejectReady;
@@ -19,12 +26,25 @@
     rejectReady = reject;
   });
   ready.catch(() => {});  // a failed start is shown on the page; it is not an unhandled rejection
-  const timings = { longestFrameMs: 0, longestFrameWhileDesigningMs: 0 };
+  let resolveStarted;
+  const started = new Promise((resolve) => { resolveStarted = resolve; });  // the app runs; parameters are set
+  const timings = { longestFrameMs: 0, longestFrameWhileDesigningMs: 0, longestFrameStage: null };
   let appStarted = false;
 
   function showFatal(text) {
     message.textContent = text;
     message.hidden = false;
+  }
+
+  // A note that is not an error (what a reload restored, what it could not), until dismissed.
+  function showNotice(text) {
+    notice.querySelector('span').textContent = text;
+    notice.hidden = false;
+  }
+  notice.querySelector('button').addEventListener('click', () => { notice.hidden = true; });
+
+  function megabytes(size) {
+    return (size / (1024 * 1024)).toFixed(size < 10 * 1024 * 1024 ? 1 : 0) + ' MB';
   }
 
   function saveBytes(fileName, mimeType, bytes) {
@@ -60,8 +80,14 @@
   let shownReport = null;  // the report of the design on screen
   let shownFiles = new Map();  // its output files by name
 
+  const paramHistory = new keeping.ParamHistory();
+  let defaultParams = null;  // the app's parameters at start-up, before the address or a session changed them
+
   function publishState(running) {
-    if (Module.skySetJob) Module.skySetJob(JSON.stringify({ ...job, running: Boolean(running) }));
+    if (Module.skySetJob) {
+      Module.skySetJob(JSON.stringify({ ...job, running: Boolean(running), canUndo: paramHistory.canUndo(),
+        canRedo: paramHistory.canRedo() }));
+    }
   }
 
   // ---- the worker and its jobs ----
@@ -76,12 +102,28 @@
     worker = new Worker('worker.js');
     workerHasModel = false;
     worker.onmessage = (event) => onWorkerMessage(event.data);
+    // The worker dies when its wasm memory runs out (or on any abort): the page starts a new one, keeps the
+    // design on screen and says what happened. The new worker gets the last accepted model with its next job.
     worker.onerror = (event) => {
       event.preventDefault();
       const request = current;
       worker.terminate();
       startWorker();
-      failJob(request, 'the design worker stopped: ' + (event.message || 'unknown error') + '; reload the page', false);
+      if (!request) return;
+      const what = event.message || 'unknown error';
+      const memory = /memory|abort|RangeError|allocat/i.test(what);
+      const size = request.sentModel && request.sentModel.bytes ? ' (' + megabytes(request.sentModel.bytes.byteLength) + ')' : '';
+      const text = memory
+        ? 'the page ran out of memory designing ' + request.file + size + ': the browser gives the design 2 GB. ' +
+          'Try a smaller model (decimate it first), or a lower Resolution in the Cut panel.'
+        : 'the design worker stopped on ' + request.file + ' (' + what + '). Try again, or try another model.';
+      if (request.silent) {
+        console.warn('skylantern: ' + text);
+        current = null;
+        finishJob();
+        return;
+      }
+      failJob(request, text, false);
     };
   }
 
@@ -95,17 +137,31 @@
     const model = request.model || (workerHasModel ? null : acceptedModel);
     if (model) Object.assign(message, model);
     request.sentModel = model;
-    job.file = request.file;
-    job.stage = 'read';
-    job.progress = 0;
-    job.error = null;
-    publishState(true);
+    request.stage = 'read';
+    request.progress = 0;
+    if (!request.silent) showJob(request);
     worker.postMessage(message);
   }
 
+  function showJob(request) {
+    job.file = request.file;
+    job.stage = request.stage;
+    job.progress = request.progress;
+    job.error = null;
+    publishState(true);
+  }
+
+  // A job behind a silent one (the sample's design in the background) makes it visible: the user waits for it.
   function submit(request) {
-    if (!current) send(request);
-    else queued = request;
+    if (!current) {
+      send(request);
+      return;
+    }
+    queued = request;
+    if (current.silent) {
+      current.silent = false;
+      showJob(current);
+    }
   }
 
   function finishJob() {
@@ -136,22 +192,39 @@
     const request = current;
     if (!request || data.id !== request.id) return;  // from a job cancelled before this worker restarted
     if (data.type === 'progress') {
-      job.stage = data.stage;
-      job.progress = Math.min(Math.max(data.fraction, 0), 1);
+      request.stage = data.stage;
+      request.progress = Math.min(Math.max(data.fraction, 0), 1);
+      if (request.silent) return;
+      job.stage = request.stage;
+      job.progress = request.progress;
       publishState(true);
       return;
     }
     if (data.type === 'failed') {
       if (request.sentModel && data.modelKept) {
-        acceptedModel = request.sentModel;
+        acceptModel(request.sentModel);
         workerHasModel = true;
+      }
+      if (request.silent) {
+        console.warn('skylantern: the background design failed: ' + data.error);
+        request.deferred.reject(new Error(data.error));
+        finishJob();
+        return;
       }
       failJob(request, data.error, data.modelKept);
       return;
     }
     // done: the worker now holds this job's model; show its design and keep its files.
-    if (request.sentModel) acceptedModel = request.sentModel;
+    if (request.sentModel) acceptModel(request.sentModel);
     workerHasModel = true;
+    timings.lastDesignMs = data.milliseconds;
+    if (request.silent) {
+      // The design on screen is this one, precomputed: only the worker's caches were wanted.
+      timings.workerDesignedMs = performance.now();
+      request.deferred.resolve(shownReport);
+      finishJob();
+      return;
+    }
     const answer = JSON.parse(Module.skyShowDesign(data.scene, data.report));
     if (!answer.ok) {
       failJob(request, answer.error, true);
@@ -159,7 +232,6 @@
     }
     shownReport = JSON.parse(data.report);
     shownFiles = new Map(data.files.map((file) => [file.name, file.bytes]));
-    timings.lastDesignMs = data.milliseconds;
     job.stage = 'done';
     job.progress = 1;
     job.error = null;
@@ -177,6 +249,10 @@
     worker.terminate();
     startWorker();
     current = null;
+    if (request.silent) {
+      request.deferred.reject(new Error('cancelled'));
+      return true;
+    }
     job.stage = 'error';
     job.error = 'Cancelled: the previous design is still shown. Change a setting, or press Design, to try again.';
     job.progress = 0;
@@ -189,12 +265,77 @@
     return { id: nextId++, file, model, params: paramsText(), deferred: deferred() };
   }
 
-  // A new model replaces whatever the worker is doing.
-  function designModel(file, model) {
+  // A new model replaces whatever the worker is doing. `silent`: a design already shown, made again only
+  // for the worker's caches (the progress bar stays hidden unless someone waits for it).
+  function designModel(file, model, silent = false) {
     if (current) cancel();
     const request = newRequest(file, model);
+    request.silent = silent;
     submit(request);
     return request.deferred.promise;
+  }
+
+  // A file the page will not send to the worker: an error like the worker's, the design on screen kept.
+  function refuse(file, text) {
+    job.file = file;
+    job.stage = 'error';
+    job.progress = 0;
+    job.error = text;
+    publishState(Boolean(current && !current.silent));
+    return Promise.reject(new Error(text));
+  }
+
+  function tooLarge(name, size) {
+    return name + ' is ' + megabytes(size) + ', too large for the page: it designs models up to ' +
+      megabytes(modelLimitBytes) + ' (the browser gives the design 2 GB of memory). Decimate the model first ' +
+      '(e.g. in Blender or MeshLab), or use the command-line tool.';
+  }
+
+  // ---- keeping work: the accepted model and every parameter change go to the session and the address ----
+  function acceptModel(model) {
+    if (model === acceptedModel) return;
+    acceptedModel = model;
+    keeping.saveModel(model).catch((error) => console.warn('skylantern: the session was not saved: ' + error.message));
+    updateAddress();
+  }
+
+  function updateAddress() {
+    if (!defaultParams) return;
+    const model = acceptedModel;
+    const sample = model && model.sample && model.sample !== sampleName ? model.sample : null;
+    const query = keeping.queryOf(params(), defaultParams, sample);
+    if (query !== location.search) window.history.replaceState(null, '', location.pathname + query + location.hash);
+  }
+
+  // After the parameters changed (a panel, setParams, undo, a project): one undo step unless it came from
+  // the history itself, the address, the session.
+  function paramsChanged(fromHistory = false) {
+    const text = paramsText();
+    if (!fromHistory) paramHistory.record(text);
+    updateAddress();
+    keeping.saveParams(text).catch(() => {});
+    publishState(Boolean(current && !current.silent));
+  }
+
+  function applyParams(object) {
+    const answer = JSON.parse(Module.skySetParams(JSON.stringify(object)));
+    if (!answer.ok) throw new Error(answer.error);
+  }
+
+  function stepHistory(text) {
+    if (text === null) return null;
+    applyParams(JSON.parse(text));
+    paramsChanged(true);
+    return acceptedModel || current ? run() : Promise.resolve(null);
+  }
+
+  // undo()/redo(): the previous/next parameter set, designed; null when there is none.
+  function undo() {
+    return stepHistory(paramHistory.undo());
+  }
+
+  function redo() {
+    return stepHistory(paramHistory.redo());
   }
 
   // The current model again with the current parameters; a run already under way with the same parameters
@@ -218,13 +359,38 @@
   // load(name, bytes[, {sidecars: {"x.bin": Uint8Array}}]): a promise of the design's report, or a rejection
   // with the error message. A file that fails keeps the design on screen.
   async function load(name, bytes, options = {}) {
-    await ready;
+    await started;
     const data = asBytes(bytes);
+    let size = data.byteLength;
+    for (const sidecarBytes of Object.values(options.sidecars || {})) size += asBytes(sidecarBytes).byteLength;
+    if (size > modelLimitBytes) return refuse(name, tooLarge(name, size));
+    if (projectFile.test(name)) return openProject(name, data);
     const sidecars = {};
     for (const [sidecarName, sidecarBytes] of Object.entries(options.sidecars || {})) {
       sidecars[sidecarName] = asBytes(sidecarBytes).slice();
     }
     return designModel(name, { name, bytes: data.slice(), sidecars });
+  }
+
+  // A .skylantern project: its parameters (over the defaults), then its model, designed.
+  function openProject(name, bytes) {
+    let project;
+    try {
+      project = keeping.readProject(bytes);
+      applyParams({ ...defaultParams, ...project.params });
+    } catch (error) {
+      return refuse(name, error.message);
+    }
+    paramsChanged();
+    const model = project.model;
+    return designModel(model.sample || model.name, model);
+  }
+
+  function projectFileOf() {
+    if (!acceptedModel) throw new Error('there is no model to save in a project yet; open one first');
+    const base = (acceptedModel.sample || acceptedModel.name).replace(/\.[^.]*$/, '');
+    return { fileName: base + '.skylantern', mimeType: 'application/zip',
+      bytes: keeping.projectBytes(params(), acceptedModel) };
   }
 
   function params() {
@@ -234,8 +400,8 @@
   // setParams({name: value, ...}): all or nothing; a bad name or value throws with what is allowed. The
   // change starts a design, as moving a slider does; the promise it returns is that design's report.
   function setParams(object) {
-    const answer = JSON.parse(Module.skySetParams(JSON.stringify(object)));
-    if (!answer.ok) throw new Error(answer.error);
+    applyParams(object);
+    paramsChanged();
     return acceptedModel || current ? run() : Promise.resolve(null);
   }
 
@@ -263,6 +429,7 @@
 
   // exportFile(format) → {fileName, mimeType, bytes} of the design on screen.
   function exportedFile(format) {
+    if (format === 'project') return projectFileOf();
     if (shownFiles.size === 0) throw new Error('there is no design to export yet; wait for the design to finish');
     const base = (shownReport && shownReport.file ? shownReport.file : 'lantern').replace(/\.[^.]*$/, '');
     if (format === 'zip') {
@@ -279,7 +446,7 @@
     } else if (formats[format]) {
       [name, mimeType] = formats[format];
     } else {
-      throw new Error("cannot export '" + format + "': give pdf, svg, svg:N, dxf, obj, optimized-obj, report, pattern or zip");
+      throw new Error("cannot export '" + format + "': give pdf, svg, svg:N, dxf, obj, optimized-obj, report, pattern, zip or project");
     }
     const bytes = shownFiles.get(name);
     if (!bytes) throw new Error("cannot export '" + format + "': this design has no " + name);
@@ -303,20 +470,18 @@
     onSkylanternEvent(event) {
       if (event === 'ui-ready') {
         appStarted = true;
-        publishState(false);
-        designModel(sampleName, { sample: sampleName }).then(() => {
-          // One frame with the lantern drawn, then the page is ready.
-          requestAnimationFrame(() => requestAnimationFrame(() => {
-            timings.sampleDesignedMs = performance.now();
-            resolveReady();
-          }));
-        }, (error) => {
+        start().catch((error) => {
           if (error.message !== 'cancelled') rejectReady(error);
         });
       } else if (event === 'open-file') {
         fileInput.click();
       } else if (event === 'run') {
+        paramsChanged();
         if (acceptedModel || current) run();
+      } else if (event === 'undo') {
+        undo();
+      } else if (event === 'redo') {
+        redo();
       } else if (event === 'cancel') {
         cancel();
       } else if (event.startsWith('download:')) {
@@ -338,11 +503,123 @@
     },
   };
 
+  // ---- start-up: what the address asks for, else the last session, else the sample ----
+
+  // A precomputed design of a sample with the default parameters (made at build time by
+  // web/make_sample_designs.mjs with the worker's own module), shown at once; null when there is none.
+  async function precomputedDesign(name) {
+    try {
+      const response = await fetch('samples/' + name + '.design');
+      if (!response.ok) return null;
+      const entries = fflate.unzipSync(new Uint8Array(await response.arrayBuffer()));
+      const files = [];
+      for (const [path, bytes] of Object.entries(entries)) {
+        if (path.startsWith('files/')) files.push([path.slice(6), bytes]);
+      }
+      return { scene: entries['scene.bin'], report: new TextDecoder().decode(entries['report.json']), files };
+    } catch (error) {
+      console.warn('skylantern: no precomputed design of ' + name + ': ' + error.message);
+      return null;
+    }
+  }
+
+  function showPrecomputed(name, design) {
+    const answer = JSON.parse(Module.skyShowDesign(design.scene, design.report));
+    if (!answer.ok) return false;
+    shownReport = JSON.parse(design.report);
+    shownFiles = new Map(design.files);
+    job.file = name;
+    job.stage = 'done';
+    job.progress = 1;
+    job.error = null;
+    publishState(false);
+    return true;
+  }
+
+  function announceReady() {
+    // One frame with the lantern drawn, then the page is ready.
+    requestAnimationFrame(() => requestAnimationFrame(() => {
+      timings.sampleDesignedMs = performance.now();
+      resolveReady();
+    }));
+  }
+
+  function tooLargeToKeep(model) {
+    return 'Your last model, ' + model.name + ' (' + megabytes(model.size) + '), was too large to keep in this ' +
+      'browser, so the sample is shown with your parameters. Open ' + model.name + ' again to go on with it.';
+  }
+
+  async function start() {
+    defaultParams = params();
+    const address = keeping.parseQuery(location.search);
+    const session = await keeping.loadSession();
+    let model = { sample: sampleName };
+    const notes = [];
+    if (!address.empty) {
+      // A shared link: its parameters over the defaults, its sample (or the last model when it names none).
+      try {
+        applyParams(address.params);
+      } catch (error) {
+        notes.push('The link\'s parameters were not used: ' + error.message);
+      }
+      if (address.sample) model = { sample: address.sample };
+      else if (session && session.model && !session.model.tooLarge) {
+        model = session.model;
+        notes.push('Restored your last session: ' + (model.sample || model.name) + ', with the parameters of the link.');
+      } else if (session && session.model && session.model.tooLarge) notes.push(tooLargeToKeep(session.model));
+    } else if (session) {
+      if (session.params) {
+        try {
+          applyParams(JSON.parse(session.params));
+        } catch (error) {
+          notes.push('The last session\'s parameters were not used: ' + error.message);
+        }
+      }
+      if (session.model && session.model.tooLarge) {
+        notes.push(tooLargeToKeep(session.model));
+      } else if (session.model) {
+        model = session.model;
+        notes.push('Restored your last session: ' + (model.sample || model.name) + ' with your parameters.');
+      }
+    }
+    paramHistory.reset(paramsText());
+    updateAddress();
+    resolveStarted();
+    if (notes.length) showNotice(notes.join(' '));
+    const name = model.sample || model.name;
+    if (model.sample && JSON.stringify(params()) === JSON.stringify(defaultParams)) {
+      const design = await (model.sample === sampleName && prefetched ? prefetched : precomputedDesign(model.sample));
+      if (design && !current && showPrecomputed(model.sample, design)) {
+        timings.firstLanternMs = performance.now();
+        acceptModel(model);
+        announceReady();
+        // The worker designs it again in the background, so that a change re-runs only what it invalidates.
+        designModel(name, model, true).catch(() => {});
+        return;
+      }
+    }
+    publishState(false);
+    try {
+      await designModel(name, model);
+    } catch (error) {
+      if (error.message === 'cancelled' || model.sample) throw error;
+      // The restored model no longer designs: the sample instead, the message in the error box.
+      await designModel(sampleName, { sample: sampleName }).catch(() => {});
+    }
+    timings.firstLanternMs = performance.now();
+    announceReady();
+  }
+
   // Files chosen or dropped together: the model, and its companions (a .gltf's .bin) by name.
   async function loadFiles(fileList) {
     const files = Array.from(fileList);
     if (files.length === 0) return;
     const model = files.find((file) => modelFile.test(file.name)) || files[0];
+    const size = files.reduce((total, file) => total + file.size, 0);
+    if (size > modelLimitBytes) {
+      refuse(model.name, tooLarge(model.name, size)).catch(() => {});
+      return;
+    }
     const sidecars = {};
     for (const file of files) {
       if (file !== model) sidecars[file.name] = new Uint8Array(await file.arrayBuffer());
@@ -369,6 +646,17 @@
     loadFiles(event.dataTransfer.files);
   });
   canvas.addEventListener('contextmenu', (event) => event.preventDefault());  // right-drag pans
+  // Ctrl+Z undoes a parameter change, Ctrl+Shift+Z (or Ctrl+Y) redoes it (Cmd on a Mac). Registered before
+  // the app's GLFW handlers, in the capture phase, so the app never sees them.
+  window.addEventListener('keydown', (event) => {
+    if (!(event.ctrlKey || event.metaKey) || event.altKey) return;
+    const key = event.key.toLowerCase();
+    if (key !== 'z' && key !== 'y') return;
+    event.preventDefault();
+    event.stopImmediatePropagation();
+    if (key === 'y' || event.shiftKey) redo();
+    else undo();
+  }, true);
 
   // The longest gap between two animation frames since the page started: the page must never freeze.
   // Also the longest while the worker designs (from one frame to the next with a job under way at both).
@@ -377,8 +665,9 @@
   function watchFrames(now) {
     if (lastFrame && appStarted) timings.longestFrameMs = Math.max(timings.longestFrameMs, now - lastFrame);
     const designing = Boolean(current);
-    if (lastFrame && designing && designingAtLastFrame) {
-      timings.longestFrameWhileDesigningMs = Math.max(timings.longestFrameWhileDesigningMs, now - lastFrame);
+    if (lastFrame && designing && designingAtLastFrame && now - lastFrame > timings.longestFrameWhileDesigningMs) {
+      timings.longestFrameWhileDesigningMs = now - lastFrame;
+      timings.longestFrameStage = current.stage;
     }
     designingAtLastFrame = designing;
     lastFrame = now;
@@ -392,8 +681,11 @@
   }
 
   window.skylantern = { ready, load, params, setParams, run, cancel, state, report, panels, exportFile, download,
-    timings, resetLongestFrame };
+    undo, redo, busy: () => Boolean(current || queued), canUndo: () => paramHistory.canUndo(), canRedo: () => paramHistory.canRedo(), timings,
+    resetLongestFrame };
 
+  // A plain address is most likely a first visit: fetch the sample's design while the app loads.
+  const prefetched = location.search ? null : precomputedDesign(sampleName);
   startWorker();
   const script = document.createElement('script');
   script.src = 'skylantern_app.js';

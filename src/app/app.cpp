@@ -29,7 +29,8 @@ constexpr const char* kCanvas = "#canvas";
 constexpr float kBaseFontPixels = 13.0f;
 
 // The canvas is laid out by CSS; its framebuffer follows at the device pixel ratio, so lines stay sharp.
-void matchCanvasToPage(AppState& state) {
+// True when the size changed.
+bool matchCanvasToPage(AppState& state) {
   Surface& surface = state.surface;
   double cssWidth = 0.0;
   double cssHeight = 0.0;
@@ -43,9 +44,12 @@ void matchCanvasToPage(AppState& state) {
   int currentWidth = 0;
   int currentHeight = 0;
   emscripten_get_canvas_element_size(kCanvas, &currentWidth, &currentHeight);
+  const bool resized = currentWidth != width || currentHeight != height || surface.framebufferWidth != width ||
+                       surface.framebufferHeight != height;
   if (currentWidth != width || currentHeight != height) emscripten_set_canvas_element_size(kCanvas, width, height);
   surface.framebufferWidth = width;
   surface.framebufferHeight = height;
+  return resized;
 }
 
 // ImGui lays out in CSS pixels and rasterizes its font at the device resolution.
@@ -127,6 +131,7 @@ TouchGesture gestureOf(int eventType, const EmscriptenTouchEvent& event) {
 
 EM_BOOL onTouch(int eventType, const EmscriptenTouchEvent* event, void* userData) {
   AppState& state = *static_cast<AppState*>(userData);
+  wake(state);
   const TouchGesture now = gestureOf(eventType, *event);
   const TouchGesture& before = state.touch;
   TouchPointer& pointer = state.touchPointer;
@@ -158,6 +163,7 @@ EM_BOOL onWheel(int eventType, const EmscriptenWheelEvent* event, void* userData
     if (mode == DOM_DELTA_LINE) return delta / 3.0;
     return delta * 10.0;  // pages
   };
+  wake(*static_cast<AppState*>(userData));
   ImGuiIO& io = ImGui::GetIO();
   io.MouseWheel -= static_cast<float>(notches(event->deltaY));
   io.MouseWheelH -= static_cast<float>(notches(event->deltaX));
@@ -165,6 +171,14 @@ EM_BOOL onWheel(int eventType, const EmscriptenWheelEvent* event, void* userData
 }
 
 void ignoreGlfwScroll(GLFWwindow*, double, double) {}
+
+// Input wakes the app (see wake in app_state.h). Installed before ImGui's backend, which chains to them.
+AppState& stateOf(GLFWwindow* window) { return *static_cast<AppState*>(glfwGetWindowUserPointer(window)); }
+void wakeOnButton(GLFWwindow* window, int, int, int) { wake(stateOf(window)); }
+void wakeOnKey(GLFWwindow* window, int, int, int, int) { wake(stateOf(window)); }
+void wakeOnChar(GLFWwindow* window, unsigned int) { wake(stateOf(window)); }
+void wakeOnCursor(GLFWwindow* window, double, double) { wake(stateOf(window)); }
+void wakeOnEnter(GLFWwindow* window, int) { wake(stateOf(window)); }
 
 // The ray under the mouse, in the lantern frame.
 void mouseRay(const AppState& state, float x, float y, Eigen::Vector3f& origin, Eigen::Vector3f& direction) {
@@ -180,9 +194,6 @@ void mouseRay(const AppState& state, float x, float y, Eigen::Vector3f& origin, 
 }
 
 bool showsPieces(PanelId panel) { return panel == PanelId::Pieces; }
-bool showsLantern(PanelId panel) {
-  return panel == PanelId::Pieces || panel == PanelId::Flight || panel == PanelId::Pattern || panel == PanelId::Export;
-}
 
 // Hovering a piece in the Pieces view names it; a click (not a drag) keeps it highlighted.
 void pickPieces(AppState& state) {
@@ -294,6 +305,8 @@ void handlePanelRequests(AppState& state, const PanelRequests& requests) {
   if (requests.fitView) state.fitPending = true;
   if (!requests.download.empty()) web::notifyPage("download:" + requests.download);
   if (requests.cancel) web::notifyPage("cancel");
+  if (requests.undo) web::notifyPage("undo");
+  if (requests.redo) web::notifyPage("redo");
   if (state.runRequested) {
     state.runRequested = false;
     web::notifyPage("run");
@@ -303,7 +316,9 @@ void handlePanelRequests(AppState& state, const PanelRequests& requests) {
 void frame(void* userData) {
   AppState& state = *static_cast<AppState*>(userData);
   glfwPollEvents();
-  matchCanvasToPage(state);
+  if (matchCanvasToPage(state)) wake(state);
+  if (state.framesToDraw <= 0 && emscripten_get_now() > state.drawUntilMs) return;  // nothing happened: rest
+  --state.framesToDraw;
   matchFontToPixelRatio(state.surface);
 
   ImGui_ImplOpenGL3_NewFrame();
@@ -341,6 +356,8 @@ void frame(void* userData) {
     state.lines.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight);
   }
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  // A slider held or a number being typed goes on drawing (ImGui reads the held mouse every frame).
+  if (ImGui::IsAnyItemActive() || ImGui::GetIO().WantTextInput) wake(state);
 
   if (!state.readyAnnounced) {
     state.readyAnnounced = true;
@@ -368,6 +385,13 @@ int main() {
     return 1;
   }
   glfwMakeContextCurrent(state->window);
+  glfwSetWindowUserPointer(state->window, state);
+  glfwSetMouseButtonCallback(state->window, wakeOnButton);
+  glfwSetKeyCallback(state->window, wakeOnKey);
+  glfwSetCharCallback(state->window, wakeOnChar);
+  glfwSetCursorPosCallback(state->window, wakeOnCursor);
+  glfwSetCursorEnterCallback(state->window, wakeOnEnter);
+  wake(*state);
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();

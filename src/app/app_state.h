@@ -2,6 +2,7 @@
 // itself: immediate mode, no copy of UI state beside it), the design shown, where the current job stands,
 // the view.
 #pragma once
+#include <emscripten.h>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -22,6 +23,8 @@ struct JobStatus {
   double progress = 0.0;
   std::string error;
   bool running = false;
+  bool canUndo = false;  // the page keeps the parameter history (web/keeping.js); the buttons ask it
+  bool canRedo = false;
 };
 
 // The stage panels, in the order of the pipeline; the open one decides what the 3D view shows.
@@ -98,6 +101,18 @@ struct AppState {
   bool fitPending = false;       // frame the design on the next frame, once the canvas size is known
   bool readyAnnounced = false;   // "ui-ready" goes to the page after the first frame
   bool runRequested = false;     // a panel changed a parameter: the page starts a design
+  int framesToDraw = 0;          // the app draws while either is left (see wake)
+  double drawUntilMs = 0;
 };
+
+// The app draws only for a while after something happened (input, a job's news, a design, a resize):
+// otherwise the canvas keeps its last picture and the page's thread rests. Each drawn frame costs the page's
+// thread the whole picture (a software-rendered canvas is read back for every frame it presents), so resting
+// keeps frames short while the worker designs and leaves it the CPU. A few frames, and half a second however
+// slow they are, let ImGui settle hover and clicks.
+inline void wake(AppState& state) {
+  state.framesToDraw = 3;
+  state.drawUntilMs = emscripten_get_now() + 500.0;
+}
 
 }  // namespace sky::app

@@ -16,12 +16,15 @@ std::string answer(const std::optional<Error>& error) {
 void AppPageHost::setJob(const std::string& jobJson) {
   const json job = json::parse(jobJson, nullptr, false);
   if (!job.is_object()) return;
+  wake(state_);
   JobStatus& status = state_.status;
   status.file = job.value("file", json()).is_string() ? job["file"].get<std::string>() : "";
   status.stage = job.value("stage", std::string("idle"));
   status.progress = job.value("progress", 0.0);
   status.error = job.value("error", json()).is_string() ? job["error"].get<std::string>() : "";
   status.running = job.value("running", false);
+  status.canUndo = job.value("canUndo", false);
+  status.canRedo = job.value("canRedo", false);
   // A new error opens the box again; the same one, once dismissed, stays dismissed.
   if (!status.running && !status.error.empty() && status.error + status.file != state_.errorBoxFor) {
     state_.errorBoxOpen = true;
@@ -36,6 +39,7 @@ void AppPageHost::setJob(const std::string& jobJson) {
 std::string AppPageHost::showDesign(web::Bytes scene, const std::string& reportJson) {
   Result<ShownDesign> shown = shownDesign(std::move(scene), reportJson);
   if (!shown) return answer(shown.error());
+  wake(state_);
   const bool newModel = !state_.design || state_.design->fileName != shown->fileName;
   state_.design = std::move(*shown);
   state_.uploaded.clear();
@@ -58,6 +62,7 @@ std::string AppPageHost::params() const { return paramsToJson(state_.params).dum
 std::string AppPageHost::setParams(const std::string& objectJson) {
   const json object = json::parse(objectJson, nullptr, false);
   if (object.is_discarded()) return answer(badArgument("setParams takes an object of {name: value}"));
+  wake(state_);
   return answer(setParamsFromJson(state_.params, object));
 }
 

@@ -173,7 +173,12 @@ void modelPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, 
   if (open) {
     if (traced(trace, "Model", "Open model...", ImGui::Button("Open model..."))) requests.openFile = true;
     ImGui::SameLine();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("A glTF, GLB, OBJ, STL, PLY or OFF model, or a saved .skylantern project");
+    ImGui::SameLine();
     ImGui::BeginDisabled(!state.design);
+    if (traced(trace, "Model", "Save project", ImGui::Button("Save project"))) requests.download = "project";
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("A .skylantern file with the model and every setting; open it to go on later");
+    ImGui::SameLine();
     if (traced(trace, "Model", "Save report", ImGui::Button("Save report"))) requests.download = "report";
     ImGui::EndDisabled();
   }
@@ -569,6 +574,18 @@ bool viewPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, P
   ImGui::SetNextWindowSizeConstraints(ImVec2(panels.column.width, 0.0f), ImVec2(panels.column.width, FLT_MAX));
   if (ImGui::Begin("View", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove)) {
     json& rows = traceWindow(trace, "View");
+    ImGui::BeginDisabled(!state.status.canUndo);
+    if (traced(trace, "View", "Undo", ImGui::Button("Undo"))) requests.undo = true;
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Undo the last change of a setting (Ctrl+Z)");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!state.status.canRedo);
+    if (traced(trace, "View", "Redo", ImGui::Button("Redo"))) requests.redo = true;
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Redo the change undone (Ctrl+Shift+Z)");
+    rows["undo"] = yesNo(state.status.canUndo);
+    rows["redo"] = yesNo(state.status.canRedo);
+    ImGui::SameLine();
     changed |= traced(trace, "View", "Edges", ImGui::Checkbox("Edges", &state.style.showEdges));
     ImGui::SameLine();
     changed |= ImGui::ColorEdit3("Paper", state.style.paperColour.data(), ImGuiColorEditFlags_NoInputs);

@@ -12,6 +12,8 @@ struct PanelRequests {
   bool openFile = false;
   bool fitView = false;
   bool cancel = false;
+  bool undo = false;     // the page keeps the history of parameter changes
+  bool redo = false;
   std::string download;  // an export format: "pdf", "svg:2", "zip", ...
 };
 

@@ -77,6 +77,46 @@ GLuint compileShader(GLenum kind, const char* source, std::string& message) {
   return 0;
 }
 
+// Compiles and links a program from its two shaders; 0 (with the log in `message`) when the context refuses.
+GLuint linkProgram(const char* vertexSource, const char* fragmentSource, const char* what, std::string& message) {
+  const GLuint vertexShader = compileShader(GL_VERTEX_SHADER, vertexSource, message);
+  if (!vertexShader) return 0;
+  const GLuint fragmentShader = compileShader(GL_FRAGMENT_SHADER, fragmentSource, message);
+  if (!fragmentShader) {
+    glDeleteShader(vertexShader);
+    return 0;
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vertexShader);
+  glAttachShader(program, fragmentShader);
+  glLinkProgram(program);
+  glDeleteShader(vertexShader);
+  glDeleteShader(fragmentShader);
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &linked);
+  if (linked == GL_TRUE) return program;
+  char log[1024] = {};
+  glGetProgramInfoLog(program, sizeof log, nullptr, log);
+  message = std::string(what) + " did not link: " + log;
+  glDeleteProgram(program);
+  return 0;
+}
+
+// A vertex array over one interleaved buffer of `attributes` vec3 attributes (locations 0, 1, ...).
+void interleavedVertexArray(GLuint& vertexArray, GLuint& vertexBuffer, GLuint attributes) {
+  glGenVertexArrays(1, &vertexArray);
+  glGenBuffers(1, &vertexBuffer);
+  glBindVertexArray(vertexArray);
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer);
+  const GLsizei stride = static_cast<GLsizei>(3 * attributes * sizeof(float));
+  for (GLuint attribute = 0; attribute < attributes; ++attribute) {
+    glEnableVertexAttribArray(attribute);
+    glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(3 * attribute * sizeof(float))));
+  }
+  glBindVertexArray(0);
+}
+
 Eigen::Matrix4f lookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, const Eigen::Vector3f& up) {
   const Eigen::Vector3f forward = (target - eye).normalized();
   const Eigen::Vector3f side = forward.cross(up).normalized();
@@ -153,42 +193,12 @@ MeshRenderer::~MeshRenderer() {
 }
 
 bool MeshRenderer::create(std::string& message) {
-  const GLuint vertexShader = compileShader(GL_VERTEX_SHADER, kVertexShader, message);
-  if (!vertexShader) return false;
-  const GLuint fragmentShader = compileShader(GL_FRAGMENT_SHADER, kFragmentShader, message);
-  if (!fragmentShader) {
-    glDeleteShader(vertexShader);
-    return false;
-  }
-  program_ = glCreateProgram();
-  glAttachShader(program_, vertexShader);
-  glAttachShader(program_, fragmentShader);
-  glLinkProgram(program_);
-  glDeleteShader(vertexShader);
-  glDeleteShader(fragmentShader);
-  GLint linked = GL_FALSE;
-  glGetProgramiv(program_, GL_LINK_STATUS, &linked);
-  if (linked != GL_TRUE) {
-    char log[1024] = {};
-    glGetProgramInfoLog(program_, sizeof log, nullptr, log);
-    message = std::string("shader program: ") + log;
-    return false;
-  }
+  program_ = linkProgram(kVertexShader, kFragmentShader, "shader program", message);
+  if (!program_) return false;
   viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
   eyeLocation_ = glGetUniformLocation(program_, "eye");
   edgesLocation_ = glGetUniformLocation(program_, "showEdges");
-
-  glGenVertexArrays(1, &vertexArray_);
-  glGenBuffers(1, &vertexBuffer_);
-  glBindVertexArray(vertexArray_);
-  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
-  constexpr GLsizei stride = 12 * sizeof(float);
-  for (GLuint attribute = 0; attribute < 4; ++attribute) {
-    glEnableVertexAttribArray(attribute);
-    glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(3 * attribute * sizeof(float))));
-  }
-  glBindVertexArray(0);
+  interleavedVertexArray(vertexArray_, vertexBuffer_, 4);  // position, normal, barycentric, colour
   return true;
 }
 
@@ -271,37 +281,10 @@ LineRenderer::~LineRenderer() {
 }
 
 bool LineRenderer::create(std::string& message) {
-  const GLuint vertexShader = compileShader(GL_VERTEX_SHADER, kLineVertexShader, message);
-  if (!vertexShader) return false;
-  const GLuint fragmentShader = compileShader(GL_FRAGMENT_SHADER, kLineFragmentShader, message);
-  if (!fragmentShader) {
-    glDeleteShader(vertexShader);
-    return false;
-  }
-  program_ = glCreateProgram();
-  glAttachShader(program_, vertexShader);
-  glAttachShader(program_, fragmentShader);
-  glLinkProgram(program_);
-  glDeleteShader(vertexShader);
-  glDeleteShader(fragmentShader);
-  GLint linked = GL_FALSE;
-  glGetProgramiv(program_, GL_LINK_STATUS, &linked);
-  if (linked != GL_TRUE) {
-    message = "line shader program did not link";
-    return false;
-  }
+  program_ = linkProgram(kLineVertexShader, kLineFragmentShader, "line shader program", message);
+  if (!program_) return false;
   viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
-  glGenVertexArrays(1, &vertexArray_);
-  glGenBuffers(1, &vertexBuffer_);
-  glBindVertexArray(vertexArray_);
-  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
-  constexpr GLsizei stride = 6 * sizeof(float);
-  for (GLuint attribute = 0; attribute < 2; ++attribute) {
-    glEnableVertexAttribArray(attribute);
-    glVertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(3 * attribute * sizeof(float))));
-  }
-  glBindVertexArray(0);
+  interleavedVertexArray(vertexArray_, vertexBuffer_, 2);  // position, colour
   return true;
 }
 

@@ -7,26 +7,11 @@
 // Run: node --test tests/browser/ (after scripts/build web). Screenshots go to test-output/.
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import fs from 'node:fs';
-import net from 'node:net';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
 import { decodePng } from './png.mjs';
+import { noTestdata, outputDir, root, screenshot, settle, startApp, testdata, waitForIdle, waitForStage } from './harness.mjs';
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const webDir = path.join(root, 'build/web');
-const testdata = path.resolve(root, '../shared/testdata');
-const outputDir = path.join(root, 'test-output');
-const hasTestdata = fs.existsSync(path.join(testdata, 'MANIFEST.tsv'));
-const noTestdata = hasTestdata ? false : `the shared test meshes are not at ${testdata}`;
-
-// TOOLCHAIN.md: WebGL2 in headless Chromium comes from SwiftShader through ANGLE. Playwright adds --headless
-// and gives every launch a fresh temporary profile (it refuses --user-data-dir in args).
-const chromiumFlags = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu',
-  '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update',
-  '--disable-sync'];
 const viewport = { width: 1280, height: 800 };
 const referenceDir = path.join(root, 'tests/browser/reference');
 
@@ -38,31 +23,6 @@ function manifestEntry(file) {
   assert.ok(line, `${file} is not in MANIFEST.tsv`);
   const cells = line.split('\t');
   return Object.fromEntries(header.map((name, index) => [name, cells[index]]));
-}
-
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const server = net.createServer();
-    server.once('error', reject);
-    server.listen(0, '127.0.0.1', () => {
-      const { port } = server.address();
-      server.close(() => resolve(port));
-    });
-  });
-}
-
-async function waitForServer(url, serverProcess) {
-  for (let attempt = 0; attempt < 100; ++attempt) {
-    if (serverProcess.exitCode !== null) throw new Error(`scripts/serve exited with ${serverProcess.exitCode}`);
-    try {
-      const response = await fetch(url);
-      if (response.ok) return;
-    } catch {
-      // not listening yet
-    }
-    await new Promise((resolve) => setTimeout(resolve, 100));
-  }
-  throw new Error(`nothing answered at ${url}`);
 }
 
 // The lantern's paper colour, lit or in shadow: orange (red over green over blue). The night-blue
@@ -98,27 +58,6 @@ function distinctColours(image) {
   }
   return colours.size;
 }
-
-async function screenshot(page, name) {
-  const file = path.join(outputDir, name);
-  await page.screenshot({ path: file });
-  return decodePng(fs.readFileSync(file));
-}
-
-// ImGui draws on the next animation frame; two frames make sure the last change is on screen.
-async function settle(page) {
-  await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
-}
-
-async function waitForStage(page, file, timeout = 120000) {
-  await page.waitForFunction((name) => {
-    const state = window.skylantern.state();
-    return state.file === name && (state.stage === 'done' || state.stage === 'error');
-  }, file, { timeout, polling: 250 });
-  await settle(page);
-  return page.evaluate(() => window.skylantern.state());
-}
-
 
 // Mean absolute difference per channel of two screenshots, compared in 8 × 8 blocks (block means), so a
 // one-pixel shift of an edge counts little and a blank, black or broken canvas counts a lot.
@@ -195,7 +134,6 @@ function archObj() {
 }
 
 describe('skylantern web app', () => {
-  let server;
   let browser;
   let page;
   let baseUrl;
@@ -225,28 +163,18 @@ describe('skylantern web app', () => {
     target.on('request', (request) => requests.push(request.url()));
   }
 
+  let app;
   before(async () => {
-    assert.ok(fs.existsSync(path.join(webDir, 'skylantern_app.js')),
-      `${webDir}/skylantern_app.js is missing: run scripts/build web first`);
-    assert.ok(fs.existsSync(path.join(webDir, 'skylantern_core.js')),
-      `${webDir}/skylantern_core.js (the design worker's module) is missing: run scripts/build web first`);
-    fs.mkdirSync(outputDir, { recursive: true });
-    const port = await freePort();
-    baseUrl = `http://127.0.0.1:${port}/`;
-    server = spawn('python3', [path.join(root, 'scripts/serve'), webDir, String(port)], {
-      env: { ...process.env, SKY_SERVE_QUIET: '1' },
-      stdio: ['ignore', 'ignore', 'inherit'],
-    });
-    await waitForServer(baseUrl, server);
-    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: chromiumFlags });
+    app = await startApp();
+    baseUrl = app.baseUrl;
+    browser = app.browser;
     const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
     page = await context.newPage();
     watchPage(page);
   });
 
   after(async () => {
-    await browser?.close();
-    server?.kill();
+    await app?.close();
     fs.writeFileSync(path.join(outputDir, 'figures.json'), JSON.stringify(figures, null, 2) + '\n');
   });
 
@@ -257,9 +185,7 @@ describe('skylantern web app', () => {
     await settle(page);
     figures.sampleDesignedMs = await api(() => window.skylantern.timings.sampleDesignedMs);
     figures.sampleDesignedWallMs = Date.now() - started;
-    figures.sampleLongestFrameWhileDesigningMs = await api(() => window.skylantern.timings.longestFrameWhileDesigningMs);
-    t.diagnostic(`sample designed ${Math.round(figures.sampleDesignedMs)} ms after navigation start; longest frame ` +
-      `while designing ${Math.round(figures.sampleLongestFrameWhileDesigningMs)} ms`);
+    t.diagnostic(`sample lantern shown ${Math.round(figures.sampleDesignedMs)} ms after navigation start`);
 
     const state = await api(() => window.skylantern.state());
     assert.deepEqual(state, { file: 'classic', stage: 'done', progress: 1, error: null });
@@ -287,6 +213,17 @@ describe('skylantern web app', () => {
     figures.sampleReferenceDifference = difference;
     t.diagnostic(`mean block difference from the reference: ${difference.toFixed(2)} of 255`);
     assert.ok(difference < 6, `the start-up view differs from the reference by ${difference.toFixed(2)} of 255 on average`);
+
+    // The worker designs the sample too (for its caches, when the page showed a precomputed design): the
+    // full design's time, and the longest frame while it ran.
+    await waitForIdle(page, 170000);
+    const timings = await api(() => window.skylantern.timings);
+    figures.sampleWorkerDesignedMs = timings.workerDesignedMs ?? timings.sampleDesignedMs;
+    figures.sampleLongestFrameWhileDesigningMs = timings.longestFrameWhileDesigningMs;
+    figures.sampleLongestFrameStage = timings.longestFrameStage;
+    t.diagnostic(`the worker's design of the sample done ${Math.round(figures.sampleWorkerDesignedMs)} ms after ` +
+      `navigation start; longest frame while designing ${Math.round(timings.longestFrameWhileDesigningMs)} ms ` +
+      `(stage ${timings.longestFrameStage})`);
   });
 
   test('the Model panel shows the sample\'s report on screen', async () => {
@@ -472,14 +409,15 @@ describe('skylantern web app', () => {
 
   test('a layout change re-runs only the later stages; a new cut re-runs from the cut', { timeout: 180000 }, async (t) => {
     const stagesOf = (report) => Object.fromEntries(report.timings.stages.map((stage) => [stage.stage, stage.cached]));
-    // The printer's page touches only the layout.
+    // The printer's page touches only the pagination (the 'pages' stage after the sheets are packed).
     let report = await api(() => window.skylantern.setParams({ page: 'letter' }));
     let cached = stagesOf(report);
     t.diagnostic(`page: ${JSON.stringify(cached)}`);
-    for (const stage of ['read', 'intake', 'prepare', 'cut', 'ring', 'fairing', 'physics', 'pieces', 'physics-built']) {
+    for (const stage of ['read', 'intake', 'prepare', 'cut', 'ring', 'fairing', 'physics', 'pieces', 'physics-built',
+      'layout']) {
       assert.equal(cached[stage], true, `${stage} ran again for a new page size`);
     }
-    assert.equal(cached.layout, false);
+    assert.equal(cached.pages, false);
     assert.deepEqual([...report.pattern.page_mm].sort((a, b) => a - b), [215.9, 279.4]);  // landscape when fewer pages
 
     // Tab width: the pieces are fitted to the sheet with their tabs, so the core keys them on it too.
@@ -594,7 +532,9 @@ describe('skylantern web app', () => {
       const state = await waitForStage(page, name, 290000);
       const milliseconds = Date.now() - started;
       const longest = await api(() => window.skylantern.timings.longestFrameWhileDesigningMs);
-      figures[name] = { designMs: milliseconds, longestFrameWhileDesigningMs: longest, stage: state.stage, error: state.error };
+      const longestStage = await api(() => window.skylantern.timings.longestFrameStage);
+      figures[name] = { designMs: milliseconds, longestFrameWhileDesigningMs: longest, longestFrameStage: longestStage,
+        stage: state.stage, error: state.error };
       t.diagnostic(`${name}: ${state.stage} after ${milliseconds} ms; longest frame while designing ${Math.round(longest)} ms`);
       await screenshot(page, `design-${name.replace(/\W+/g, '-')}.png`);
       assert.equal(state.stage, 'done', state.error);
