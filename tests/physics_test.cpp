@@ -274,6 +274,35 @@ TEST(Physics, OptimumBelowTheHeatBalanceRangeMovesInsideIt) {
   EXPECT_NE(small->verdict.find("try a height between"), std::string::npos) << small->verdict;
 }
 
+// A little more paper than spot's shape and no size flies with the 25 g cell: the verdict names the lightest
+// fuel cell that opens a range, and with it the suggested height does fly by the heat balance.
+TEST(Physics, NoFlyableSizeSuggestsTheLightestFuelCellThatFlies) {
+  sky::ShapeMeasures shape;
+  shape.volume = 0.11505, shape.area = 1.3005 * 1.05, shape.height = 0.8315;
+  shape.ringRadius = 0.2352, shape.frameLength = 2 * kPi * shape.ringRadius;
+  sky::FlightParams params;
+  auto flight = sky::analyseFlight(shape, params);
+  ASSERT_TRUE(flight.ok());
+  ASSERT_FALSE(flight->flyableHeightRangeM);
+  ASSERT_TRUE(flight->suggestedFuelG && flight->suggestedHeightM) << flight->verdict;
+  EXPECT_GT(*flight->suggestedFuelG, params.materials.fuelG);
+  char advice[64];
+  std::snprintf(advice, sizeof advice, "a %.0f g fuel cell would fly it", *flight->suggestedFuelG);
+  EXPECT_NE(flight->verdict.find(advice), std::string::npos) << flight->verdict;
+
+  sky::FlightParams stronger = params;
+  stronger.materials.fuelG = *flight->suggestedFuelG;
+  auto withIt = sky::analyseFlight(shape, stronger);
+  ASSERT_TRUE(withIt.ok());
+  ASSERT_TRUE(withIt->flyableHeightRangeM);
+  EXPECT_TRUE(withIt->fliesWithHeatBalance) << withIt->verdict;
+  EXPECT_NEAR(withIt->heightM, *flight->suggestedHeightM, 0.05 * withIt->heightM);
+  EXPECT_FALSE(withIt->suggestedFuelG);
+  // Lightest: three grams less opens no range.
+  stronger.materials.fuelG = *flight->suggestedFuelG - 3;
+  EXPECT_FALSE(sky::analyseFlight(shape, stronger)->flyableHeightRangeM);
+}
+
 TEST(Physics, HeatBalanceRangeIsEmptyWhenTheFlameIsWeak) {
   sky::FlightParams params;
   params.materials.burnTimeS = 3 * 3600;  // a candle: 25 g over three hours is ~100 W

@@ -213,7 +213,52 @@ Result<ShapeMeasures> measurePieces(const PieceSet& pieces, const Vec3& ringCent
   return shape;
 }
 
+namespace {
+
+// When the heat balance lets no size fly: the lightest fuel cell (same burn time, so more power and more weight)
+// that opens a flyable range, by bisection on the fuel mass (a range exists from some mass on: the power grows
+// with it while its weight is a fixed share), and the verdict's advice. Fills flight.suggestedFuelG/HeightM.
+Result<Flight> analyse(const ShapeMeasures& shape, const FlightParams& params);
+
+std::string suggestedFuel(const ShapeMeasures& shape, const FlightParams& params, Flight& flight) {
+  const Materials& m = params.materials;
+  const std::string otherwise = "; or try lighter paper";
+  auto opens = [&](double fuelG) {
+    Materials stronger = m;
+    stronger.fuelG = fuelG;
+    return flyableScaleRange(shape, stronger);
+  };
+  double weak = std::max(m.fuelG, 1.0), strong = 20 * weak;
+  if (!opens(strong)) return ": no size flies with this fuel cell, nor with one 20 times heavier; try lighter paper";
+  for (int i = 0; i < 40 && strong - weak > 0.25; ++i) {
+    double middle = 0.5 * (weak + strong);
+    (opens(middle) ? strong : weak) = middle;
+  }
+  // A gram more than the edge, rounded up to a whole gram: at the edge the range is a single size.
+  const double fuel = std::ceil(strong + 1);
+  auto range = opens(fuel);
+  if (!range) return ": no size flies with this fuel cell; try a stronger fuel cell or lighter paper";
+  // The size the automatic choice would take with it (the optimum, or the middle of the range).
+  FlightParams withFuel = params;
+  withFuel.materials.fuelG = fuel;
+  withFuel.fixedHeight.reset();
+  auto stronger = analyse(shape, withFuel);
+  if (!stronger) return ": no size flies with this fuel cell; try a stronger fuel cell or lighter paper";
+  flight.suggestedFuelG = fuel;
+  flight.suggestedHeightM = stronger->heightM;
+  return ": no size flies with this fuel cell; a " + grams(fuel) + " fuel cell would fly it at about " +
+         metres(*flight.suggestedHeightM) + otherwise;
+}
+
+}  // namespace
+
 Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams& params) {
+  return analyse(unitShape, params);
+}
+
+namespace {
+
+Result<Flight> analyse(const ShapeMeasures& unitShape, const FlightParams& params) {
   const ShapeMeasures& shape = unitShape;
   if (!(std::isfinite(shape.volume) && shape.volume > 0))
     return invalidInput("the lantern encloses no volume (check that the surface is closed up to its ring and "
@@ -336,13 +381,15 @@ Result<Flight> analyseFlight(const ShapeMeasures& unitShape, const FlightParams&
         flight.verdict += "; try a height between " + metres(flight.flyableHeightRangeM->first) + " and " +
                           metres(flight.flyableHeightRangeM->second) + ", or a stronger fuel cell";
       else
-        flight.verdict += ": no size flies with this fuel cell; try lighter paper or a stronger fuel cell";
+        flight.verdict += suggestedFuel(shape, params, flight);
     } else if (!movedIntoRange) {
       flight.verdict += format(", for about %.0f minutes", flight.flightTimeS / 60);
     }
   }
   return flight;
 }
+
+}  // namespace
 
 std::vector<std::array<double, 3>> liftWeightCurve(const ShapeMeasures& unitShape, const FlightParams& params,
                                                    double h0, double h1, int n) {
@@ -402,6 +449,9 @@ nlohmann::json toJson(const Flight& flight) {
           ? json::array({flight.flyableHeightRangeM->first * 1000, flight.flyableHeightRangeM->second * 1000})
           : json(nullptr);
   out["flight_time_s"] = flight.flightTimeS;
+  out["suggested_fuel_g"] = flight.suggestedFuelG ? nlohmann::json(*flight.suggestedFuelG) : nlohmann::json(nullptr);
+  out["suggested_height_mm"] =
+      flight.suggestedHeightM ? nlohmann::json(1000 * *flight.suggestedHeightM) : nlohmann::json(nullptr);
   json wires = json::array();
   for (double length : flight.frame.wireLengthsM) wires.push_back(length * 1000);
   const auto& fuel = flight.frame.fuelCellPositionM;

@@ -87,6 +87,9 @@ struct Flight {
   std::optional<std::pair<double, double>> flyableHeightRangeM;
   bool fliesWithHeatBalance = false;  // lift at reachableTHotK > weight at the chosen size
   double flightTimeS = 0;  // burn time after lift-off (the fuel burns off, so a heavy lantern may rise late)
+  // When no size flies by the heat balance: the lightest fuel cell (same burn time) with which some size does,
+  // and the middle of that range; absent when the range exists or no fuel cell up to 20× the mass helps.
+  std::optional<double> suggestedFuelG, suggestedHeightM;
 
   FrameSpec frame;
   std::string verdict;  // "flies with 23% spare lift at 1.42 m tall" / "cannot fly: ..." with what to try
