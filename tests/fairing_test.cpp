@@ -183,6 +183,15 @@ TEST_P(RealMeshFairing, VolumeToAreaRisesWithinTheBound) {
   // The penguin's opening is near enough to round that the whole surface, ring included, stays in the bound.
   if (std::string(GetParam()).find("penguin") != std::string::npos)
     EXPECT_LE(run.fairing.maxDistance, params.maxDistance + 1e-12);
+  // Beyond the bound (spot: its opening is far from round) the result says so, and where; within it, nothing.
+  if (run.fairing.maxDistanceAwayFromRing > params.maxDistance * (1 + 1e-9)) {
+    ASSERT_EQ(run.fairing.warnings.size(), 1u);
+    EXPECT_NE(run.fairing.warnings[0].find("more than the 5% bound"), std::string::npos) << run.fairing.warnings[0];
+    std::cout << "  warning: " << run.fairing.warnings[0] << "\n";
+  } else {
+    EXPECT_TRUE(run.fairing.warnings.empty());
+  }
+  EXPECT_EQ(run.fairing.distanceBound, params.maxDistance);
   // A surface that moves no farther than d changes the volume by at most A·d.
   EXPECT_GT(after.volume, before.volume - before.area * params.maxDistance);
 }

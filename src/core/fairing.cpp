@@ -278,8 +278,29 @@ Result<FairingResult> fairSurface(const Mesh& surface, const std::vector<int>& o
   result.vertexDistance.assign(distance.data(), distance.data() + n);
   result.maxDistance = distance.maxCoeff();
   result.rmsDistance = std::sqrt(distance.squaredNorm() / n);
+  result.distanceBound = params.maxDistance;
+  int farthest = -1;
   for (int v = 0; v < n; ++v)
-    if (freeIndex[v] >= 0) result.maxDistanceAwayFromRing = std::max(result.maxDistanceAwayFromRing, distance[v]);
+    if (freeIndex[v] >= 0 && distance[v] > result.maxDistanceAwayFromRing) {
+      result.maxDistanceAwayFromRing = distance[v];
+      farthest = v;
+    }
+  if (farthest >= 0 && result.maxDistanceAwayFromRing > params.maxDistance * (1 + 1e-9)) {
+    // Heights in the frame: the surface spans z from the ring (≈ its lowest point) to its top.
+    double bottom = x.col(2).minCoeff(), top = x.col(2).maxCoeff();
+    double where = (x(farthest, 2) - bottom) / std::max(top - bottom, 1e-12);
+    auto percent = [](double value) { return std::to_string(static_cast<int>(std::lround(100 * value))) + "%"; };
+    std::string moved = "the surface moved by up to " + percent(result.maxDistanceAwayFromRing) +
+                        " of the height (at " + percent(where) + " of the way up), more than the " +
+                        percent(params.maxDistance) + " bound, which holds the rounding flow";
+    if (where < 0.25)
+      result.warnings.push_back(moved + "; near the opening the smoothing follows the round ring (a hard "
+                                "constraint) where the opening was far from round: a cut where the model is "
+                                "rounder, or a fixed ring radius nearer the opening's size, moves it less");
+    else
+      result.warnings.push_back(moved + "; there the smoothing took away a detail finer than its scale: lower "
+                                "--smoothing to keep it");
+  }
   return result;
 }
 

@@ -35,6 +35,10 @@ struct FairingResult {
   std::vector<double> vertexDistance;       // from the input, per vertex
   int flowSteps = 0;
   std::string flowStop;              // why the flow stopped: "off", "steps", "no gain", "distance bound"
+  double distanceBound = 0;          // params.maxDistance, for the report
+  // The bound holds the flow; the smoothing keeps the shape but must follow the ring, a hard constraint, so
+  // where the opening was far from round the surface beside it moves more. Said here when it does.
+  std::vector<std::string> warnings;
 };
 
 // In: the cut surface, its opening (vertex cycle), the ring (targets in the opening's order), parameters.

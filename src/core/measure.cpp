@@ -106,6 +106,8 @@ nlohmann::json toJson(const FairingResult& fairing) {
           {"max_distance", fairing.maxDistance},
           {"rms_distance", fairing.rmsDistance},
           {"max_distance_away_from_ring", fairing.maxDistanceAwayFromRing},
+          {"distance_bound", fairing.distanceBound},
+          {"warnings", fairing.warnings},
           {"feature_edges", features},
           {"flow_steps", fairing.flowSteps},
           {"flow_stop", fairing.flowStop},
