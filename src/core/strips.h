@@ -17,8 +17,12 @@
 //  3. Each connected part between two consecutive levels (an edge of the field's Reeb graph) becomes a strip
 //     with no interior vertex: an annulus or a band crossing a region is lofted between its two border chains
 //     by a dynamic program minimizing the total dihedral angle (a minimum-twist developable loft); a part
-//     holding a maximum is a cone fan to its apex, cut along one ruling. Parts of any other topology (saddles)
-//     keep the input's own triangles and are flattened like a papercraft unfolder (a spanning tree of them).
+//     holding a maximum is a cone fan to its apex, cut along one ruling. A band part crossing its region has
+//     sides (region borders, the ring): each side goes whole into one chain and no rung joins two vertices
+//     of one side, so no triangle folds over a side onto the neighbouring region. Parts of any other
+//     topology (saddles, islands, a level touched in several runs) keep the input's own triangles and are
+//     flattened like a papercraft unfolder (a spanning tree of them), as do lofts still above the tolerance
+//     after refinement.
 //  4. Level spacing starts at the sagitta bound w = √(8Rε) (R of the sphere of equal area; gores: the widest
 //     radius) and is refined band by band — each band whose measured distance (both directions, exact
 //     point-to-triangle from vertices, centroids and edge midpoints) exceeds 0.9ε is halved — until all are
