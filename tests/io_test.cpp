@@ -556,6 +556,51 @@ TEST(Read, SidecarPathStaysNextToTheModel) {
     EXPECT_FALSE(sky::sidecarPath(refused).has_value()) << refused;
 }
 
+// ---- the model limits: 2,000,000 triangles (every reader) and 256 MB (readModel) ----
+
+// The limit message names the count, the limit and what to do; every reader uses it.
+void expectLimitMessage(const std::string& message, const std::string& count) {
+  EXPECT_NE(message.find(count + " triangles, over skylantern's limit of 2,000,000"), std::string::npos) << message;
+  EXPECT_NE(message.find("simplify"), std::string::npos) << message;
+}
+
+TEST(Limits, ConstantsAreThoseOfTheIssue) {
+  EXPECT_EQ(sky::kMaximumModelTriangles, 2'000'000);
+  EXPECT_EQ(sky::kMaximumModelBytes, 256u << 20);
+  expectLimitMessage(sky::tooManyTrianglesMessage("big.obj", 3'000'000), "big.obj has 3,000,000");
+  EXPECT_NE(sky::tooManyBytesMessage("big.obj", 300u << 20).find("300 MB, over skylantern's limit of 256 MB"),
+            std::string::npos);
+}
+
+TEST(Limits, ObjOverTheTriangleLimitIsRefusedWhileReading) {
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+  std::string faces;
+  for (int f = 0; f < 2'000'001; ++f) faces += "f 1 2 3\n";
+  expectLimitMessage(mustFail("faces.obj", bytesOf(text + faces)), "at least 2,000,001");
+  // Quads count twice: 1,000,001 of them are 2,000,002 triangles.
+  std::string quads;
+  for (int f = 0; f < 1'000'001; ++f) quads += "f 1 2 4 3\n";
+  expectLimitMessage(mustFail("quads.obj", bytesOf(text + quads)), "at least 2,000,002");
+  // Exactly at the limit is still read.
+  faces.resize(8 * 2'000'000);
+  EXPECT_EQ(mustRead("limit.obj", bytesOf(text + faces)).mesh.triangleCount(), 2'000'000);
+}
+
+TEST(Limits, StlPlyAndOffHeadersOverTheLimitAreRefused) {
+  const std::uint32_t count = 2'000'001;
+  Bytes stl(84 + 50 * std::size_t(count), 0);  // zeros: finite coordinates, degenerate but readable
+  std::memcpy(stl.data() + 80, &count, 4);     // little-endian on every machine this builds for
+  expectLimitMessage(mustFail("big.stl", stl), "big.stl has 2,000,001");
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 2000001\nproperty list uchar int vertex_indices\nend_header\n";
+  Bytes plyBytes = bytesOf(ply);
+  plyBytes.resize(plyBytes.size() + 36 + 13 * std::size_t(count), 0);
+  expectLimitMessage(mustFail("big.ply", plyBytes), "big.ply has 2,000,001");
+  std::string off = "OFF\n3 2000001 0\n0 0 0\n1 0 0\n0 1 0\n";
+  for (std::uint32_t f = 0; f < count; ++f) off += "3 0 1 2\n";
+  expectLimitMessage(mustFail("big.off", bytesOf(off)), "big.off has 2,000,001");
+}
+
 // ---- every shared test file, cut short ----
 
 TEST(Read, EveryTestdataFileTruncatedNeverCrashes) {

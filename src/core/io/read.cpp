@@ -125,6 +125,7 @@ Result<RawModel> readModel(const std::string& fileName, const std::vector<std::u
   if (bytes.empty())
     return invalidInput(name + " is empty (0 bytes): there is nothing to read; check that the file was saved "
                         "or downloaded completely");
+  if (bytes.size() > kMaximumModelBytes) return invalidInput(tooManyBytesMessage(name, bytes.size()));
   std::vector<std::string> warnings;
   // Text encodings: UTF-16 is decoded (its geometry is plain ASCII), a UTF-8 BOM is skipped.
   const std::vector<std::uint8_t>* content = &bytes;
@@ -166,8 +167,38 @@ Result<RawModel> readModel(const std::string& fileName, const std::vector<std::u
   else result = io::readGltf(name, *content, format == "glb", sidecars);
   if (!result) return result;
   RawModel& model = result.value();
+  // Every reader checks as it goes; this is the backstop for whatever a reader's own count missed.
+  if (static_cast<std::int64_t>(model.mesh.triangles.size()) > kMaximumModelTriangles)
+    return invalidInput(tooManyTrianglesMessage(name, static_cast<std::int64_t>(model.mesh.triangles.size())));
   model.warnings.insert(model.warnings.begin(), warnings.begin(), warnings.end());
   return result;
+}
+
+namespace {
+
+// 2000000 -> "2,000,000": limits are read by people.
+std::string grouped(std::uint64_t value) {
+  std::string digits = std::to_string(value), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out.push_back(',');
+    out.push_back(digits[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string tooManyTrianglesMessage(const std::string& name, std::int64_t triangles, bool atLeast) {
+  return name + " has " + (atLeast ? "at least " : "") + grouped(static_cast<std::uint64_t>(triangles)) +
+         " triangles, over skylantern's limit of " + grouped(kMaximumModelTriangles) +
+         "; simplify the model to fewer triangles first (Blender: Decimate modifier; MeshLab: Quadric Edge "
+         "Collapse Decimation) — a paper lantern needs far fewer";
+}
+
+std::string tooManyBytesMessage(const std::string& name, std::uint64_t bytes) {
+  return name + " is " + grouped(bytes >> 20) + " MB, over skylantern's limit of " +
+         grouped(kMaximumModelBytes >> 20) + " MB; simplify the model first (Blender: Decimate modifier) or "
+         "save it in a compact format (.glb or binary .stl)";
 }
 
 std::optional<std::string> sidecarPath(const std::string& uri) {

@@ -16,6 +16,17 @@
 
 namespace sky {
 
+// The largest model skylantern takes. Every reader refuses more triangles before it allocates for them, and
+// readModel refuses more bytes; the CLI checks the file size before reading, the page before loading.
+constexpr std::int64_t kMaximumModelTriangles = 2'000'000;
+constexpr std::uint64_t kMaximumModelBytes = std::uint64_t(256) << 20;
+
+// The one message for a model over the triangle limit: its count ("at least" when the reader stopped
+// counting), the limit, and what to do about it.
+std::string tooManyTrianglesMessage(const std::string& name, std::int64_t triangles, bool atLeast = false);
+// The same for a file over the byte limit.
+std::string tooManyBytesMessage(const std::string& name, std::uint64_t bytes);
+
 // Loads companion files a model refers to (a glTF's external .bin), by the URI written in the file.
 using SidecarLoader = std::function<std::optional<std::vector<std::uint8_t>>(const std::string& uri)>;
 

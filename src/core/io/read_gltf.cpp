@@ -224,7 +224,9 @@ class GltfReader {
       return std::nullopt;
     };
     if (accessor.count > static_cast<std::size_t>(3 * kMaximumTriangles))
-      return invalidInput(what + " has " + std::to_string(accessor.count) + " elements, more than skylantern handles");
+      return invalidInput(what + " has " + std::to_string(accessor.count) + " elements, more than a model within "
+                          "skylantern's limit of " + std::to_string(kMaximumTriangles) + " triangles uses; simplify "
+                          "the model first (Blender: Decimate modifier)");
     if (accessor.bufferView >= 0) {
       if (auto error = checkRange(accessor.bufferView, accessor.byteOffset, accessor.count, elementSize, "")) return error;
     } else {
@@ -501,8 +503,8 @@ Result<RawModel> readGltf(const std::string& name, const std::vector<std::uint8_
       }
       totalTriangles += static_cast<std::int64_t>(corners.size());
       if (totalTriangles > kMaximumTriangles)
-        return invalidInput(name + " has more than " + std::to_string(kMaximumTriangles) +
-                            " triangles (counting every instance); simplify the model first");
+        return invalidInput(tooManyTrianglesMessage(name, totalTriangles, true) +
+                            " (every instance of a mesh counts)");
       if (firstUse) {
         model.fileVertices += static_cast<int>(vertexCount);
         model.filePolygons += static_cast<int>(corners.size());

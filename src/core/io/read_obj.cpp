@@ -161,6 +161,8 @@ Result<RawModel> readObj(const std::string& name, const char* begin, const char*
       if (count < 3)
         return invalidInput(at(name, line) + "a face needs at least 3 corners but has " + std::to_string(count) +
                             "; remove that line or export the model again");
+      if (static_cast<std::int64_t>(polygonLine.size()) >= kMaximumTriangles)
+        return invalidInput(tooManyTrianglesMessage(name, kMaximumTriangles + 1, true));
       polygonStart.push_back(static_cast<int>(start));
       polygonLine.push_back(line);
     } else if (tokenIs(b, e, "l") || tokenIs(b, e, "p")) {
@@ -198,6 +200,8 @@ Result<RawModel> readObj(const std::string& name, const char* begin, const char*
   for (int f = 0; f < polygonCount; ++f) {
     const int count = polygonStart[f + 1] - polygonStart[f];
     if (!triangulatePolygon(positions, corners.data() + polygonStart[f], count, triangles)) ++nonSimple;
+    if (static_cast<std::int64_t>(triangles.size()) > kMaximumTriangles)  // polygons of many corners
+      return invalidInput(tooManyTrianglesMessage(name, static_cast<std::int64_t>(triangles.size()), true));
   }
   model.fileVertices = vertexCount;
   model.filePolygons = polygonCount;

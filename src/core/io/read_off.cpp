@@ -56,6 +56,7 @@ Result<RawModel> readOff(const std::string& name, const char* begin, const char*
     return invalidInput(name + ": the header declares " + std::to_string(vertexCount) + " vertices and " +
                         std::to_string(faceCount) + " faces, which cannot fit in the " + std::to_string(remaining) +
                         " bytes that follow; the file is truncated or corrupt — export it again");
+  if (faceCount > kMaximumTriangles) return invalidInput(tooManyTrianglesMessage(name, faceCount));
   model.mesh.positions.reserve(static_cast<std::size_t>(vertexCount));
   while (model.mesh.vertexCount() < vertexCount) {
     if (!lines.nextLine())
@@ -103,6 +104,8 @@ Result<RawModel> readOff(const std::string& name, const char* begin, const char*
     if (!triangulatePolygon(model.mesh.positions, polygon.data(), static_cast<int>(polygon.size()),
                             model.mesh.triangles))
       ++nonSimple;
+    if (static_cast<std::int64_t>(model.mesh.triangles.size()) > kMaximumTriangles)  // polygons of many corners
+      return invalidInput(tooManyTrianglesMessage(name, static_cast<std::int64_t>(model.mesh.triangles.size()), true));
     ++faces;
   }
   model.fileVertices = static_cast<int>(vertexCount);

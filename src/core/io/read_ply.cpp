@@ -4,6 +4,7 @@
 // any integer type). Every other element and property is read past. Counts are checked against the bytes
 // that are really there before anything is allocated.
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/io/readers.h"
@@ -12,6 +13,15 @@
 
 namespace sky::io {
 namespace {
+
+// A number read from the file, for a message: as an integer when it is one that fits, else in %g (a corrupt
+// file can hold 1e300 or NaN where a count belongs, and converting those to an integer is undefined).
+std::string numberText(double value) {
+  if (value == std::floor(value) && std::abs(value) < 9e15) return std::to_string(static_cast<long long>(value));
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
 
 enum class Type { Int8, Uint8, Int16, Uint16, Int32, Uint32, Float32, Float64, Invalid };
 
@@ -228,9 +238,11 @@ Result<RawModel> readPly(const std::string& name, const std::vector<std::uint8_t
     }
   }
   if (vertexElement && static_cast<std::int64_t>(vertexElement->count) > 3 * kMaximumTriangles)
-    return invalidInput(name + " has more vertices than skylantern handles; simplify the model first");
+    return invalidInput(name + " declares " + std::to_string(vertexElement->count) + " vertices, more than a model "
+                        "within skylantern's limit of " + std::to_string(kMaximumTriangles) + " triangles can use; "
+                        "simplify the model first (Blender: Decimate modifier)");
   if (faceElement && static_cast<std::int64_t>(faceElement->count) > kMaximumTriangles)
-    return invalidInput(name + " has more faces than skylantern handles; simplify the model first");
+    return invalidInput(tooManyTrianglesMessage(name, static_cast<std::int64_t>(faceElement->count)));
   const std::uint64_t vertexCount = vertexElement ? vertexElement->count : 0;
   if (vertexElement) model.mesh.positions.reserve(vertexCount);
 
@@ -285,8 +297,7 @@ Result<RawModel> readPly(const std::string& name, const std::vector<std::uint8_t
             length * (encoding == Encoding::Ascii ? 2 : sizeOf(property.type)) >
                 static_cast<double>(encoding == Encoding::Ascii ? ascii.remaining() + 1 : binary.remaining()))
           return invalidInput(name + ": " + element.name + " " + std::to_string(item) + " has a list of " +
-                              std::to_string(static_cast<long long>(length)) +
-                              " entries that runs past the end of the file; the file is truncated or corrupt");
+                              numberText(length) + " entries that runs past the end of the file; the file is truncated or corrupt");
         if (used && length < 3)
           return invalidInput(name + ": face " + std::to_string(item) + " has " +
                               std::to_string(static_cast<int>(length)) +
@@ -300,7 +311,7 @@ Result<RawModel> readPly(const std::string& name, const std::vector<std::uint8_t
           if (!used) continue;
           if (!(value >= 0 && value < static_cast<double>(vertexCount)) || value != std::floor(value))
             return invalidInput(name + ": face " + std::to_string(item) + " refers to vertex " +
-                                std::to_string(static_cast<long long>(value)) + " but the file has " +
+                                numberText(value) + " but the file has " +
                                 std::to_string(vertexCount) + " vertices (numbered from 0); the file is corrupt");
           polygon.push_back(static_cast<int>(value));
         }
@@ -328,10 +339,13 @@ Result<RawModel> readPly(const std::string& name, const std::vector<std::uint8_t
   // Triangulate at the end: a face element may come before the vertices in the file.
   polygonStart.push_back(static_cast<int>(corners.size()));
   model.mesh.triangles.reserve(corners.size() / 3);
-  for (std::size_t f = 0; f + 1 < polygonStart.size(); ++f)
+  for (std::size_t f = 0; f + 1 < polygonStart.size(); ++f) {
     if (!triangulatePolygon(model.mesh.positions, corners.data() + polygonStart[f], polygonStart[f + 1] - polygonStart[f],
                             model.mesh.triangles))
       ++nonSimple;
+    if (static_cast<std::int64_t>(model.mesh.triangles.size()) > kMaximumTriangles)  // polygons of many corners
+      return invalidInput(tooManyTrianglesMessage(name, static_cast<std::int64_t>(model.mesh.triangles.size()), true));
+  }
   model.fileVertices = static_cast<int>(model.mesh.positions.size());
   if (nonSimple > 0)
     model.warnings.push_back(std::to_string(nonSimple) + " polygons were not simple and were split as fans");

@@ -50,8 +50,7 @@ Result<RawModel> readBinaryStl(const std::string& name, const std::vector<std::u
                         " triangles (" + std::to_string(84 + 50 * declared) + " bytes) but the file has " +
                         std::to_string(bytes.size()) + " bytes; the file is truncated — export it again");
   if (static_cast<std::int64_t>(declared) > kMaximumTriangles)
-    return invalidInput(name + " has " + std::to_string(declared) + " triangles, more than skylantern handles (" +
-                        std::to_string(kMaximumTriangles) + "); simplify the model first");
+    return invalidInput(tooManyTrianglesMessage(name, static_cast<std::int64_t>(declared)));
   if (84 + 50 * declared != bytes.size())
     model.warnings.push_back(std::to_string(bytes.size() - 84 - 50 * declared) +
                              " bytes after the last STL triangle were ignored");
@@ -114,7 +113,7 @@ Result<RawModel> readAsciiStl(const std::string& name, const std::vector<std::ui
           return invalidInput(at(line) + quoted(b, e) + " is not a finite number; fix it or export the model again");
       }
       if (model.mesh.positions.size() >= 3 * static_cast<std::size_t>(kMaximumTriangles))
-        return invalidInput(name + " has more vertices than skylantern handles; simplify the model first");
+        return invalidInput(tooManyTrianglesMessage(name, kMaximumTriangles, true));
       loop.push_back(static_cast<int>(model.mesh.positions.size()));
       model.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
     } else if (tokenIs(b, e, "endloop") || tokenIs(b, e, "endfacet")) {

@@ -10,7 +10,7 @@
 namespace sky::io {
 
 // A model larger than this (after glTF instancing) is refused before it exhausts memory.
-constexpr std::int64_t kMaximumTriangles = 10'000'000;
+constexpr std::int64_t kMaximumTriangles = kMaximumModelTriangles;
 
 Result<RawModel> readObj(const std::string& name, const char* begin, const char* end, const SidecarLoader& sidecars);
 Result<RawModel> readStl(const std::string& name, const std::vector<std::uint8_t>& bytes);
