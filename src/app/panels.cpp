@@ -585,7 +585,6 @@ bool viewPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, P
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Redo the change undone (Ctrl+Shift+Z)");
     rows["undo"] = yesNo(state.status.canUndo);
     rows["redo"] = yesNo(state.status.canRedo);
-    ImGui::SameLine();
     changed |= traced(trace, "View", "Edges", ImGui::Checkbox("Edges", &state.style.showEdges));
     ImGui::SameLine();
     changed |= ImGui::ColorEdit3("Paper", state.style.paperColour.data(), ImGuiColorEditFlags_NoInputs);
@@ -662,7 +661,11 @@ void drawFlatViews(AppState& state, PanelTrace& trace) {
   const float width = pieces ? std::max(240.0f, 0.36f * (viewport->WorkSize.x - left)) : viewport->WorkSize.x - left - 10.0f;
   const float x = viewport->WorkPos.x + viewport->WorkSize.x - width - 10.0f;
   const float height = viewport->WorkSize.y - 50.0f;
-  const float top = 110.0f;  // below the View panel
+  float top = 110.0f;  // below the View panel
+  if (trace.panels.contains("View")) {
+    const json& rect = trace.panels["View"]["rect"];
+    top = std::max(top, rect[1].get<float>() + rect[3].get<float>() + 6.0f - viewport->WorkPos.y);
+  }
   ImGui::SetNextWindowPos(ImVec2(x, viewport->WorkPos.y + top), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(width, height - top + 10.0f), ImGuiCond_Always);
   const char* name = pieces ? "Flattened pieces" : "Sheets";
