@@ -250,6 +250,8 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
   for (const std::string& warning : design->intake.report.warnings) design->warnings.push_back(warning);
   if (!axisNote.empty()) design->warnings.push_back(axisNote);
   for (const std::string& warning : design->cut.warnings) design->warnings.push_back(warning);
+  for (const std::string& warning : design->ring.warnings) design->warnings.push_back(warning);
+  for (const std::string& warning : design->fairing.warnings) design->warnings.push_back(warning);
   if (progress) progress("done", 1.0);
   return std::shared_ptr<const Design>(design);
 }
