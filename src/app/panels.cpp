@@ -432,6 +432,11 @@ void flightPanel(AppState& state, ColumnPanels& panels, PanelTrace& trace) {
     if (chosen) materials = *chosen;
     changed = true;
   }
+  // Where the preset's figures come from (issue 4 asks the UI to say so), folded away until asked for.
+  if (ImGui::TreeNode("Where these figures come from")) {
+    hint(presetSources(materials.preset).c_str());
+    ImGui::TreePop();
+  }
   bool automatic = !state.params.heightMm;
   if (traced(trace, "Flight", "Optimal size", ImGui::Checkbox("Optimal size", &automatic))) {
     if (automatic) state.params.heightMm.reset();
