@@ -57,16 +57,15 @@ sky::SidecarLoader sidecarsNextTo(const fs::path& model) {
   };
 }
 
-constexpr std::uintmax_t kMaxFileBytes = 256ull << 20;
-
 // Reads INPUT, or explains why not.
 std::optional<int> loadInput(const std::string& input, std::vector<std::uint8_t>& bytes) {
   std::error_code error;
   if (!fs::exists(input, error)) return fail(InvalidInput, "cannot open '" + input + "': no such file; check the path");
   if (fs::is_directory(input, error)) return fail(InvalidInput, "'" + input + "' is a folder; give a model file (.obj, .gltf, .glb, .stl, .ply, .off)");
   auto size = fs::file_size(input, error);
-  if (!error && size > kMaxFileBytes)
-    return fail(InvalidInput, "'" + input + "' is " + std::to_string(size >> 20) + " MB, over the 256 MB limit; simplify the model first (e.g. Blender's Decimate)");
+  // Checked before reading: a file over the limit is never loaded into memory.
+  if (!error && size > sky::kMaximumModelBytes)
+    return fail(InvalidInput, sky::tooManyBytesMessage("'" + input + "'", size));
   auto read = readBytes(input);
   if (!read) return fail(InvalidInput, "cannot read '" + input + "'; check that the file exists and is readable");
   bytes = std::move(*read);
