@@ -1,7 +1,8 @@
 // libFuzzer target for the whole pipeline on small meshes: bytes (any format readModel takes) → intake →
-// cut → ring → fairing → physics → pieces → layout → every output file. The work is capped so one input
-// takes well under a second: inputs over kMaximumInputTriangles are skipped, the working resolution is small,
-// the tolerance coarse and the piece budget low. The first byte picks a cut height and an up axis, so the
+// cut → ring → fairing → physics → pieces → layout (the output files are not written: the PDF alone takes
+// seconds under ASan with coverage, and the exporters read only the pattern). The work is capped: inputs over
+// kMaximumInputTriangles are skipped, the working resolution is small and the tolerance coarse. Even so one
+// input takes seconds in this build (coverage tracing of every comparison slows Eigen code ~10x). The first byte picks a cut height and an up axis, so the
 // fuzzer also explores parameters, not only shapes.
 #include <cstddef>
 #include <cstdint>
@@ -25,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!raw || raw->mesh.triangles.size() > kMaximumInputTriangles) return 0;
   }
   sky::DesignParams params;
-  params.prepare.targetTriangles = 600;
+  params.prepare.targetTriangles = 300;
   static const char* axes[] = {"auto", "+z", "+y", "-x"};
   params.prepare.up = axes[choice & 3];
   const int cut = (choice >> 2) & 7;  // 0: auto, else 5%, 10%, ... 35%
@@ -34,9 +35,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   params.pieces = 0;
   sky::Pipeline pipeline;
   pipeline.setModel("fuzz.obj", std::move(bytes));
-  auto design = pipeline.run(params);
-  if (!design) return 0;
-  auto files = sky::designFiles(**design);
-  (void)files;
+  (void)pipeline.run(params);
   return 0;
 }
