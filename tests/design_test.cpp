@@ -2,18 +2,21 @@
 // written files themselves (not from the stages' own measures): report keys, physics recomputed by hand from
 // optimized.obj, and pattern.json's pieces — isometric, unflipped, inside their sheets' margins, conforming
 // seams that close the lantern up to its ring (no edge covered more than twice, the unglued edges exactly
-// the ring).
+// the ring), and lantern.obj within the tolerance of optimized.obj: the two-sided Hausdorff distance measured
+// here by exact point-to-triangle distances from dense samples of both (support/distance.h), not the stage's.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/pipeline.h"
+#include "support/distance.h"
 #include "support/test_support.h"
 
 namespace {
@@ -73,6 +76,66 @@ sky::Mesh parseObj(const std::string& source) {
 sky::Vec3 vec3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 sky::Vec2 vec2(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>()}; }
 
+// The distance measure itself, on cases with known answers.
+sky::Mesh grid(double width, double depth, double z, int cells) {
+  sky::Mesh mesh;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) mesh.positions.emplace_back(width * i / cells, depth * j / cells, z);
+  for (int j = 0; j < cells; ++j)
+    for (int i = 0; i < cells; ++i) {
+      int a = j * (cells + 1) + i, b = a + 1, c = a + cells + 1, d = c + 1;
+      mesh.triangles.push_back({a, b, d});
+      mesh.triangles.push_back({a, d, c});
+    }
+  return mesh;
+}
+
+TEST(SurfaceDistance, KnownAnswers) {
+  // Parallel squares 0.3 apart; a square and a finer triangulation of itself; a square inside a longer one.
+  auto parallel = skytest::surfaceDistance(grid(1, 1, 0, 1), grid(1, 1, 0.3, 3));
+  EXPECT_NEAR(parallel.forward, 0.3, 1e-12);
+  EXPECT_NEAR(parallel.backward, 0.3, 1e-12);
+  EXPECT_LT(skytest::surfaceDistance(grid(1, 1, 0, 1), grid(1, 1, 0, 7)).hausdorff, 1e-12);
+  auto inside = skytest::surfaceDistance(grid(1, 1, 0, 2), grid(2, 1, 0, 4));
+  EXPECT_LT(inside.forward, 1e-12);
+  EXPECT_NEAR(inside.backward, 1.0, 1e-12);  // the far end of the long square, x = 2, is 1 from the short one
+  EXPECT_GT(inside.backwardSamples, 20 * 8);
+}
+
+TEST(SurfaceDistance, PointToTriangleAndTreeAgreeWithBruteForce) {
+  skytest::SampleRandom random(7);
+  auto point = [&](double spread) {
+    return sky::Vec3(spread * (random.uniform() - 0.5), spread * (random.uniform() - 0.5), spread * (random.uniform() - 0.5));
+  };
+  // Exact point-to-triangle: never above the nearest of a fine barycentric grid, and within its spacing.
+  for (int trial = 0; trial < 200; ++trial) {
+    sky::Vec3 a = point(1), b = point(1), c = point(1), p = point(3);
+    double exact = std::sqrt(skytest::squaredDistanceToTriangle(p, a, b, c));
+    double gridBest = std::numeric_limits<double>::infinity();
+    const int n = 200;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j)
+        gridBest = std::min(gridBest, (a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n) - p).norm());
+    EXPECT_LE(exact, gridBest + 1e-12);
+    EXPECT_GE(exact, gridBest - 2.0 / n * std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}));
+  }
+  // The tree finds the same nearest distance as a scan of every triangle.
+  sky::Mesh soup;
+  for (int t = 0; t < 300; ++t) {
+    sky::Vec3 centre = point(4);
+    for (int k = 0; k < 3; ++k) soup.positions.push_back(centre + point(0.5));
+    soup.triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
+  }
+  skytest::NearestTriangleTree tree(soup.positions, soup.triangles);
+  for (int trial = 0; trial < 500; ++trial) {
+    sky::Vec3 p = point(6);
+    double scan = std::numeric_limits<double>::infinity();
+    for (const auto& t : soup.triangles)
+      scan = std::min(scan, skytest::squaredDistanceToTriangle(p, soup.positions[t[0]], soup.positions[t[1]], soup.positions[t[2]]));
+    EXPECT_DOUBLE_EQ(tree.distance(p, trial % 300), std::sqrt(scan));
+  }
+}
+
 class Design : public testing::TestWithParam<Case> {};
 
 TEST_P(Design, MeetsTheOutputContract) {
@@ -118,6 +181,20 @@ TEST_P(Design, MeetsTheOutputContract) {
   volume /= 6;
   for (size_t i = 0; i < loops[0].size(); ++i)
     ringLength += (optimized.positions[loops[0][(i + 1) % loops[0].size()]] - optimized.positions[loops[0][i]]).norm();
+  // The pieces (lantern.obj) within the tolerance of the optimized surface, both ways. The files carry 9
+  // significant digits (under 1 µm at lantern sizes), hence the 0.01 mm of slack.
+  {
+    sky::Mesh lantern = parseObj(text(*findFile(*files, "lantern.obj")));
+    ASSERT_GT(lantern.triangleCount(), 0);
+    double tolerance = report["approximation"]["tolerance_mm"].get<double>();
+    auto distance = skytest::surfaceDistance(lantern, optimized);
+    std::printf("%s: %d pieces, Hausdorff %.3f mm (pieces to surface %.3f, surface to pieces %.3f; %ld + %ld samples), "
+                "tolerance %.3f mm, stage's own %.3f mm\n",
+                GetParam().path, report["approximation"]["pieces"].get<int>(), distance.hausdorff, distance.forward,
+                distance.backward, distance.forwardSamples, distance.backwardSamples, tolerance,
+                report["approximation"]["hausdorff_mm"].get<double>());
+    EXPECT_LE(distance.hausdorff, tolerance + 0.01) << "lantern.obj is farther from optimized.obj than the tolerance (mm)";
+  }
   const auto& surfacePhysics = report["physics_optimized_surface"];
   EXPECT_NEAR(volume * 1e-9, surfacePhysics["volume_m3"].get<double>(), 0.005 * surfacePhysics["volume_m3"].get<double>());
   EXPECT_NEAR(sky::surfaceArea(optimized) * 1e-6, surfacePhysics["area_m2"].get<double>(), 0.005 * surfacePhysics["area_m2"].get<double>());

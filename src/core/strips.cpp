@@ -1041,12 +1041,50 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     sumSquares += d * d;
     ++samples;
   }
+  // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
+  // points along their edges. The input's own vertices and centroids alone miss the farthest points where an
+  // input triangle is larger than a band (the distance peaks part way along an edge, where a rung passes).
+  {
+    for (size_t t = 0; t < refined.triangles.size(); ++t) {
+      int band = refined.band[t];
+      if (band < 0 || band >= bandCount) continue;
+      if (measureBand && !(*measureBand)[band]) continue;
+      const Triangle& tri = refined.triangles[t];
+      const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+      auto measure = [&](const Vec3& p) {
+        int nearest = -1;
+        double d = developableTree.distance(p, &nearest);
+        if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
+        attempt.bandError[band] = std::max(attempt.bandError[band], d);
+        result.hausdorff = std::max(result.hausdorff, d);
+        sumSquares += d * d;
+        ++samples;
+      };
+      measure((a + b + c) / 3);
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& from = positions[tri[k]];
+        const Vec3& to = positions[tri[(k + 1) % 3]];
+        for (double f : {0.25, 0.5, 0.75}) measure(from + f * (to - from));
+      }
+    }
+  }
+  // The developable triangles: centroids and points every eighth along each edge (a rung's distance to the
+  // surface peaks where it passes over an edge of the input, anywhere along it). A part that keeps its own
+  // triangles lies on the surface: nothing to measure there.
   for (size_t t = 0; t < triangles.size(); ++t) {
     const Triangle& tri = triangles[t];
-    int band = parts.strips[stripOfTriangle[t]].band;
+    const Strip& strip = parts.strips[stripOfTriangle[t]];
+    int band = strip.band;
     if (measureBand && !(*measureBand)[band]) continue;
+    if (strip.kept) continue;
     const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-    for (const Vec3& p : {Vec3((a + b + c) / 3), Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2)}) {
+    std::vector<Vec3> points{(a + b + c) / 3};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& from = positions[tri[k]];
+      const Vec3& to = positions[tri[(k + 1) % 3]];
+      for (int step = 1; step < 8; ++step) points.push_back(from + (step / 8.0) * (to - from));
+    }
+    for (const Vec3& p : points) {
       double d = in.surfaceTree.distance(p);
       attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
       attempt.bandError[band] = std::max(attempt.bandError[band], d);
