@@ -69,7 +69,10 @@ if(SKY_WEB)
     ${SKY_IMGUI_DIR}/imgui_tables.cpp ${SKY_IMGUI_DIR}/imgui_widgets.cpp
     ${SKY_IMGUI_DIR}/backends/imgui_impl_glfw.cpp ${SKY_IMGUI_DIR}/backends/imgui_impl_opengl3.cpp)
   target_include_directories(sky_imgui SYSTEM PUBLIC ${SKY_IMGUI_DIR} ${SKY_IMGUI_DIR}/backends)
-  target_compile_definitions(sky_imgui PUBLIC IMGUI_IMPL_OPENGL_ES3)
+  # 32-bit draw-list indices: the OpenGL ES 3 backend (WebGL2) has no base-vertex draws, so with ImGui's default
+  # 16-bit indices a window with more than 65535 vertices (the flattened pieces of a many-piece model) wraps
+  # round and draws garbage triangles. WebGL2 takes UNSIGNED_INT indices.
+  target_compile_definitions(sky_imgui PUBLIC IMGUI_IMPL_OPENGL_ES3 ImDrawIdx=ImU32)
   target_compile_options(sky_imgui PUBLIC -sUSE_GLFW=3)
   target_link_options(sky_imgui PUBLIC -sUSE_GLFW=3 -sMIN_WEBGL_VERSION=2 -sMAX_WEBGL_VERSION=2)
   add_library(sky::imgui ALIAS sky_imgui)
