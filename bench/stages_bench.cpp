@@ -60,7 +60,12 @@ void designBenchmark(benchmark::State& state, const std::string& mesh) {
   publish(state, sums);
 }
 
-void recutBenchmark(benchmark::State& state, const std::string& mesh) {
+// The model designed once; then each iteration applies one of two edits, alternating, so that only the stages
+// after the edited parameter run again. `edit(params, which, first)`: which = -1 before the first design (set
+// up), else 0 or 1; `first` is the first design (null while setting up).
+using Edit = void (*)(sky::DesignParams&, int which, const sky::Design* first);
+
+void changeBenchmark(benchmark::State& state, const std::string& mesh, Edit edit) {
   auto bytes = readTestMesh(mesh);
   if (bytes.empty()) {
     state.SkipWithError("../shared/testdata is absent");
@@ -69,18 +74,16 @@ void recutBenchmark(benchmark::State& state, const std::string& mesh) {
   sky::Pipeline pipeline;
   pipeline.setModel(mesh, bytes);
   sky::DesignParams params;
+  edit(params, -1, nullptr);
   auto first = pipeline.run(params);
   if (!first) {
     state.SkipWithError(first.error().message.c_str());
     return;
   }
-  // Two heights a little above the automatic one (which leaves one opening), so both cuts are valid.
-  const double base = (*first)->cut.heightFraction;
-  const double heights[2] = {std::min(base + 0.02, 0.9), std::min(base + 0.04, 0.9)};
   std::map<std::string, double> sums;
   int k = 0;
   for (auto _ : state) {
-    params.cut.heightFraction = heights[k++ % 2];
+    edit(params, k++ % 2, first->get());
     auto design = pipeline.run(params);
     if (!design) {
       state.SkipWithError(design.error().message.c_str());
@@ -91,44 +94,19 @@ void recutBenchmark(benchmark::State& state, const std::string& mesh) {
   publish(state, sums);
 }
 
-// The model designed once; then each iteration applies one of two edits, alternating, so that only the stages
-// after the edited parameter run again.
-void changeBenchmark(benchmark::State& state, const std::string& mesh,
-                     void (*edit)(sky::DesignParams&, int which)) {
-  auto bytes = readTestMesh(mesh);
-  if (bytes.empty()) {
-    state.SkipWithError("../shared/testdata is absent");
-    return;
-  }
-  sky::Pipeline pipeline;
-  pipeline.setModel(mesh, bytes);
-  sky::DesignParams params;
-  edit(params, 0);
-  auto first = pipeline.run(params);
-  if (!first) {
-    state.SkipWithError(first.error().message.c_str());
-    return;
-  }
-  std::map<std::string, double> sums;
-  int k = 1;
-  for (auto _ : state) {
-    edit(params, k++ % 2);
-    auto design = pipeline.run(params);
-    if (!design) {
-      state.SkipWithError(design.error().message.c_str());
-      return;
-    }
-    state.SetIterationTime(recordStages(**design, sums) / 1000.0);
-  }
-  publish(state, sums);
+// Two heights a little above the automatic one (which leaves one opening), so both cuts are valid.
+void editCut(sky::DesignParams& params, int which, const sky::Design* first) {
+  if (which < 0) return;
+  const double base = first->cut.heightFraction;
+  params.cut.heightFraction = std::min(base + (which ? 0.04 : 0.02), 0.9);
 }
 
-void editSheet(sky::DesignParams& params, int which) {
-  params.sheet = *sky::paperSizeFromName(which ? "600x800" : "500x750");
+void editSheet(sky::DesignParams& params, int which, const sky::Design*) {
+  params.sheet = *sky::paperSizeFromName(which == 0 ? "600x800" : "500x750");
 }
 
-void editPage(sky::DesignParams& params, int which) {
-  params.page = *sky::paperSizeFromName(which ? "letter" : "a4");
+void editPage(sky::DesignParams& params, int which, const sky::Design*) {
+  params.page = *sky::paperSizeFromName(which == 0 ? "letter" : "a4");
 }
 
 void registerAll() {
@@ -139,7 +117,7 @@ void registerAll() {
         ->Unit(benchmark::kMillisecond)
         ->Iterations(2);
     benchmark::RegisterBenchmark((std::string("recut/") + mesh).c_str(),
-                                 [=](benchmark::State& state) { recutBenchmark(state, mesh); })
+                                 [=](benchmark::State& state) { changeBenchmark(state, mesh, editCut); })
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond)
         ->Iterations(2);
