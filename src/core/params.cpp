@@ -70,6 +70,27 @@ Entry integer(ParamInfo info, int low, int high, std::function<int&(DesignParams
   return {std::move(info), set, get};
 }
 
+// "auto" or a number that `valid` accepts, written to an optional field (auto = empty).
+Entry autoOrNumber(ParamInfo info, std::function<bool(double)> valid, std::string allowed,
+                   std::function<std::optional<double>&(DesignParams&)> field) {
+  std::string name = info.cliName;
+  auto set = [=](DesignParams& params, const std::string& text) -> std::optional<Error> {
+    if (lower(text) == "auto") {
+      field(params).reset();
+      return std::nullopt;
+    }
+    auto value = parseNumber(text);
+    if (!value || !valid(*value)) return bad(name, text, allowed);
+    field(params) = *value;
+    return std::nullopt;
+  };
+  auto get = [=](const DesignParams& params) {
+    const std::optional<double>& value = field(const_cast<DesignParams&>(params));
+    return value ? nlohmann::json(*value) : nlohmann::json("auto");
+  };
+  return {std::move(info), set, get};
+}
+
 #define SKY_FIELD(expr) [](DesignParams& p) -> double& { return expr; }, [](const DesignParams& p) { return double(expr); }
 
 std::vector<Entry> makeEntries() {
@@ -91,38 +112,16 @@ std::vector<Entry> makeEntries() {
                        return std::nullopt;
                      },
                      [](const DesignParams& p) { return nlohmann::json(p.prepare.up); }});
-  entries.push_back({{"cut", "cut", "auto|F", "Height of the bottom cut above the lowest point, as a fraction of the model's height; auto takes the lowest that leaves one opening."},
-                     [](DesignParams& p, const std::string& text) -> std::optional<Error> {
-                       if (lower(text) == "auto") {
-                         p.cut.heightFraction.reset();
-                         return std::nullopt;
-                       }
-                       auto value = parseNumber(text);
-                       if (!value || *value <= 0 || *value >= 0.95)
-                         return bad("cut", text, "give auto or a fraction above 0 and below 0.95 (e.g. 0.2)");
-                       p.cut.heightFraction = *value;
-                       return std::nullopt;
-                     },
-                     [](const DesignParams& p) {
-                       return p.cut.heightFraction ? nlohmann::json(*p.cut.heightFraction) : nlohmann::json("auto");
-                     }});
+  entries.push_back(autoOrNumber({"cut", "cut", "auto|F", "Height of the bottom cut above the lowest point, as a fraction of the model's height; auto takes the lowest that leaves one opening."},
+                                 [](double f) { return f > 0 && f < 0.95; },
+                                 "give auto or a fraction above 0 and below 0.95 (e.g. 0.2)",
+                                 [](DesignParams& p) -> std::optional<double>& { return p.cut.heightFraction; }));
   entries.push_back(number({"tilt", "tilt", "DEG", "Tilt of the cutting plane away from horizontal, in degrees."}, 0, 30,
                            SKY_FIELD(p.cut.tiltDegrees)));
-  entries.push_back({{"ring-radius", "ringRadius", "auto|F", "Radius of the bamboo ring as a fraction of the model's height; auto fits the circle to the opening."},
-                     [](DesignParams& p, const std::string& text) -> std::optional<Error> {
-                       if (lower(text) == "auto") {
-                         p.ring.fixedRadius.reset();
-                         return std::nullopt;
-                       }
-                       auto value = parseNumber(text);
-                       if (!value || *value < 0.01 || *value > 2)
-                         return bad("ring-radius", text, "give auto or a fraction of the height from 0.01 to 2 (e.g. 0.25)");
-                       p.ring.fixedRadius = *value;
-                       return std::nullopt;
-                     },
-                     [](const DesignParams& p) {
-                       return p.ring.fixedRadius ? nlohmann::json(*p.ring.fixedRadius) : nlohmann::json("auto");
-                     }});
+  entries.push_back(autoOrNumber({"ring-radius", "ringRadius", "auto|F", "Radius of the bamboo ring as a fraction of the model's height; auto fits the circle to the opening."},
+                                 [](double f) { return f >= 0.01 && f <= 2; },
+                                 "give auto or a fraction of the height from 0.01 to 2 (e.g. 0.25)",
+                                 [](DesignParams& p) -> std::optional<double>& { return p.ring.fixedRadius; }));
   entries.push_back(integer({"resolution", "resolution", "N", "Working resolution in triangles: large models are simplified to it, coarse ones refined."},
                             500, 200000, [](DesignParams& p) -> int& { return p.prepare.targetTriangles; }));
   entries.push_back(number({"smoothing", "smoothing", "F", "How much fine detail the smoothing removes, 0 (none) to 1 (all)."}, 0, 1,
@@ -133,19 +132,10 @@ std::vector<Entry> makeEntries() {
                            SKY_FIELD(p.fairing.volumeToArea)));
   entries.push_back(number({"max-distance", "maxDistance", "F", "How far the optimized surface may move from the model, as a fraction of its height."}, 0, 0.5,
                            SKY_FIELD(p.fairing.maxDistance)));
-  entries.push_back({{"height", "height", "auto|MM", "Final height of the lantern in mm; auto takes the smallest size that flies with the margin."},
-                     [](DesignParams& p, const std::string& text) -> std::optional<Error> {
-                       if (lower(text) == "auto") {
-                         p.heightMm.reset();
-                         return std::nullopt;
-                       }
-                       auto value = parseNumber(text);
-                       if (!value || *value < 50 || *value > 20000)
-                         return bad("height", text, "give auto or a height in mm from 50 to 20000");
-                       p.heightMm = *value;
-                       return std::nullopt;
-                     },
-                     [](const DesignParams& p) { return p.heightMm ? nlohmann::json(*p.heightMm) : nlohmann::json("auto"); }});
+  entries.push_back(autoOrNumber({"height", "height", "auto|MM", "Final height of the lantern in mm; auto takes the smallest size that flies with the margin."},
+                                 [](double mm) { return mm >= 50 && mm <= 20000; },
+                                 "give auto or a height in mm from 50 to 20000",
+                                 [](DesignParams& p) -> std::optional<double>& { return p.heightMm; }));
   entries.push_back(number({"tolerance", "tolerance", "MM", "Largest distance in mm between the paper pieces and the optimized shape at the final size."}, 0.1, 100,
                            SKY_FIELD(p.toleranceMm)));
   entries.push_back(integer({"pieces", "pieces", "N", "Piece budget: at most this many pieces, trading accuracy for fewer pieces (0 = no budget)."},
