@@ -978,6 +978,8 @@ namespace {
 struct Attempt {
   StripsResult result;
   std::vector<double> bandError;  // per band, measured
+  std::vector<double> bandSquares; // per band: the sum of the squared distances measured
+  std::vector<long> bandSamples;   // per band: how many distances were measured
   std::vector<char> bandFallback; // per band: a part kept the input's triangles (a saddle of the field)
   std::vector<double> stripError; // per strip, measured (only where measured)
   bool ok = false;
@@ -1024,9 +1026,10 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   // Measured error per band, both directions.
   const int bandCount = static_cast<int>(field.levels.size()) - 1;
   attempt.bandError.assign(std::max(bandCount, 1), 0);
-  TriangleTree developableTree(positions, triangles);
-  double sumSquares = 0;
-  long samples = 0;
+  attempt.bandSquares.assign(std::max(bandCount, 1), 0);
+  attempt.bandSamples.assign(std::max(bandCount, 1), 0);
+  bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
+  TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{});
   for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
     double v = in.sampleValue[i];
     if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
@@ -1038,8 +1041,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
     attempt.bandError[band] = std::max(attempt.bandError[band], d);
     result.hausdorff = std::max(result.hausdorff, d);
-    sumSquares += d * d;
-    ++samples;
+    attempt.bandSquares[band] += d * d;
+    ++attempt.bandSamples[band];
   }
   // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
   // points along their edges. The input's own vertices and centroids alone miss the farthest points where an
@@ -1057,8 +1060,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
         attempt.bandError[band] = std::max(attempt.bandError[band], d);
         result.hausdorff = std::max(result.hausdorff, d);
-        sumSquares += d * d;
-        ++samples;
+        attempt.bandSquares[band] += d * d;
+        ++attempt.bandSamples[band];
       };
       measure((a + b + c) / 3);
       for (int k = 0; k < 3; ++k) {
@@ -1089,11 +1092,16 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
       attempt.bandError[band] = std::max(attempt.bandError[band], d);
       result.hausdorff = std::max(result.hausdorff, d);
-      sumSquares += d * d;
-      ++samples;
+      attempt.bandSquares[band] += d * d;
+      ++attempt.bandSamples[band];
     }
   }
-  result.rms = samples > 0 ? std::sqrt(sumSquares / samples) : 0;
+  {
+    double squares = 0;
+    long samples = 0;
+    for (int k = 0; k < static_cast<int>(attempt.bandSquares.size()); ++k) squares += attempt.bandSquares[k], samples += attempt.bandSamples[k];
+    result.rms = samples > 0 ? std::sqrt(squares / samples) : 0;
+  }
   result.levels = bandCount;
   if (!withPieces) {
     attempt.ok = true;
@@ -1737,18 +1745,24 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
                             double tolerance) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2};
     Attempt attempt;
-    // Bands keep their measured error while their two levels stay; only split bands are measured again.
-    std::vector<double> knownError;
+    // Bands keep their measures while their two levels stay; only split bands are built and measured again.
+    std::vector<double> knownError, knownSquares;
+    std::vector<long> knownSamples;
     std::vector<char> measure(field.levels.size() - 1, 1);
     for (int round = 0; round <= params.maxRefinements; ++round) {
       attempt = buildOnce(inputs, field, params, false, &measure);
       if (!attempt.ok) return attempt.error;
       if (knownError.size() == measure.size())
         for (size_t k = 0; k < measure.size(); ++k)
-          if (!measure[k]) attempt.bandError[k] = knownError[k];
+          if (!measure[k]) {
+            attempt.bandError[k] = knownError[k];
+            attempt.bandSquares[k] = knownSquares[k];
+            attempt.bandSamples[k] = knownSamples[k];
+          }
       // Split every band whose measured error is above the tolerance (aiming a little inside it).
       std::vector<double> next{field.levels[0]};
-      std::vector<double> nextError;
+      std::vector<double> nextError, nextSquares;
+      std::vector<long> nextSamples;
       std::vector<char> nextMeasure;
       bool split = false;
       for (size_t k = 0; k + 1 < field.levels.size(); ++k) {
@@ -1759,25 +1773,61 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         if ((attempt.bandError[k] > 0.9 * tolerance && gap > 1e-6 * span) || saddle) {
           next.push_back(0.5 * (field.levels[k] + field.levels[k + 1]));
           nextError.insert(nextError.end(), {0.0, 0.0});
+          nextSquares.insert(nextSquares.end(), {0.0, 0.0});
+          nextSamples.insert(nextSamples.end(), {0, 0});
           nextMeasure.insert(nextMeasure.end(), {1, 1});
           split = true;
         } else {
           nextError.push_back(attempt.bandError[k]);
+          nextSquares.push_back(attempt.bandSquares[k]);
+          nextSamples.push_back(attempt.bandSamples[k]);
           nextMeasure.push_back(0);
         }
         next.push_back(field.levels[k + 1]);
       }
       if (!split || round == params.maxRefinements) break;
+      // A band next to a split one is measured again too: the surface near its border may now be nearest to
+      // the new strips beside it.
+      {
+        const int count = static_cast<int>(nextMeasure.size());
+        std::vector<char> widened = nextMeasure;
+        for (int k = 0; k < count; ++k) {
+          if (!nextMeasure[k]) continue;
+          if (k > 0) widened[k - 1] = 1;
+          if (k + 1 < count) widened[k + 1] = 1;
+          if (field.period > 0) widened[(k + count - 1) % count] = widened[(k + 1) % count] = 1;
+        }
+        nextMeasure = widened;
+      }
       field.levels = next;
       knownError = nextError;
+      knownSquares = nextSquares;
+      knownSamples = nextSamples;
       measure = nextMeasure;
     }
-    attempt = buildOnce(inputs, field, params, true);  // the pieces, once, for the levels kept
+    // The last round measured every band of the levels kept (or carried its measures): the pieces are made
+    // once without measuring again (the strips are the same: building is deterministic).
+    const Attempt measured = std::move(attempt);
+    std::vector<char> measureNone(field.levels.size() - 1, 0);
+    attempt = buildOnce(inputs, field, params, true, &measureNone);
     if (!attempt.ok) return attempt.error;
+    {
+      double squares = 0;
+      long count = 0;
+      attempt.result.hausdorff = 0;
+      for (size_t k = 0; k < measured.bandError.size(); ++k) {
+        attempt.result.hausdorff = std::max(attempt.result.hausdorff, measured.bandError[k]);
+        squares += measured.bandSquares[k];
+        count += measured.bandSamples[k];
+      }
+      attempt.result.rms = count > 0 ? std::sqrt(squares / count) : 0;
+    }
     if (attempt.result.hausdorff > tolerance) {
       // Lofts that splitting their band did not bring within the tolerance (a band part with a long side,
       // such as a tongue ending at a feature line) keep the surface's own triangles instead: exact, at the
-      // price of more pieces there.
+      // price of more pieces there. Measured in full, for the error of each strip.
+      attempt = buildOnce(inputs, field, params, true);
+      if (!attempt.ok) return attempt.error;
       std::vector<char> keepPart(attempt.stripError.size(), 0);
       for (size_t k = 0; k < keepPart.size(); ++k) keepPart[k] = attempt.stripError[k] > 0.95 * tolerance;
       Attempt exact = buildOnce(inputs, field, params, true, nullptr, &keepPart);

@@ -24,9 +24,13 @@
 //     flattened like a papercraft unfolder (a spanning tree of them), as do lofts still above the tolerance
 //     after refinement.
 //  4. Level spacing starts at the sagitta bound w = √(8Rε) (R of the sphere of equal area; gores: the widest
-//     radius) and is refined band by band — each band whose measured distance (both directions, exact
-//     point-to-triangle from vertices, centroids and edge midpoints) exceeds 0.9ε is halved — until all are
-//     within the tolerance. Edges longer than a quarter of the sheet are first split at their midpoints.
+//     radius) and is refined band by band — each band whose measured distance exceeds 0.9ε is halved — until
+//     all are within the tolerance. The distance is exact point-to-triangle, both directions: from the input's
+//     vertices and centroids and from the surface cut along the levels (centroids, quarter points of edges:
+//     where input triangles are larger than a band the distance peaks part way along their edges), and from
+//     every eighth along the lofts' edges (a rung is farthest where it passes over an input edge). Only split
+//     bands and their neighbours are measured again; the pieces are made once, from the measures kept.
+//     Edges longer than a quarter of the sheet are first split at their midpoints.
 //  5. Pieces are trees of triangles: each strip (split along rulings where it would overlap itself or not fit
 //     the sheet), then neighbouring strips joined through single hinge edges (plus any other shared edges that
 //     land in the same place, so flat strips glue along their whole border) while the union still flattens
