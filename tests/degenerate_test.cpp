@@ -186,9 +186,9 @@ TEST(Degenerate, AllFacesZeroAreaIsAClearError) {
   expectClearError(design("line.obj", objBytes(line)), sky::Error::Kind::InvalidInput, "degenerate");
 }
 
-// DISABLED: known hang in the pieces stage (strips.cpp developablePieces → buildOnce → unfoldAcrossHinges,
-// unfold.cpp:44): after 13 minutes (ASan build, loaded machine) it had not returned. The pieces engineer's
-// files; enable once the pieces stage returns on this input.
+// DISABLED for time, not for a failure: it passes in the Release build but takes about a minute there (21 s of
+// CPU, the pieces stage on the needles: strips.cpp developablePieces → buildOnce → unfoldAcrossHinges), and
+// over 13 minutes under ASan. Run it with --gtest_also_run_disabled_tests; enable once the pieces stage is fast.
 TEST(Degenerate, DISABLED_NeedleTrianglesGiveAValidDesign) {
   // 400 segments on a cylinder of radius 0.3, height 1: side triangles ~200:1, caps are fans of needles.
   expectValidDesign(design("needles.obj", objBytes(needleCylinder(0.3, 1, 400))));
