@@ -29,7 +29,7 @@ check file-over-256MB-info 3 "300 MB, over .*limit of 256 MB; simplify" "$cli" i
 check file-over-256MB-design 3 "300 MB, over .*limit of 256 MB; simplify" "$cli" design "$tmp/huge.obj" --out "$tmp/o"
 # Just over the limit: 256 MB + 1 byte.
 truncate -s $(( (256 << 20) + 1 )) "$tmp/edge.stl"
-check file-just-over-256MB 3 "over .*limit of 256 MB" "$cli" info "$tmp/edge.stl"
+check file-just-over-256MB 3 "257 MB, over .*limit of 256 MB" "$cli" info "$tmp/edge.stl"
 
 # A binary STL of 3,000,000 triangles (150 MB, sparse: the records are zeros): the count is over the limit.
 stl_header() {  # stl_header FILE COUNT: an 80-byte header and the little-endian triangle count

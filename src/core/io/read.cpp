@@ -196,7 +196,8 @@ std::string tooManyTrianglesMessage(const std::string& name, std::int64_t triang
 }
 
 std::string tooManyBytesMessage(const std::string& name, std::uint64_t bytes) {
-  return name + " is " + grouped(bytes >> 20) + " MB, over skylantern's limit of " +
+  // Whole megabytes, rounded up, so that a file just over the limit never reads as equal to it.
+  return name + " is " + grouped((bytes + (1u << 20) - 1) >> 20) + " MB, over skylantern's limit of " +
          grouped(kMaximumModelBytes >> 20) + " MB; simplify the model first (Blender: Decimate modifier) or "
          "save it in a compact format (.glb or binary .stl)";
 }
