@@ -486,12 +486,21 @@ struct PartBuild {
 
 // Turns every part (connected triangles of one band and region) into a strip.
 // `keepPart` (may be null) flags parts, in the order their strips are made, that keep their own triangles.
+// `onlyBands` (may be null: all) limits the work to the parts of the bands flagged (a refinement round measures
+// only those).
 PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
-                      double maxEdgeLength, const std::vector<char>* keepPart = nullptr) {
+                      double maxEdgeLength, const std::vector<char>* keepPart = nullptr,
+                      const std::vector<char>* onlyBands = nullptr) {
   PartBuild build;
   Mesh mesh;
   mesh.positions = refined.positions;
-  mesh.triangles = refined.triangles;
+  std::vector<int> bandOf, regionOf;  // per triangle of `mesh`
+  for (size_t t = 0; t < refined.triangles.size(); ++t) {
+    if (onlyBands && !(*onlyBands)[refined.band[t]]) continue;
+    mesh.triangles.push_back(refined.triangles[t]);
+    bandOf.push_back(refined.band[t]);
+    regionOf.push_back(refined.region[t]);
+  }
   EdgeTopology topology = edgeTopology(mesh);
   std::vector<double> defect = angleDefects(mesh, topology);
   const int triangleCount = mesh.triangleCount();
@@ -500,19 +509,19 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     const auto& users = topology.edgeTriangles[e];
     if (users.size() != 2) continue;
     int a = users[0], b = users[1];
-    if (refined.region[a] != refined.region[b]) continue;
-    if (refined.band[a] != refined.band[b] && !flatRegion[refined.region[a]]) continue;
+    if (regionOf[a] != regionOf[b]) continue;
+    if (bandOf[a] != bandOf[b] && !flatRegion[regionOf[a]]) continue;
     parts.unite(a, b);
   }
   std::map<int, std::vector<int>> members;
   for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
   for (auto& [root, list] : members) {
     Strip strip;
-    strip.region = refined.region[list[0]];
-    strip.band = refined.band[list[0]];
+    strip.region = regionOf[list[0]];
+    strip.band = bandOf[list[0]];
     std::vector<Triangle> own;
     own.reserve(list.size());
-    for (int t : list) own.push_back(refined.triangles[t]);
+    for (int t : list) own.push_back(mesh.triangles[t]);
     auto cycles = patchBoundary(own, mesh.vertexCount());
     std::vector<char> onBoundary;
     std::unordered_map<int, char> boundaryVertex;
@@ -1007,7 +1016,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
-  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, keepPart);
+  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, keepPart,
+                                withPieces ? nullptr : measureBand);
   attempt.stripError.assign(parts.strips.size(), 0);
   result.fallbackParts = parts.fallbackParts;
   attempt.bandFallback.assign(std::max(static_cast<int>(field.levels.size()) - 1, 1), 0);
@@ -1065,6 +1075,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       };
       measure((a + b + c) / 3);
       for (int k = 0; k < 3; ++k) {
+        // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
+        // or a level, both on the pieces too).
+        if (tri[k] > tri[(k + 1) % 3]) continue;
         const Vec3& from = positions[tri[k]];
         const Vec3& to = positions[tri[(k + 1) % 3]];
         for (double f : {0.25, 0.5, 0.75}) measure(from + f * (to - from));
@@ -1083,6 +1096,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
     std::vector<Vec3> points{(a + b + c) / 3};
     for (int k = 0; k < 3; ++k) {
+      // Each inner edge once (a strip's border edges lie on the surface: levels, region borders, the ring).
+      if (tri[k] > tri[(k + 1) % 3]) continue;
       const Vec3& from = positions[tri[k]];
       const Vec3& to = positions[tri[(k + 1) % 3]];
       for (int step = 1; step < 8; ++step) points.push_back(from + (step / 8.0) * (to - from));
