@@ -13,6 +13,7 @@
 #include "core/segment.h"
 #include "core/strips.h"
 #include "core/unfold.h"
+#include "support/distance.h"
 #include "support/test_support.h"
 
 namespace {
@@ -133,6 +134,11 @@ sky::StripsResult run(const Lantern& lantern, const std::vector<char>& features,
               result->fallbackParts, result->hausdorff * 1000, result->rms * 1000,
               result->featureEdgesOnSeams * 100, ms);
   for (const auto& note : result->notes) std::printf("  note: %s\n", note.c_str());
+  // The distance measured here, independently of the stage (support/distance.h): dense samples of both.
+  auto measured = skytest::surfaceDistance(result->developable, lantern.surface);
+  std::printf("  measured here: Hausdorff %.3f mm (pieces to surface %.3f, surface to pieces %.3f)\n",
+              measured.hausdorff * 1000, measured.forward * 1000, measured.backward * 1000);
+  EXPECT_LE(measured.hausdorff, params.tolerance) << name << ": the pieces leave the tolerance (measured densely)";
   return *result;
 }
 
