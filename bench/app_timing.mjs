@@ -1,0 +1,28 @@
+// The app's start-up in headless Chromium (issue 8's last figure): serves build/web like the browser tests,
+// opens the page, and prints as JSON the time from navigation to the sample lantern on screen
+// (firstLanternMs), to the page's designed sample (sampleDesignedMs), to the worker's own design of it in the
+// background (workerDesignedMs), and the longest frame while it designed. Run by scripts/bench; needs
+// scripts/build web, Debian's chromium and playwright-core (npm ci).
+import { startApp } from '../tests/browser/harness.mjs';
+
+const app = await startApp();
+try {
+  const context = await app.browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  await page.goto(app.baseUrl);
+  await page.waitForFunction(() => window.skylantern && window.skylantern.timings &&
+    window.skylantern.timings.firstLanternMs > 0, null, { timeout: 120000 });
+  // The worker designs the sample again in the background; wait for it (or give up after two minutes).
+  await page.waitForFunction(() => window.skylantern.timings.workerDesignedMs > 0, null, { timeout: 120000 })
+    .catch(() => {});
+  const timings = await page.evaluate(() => ({ ...window.skylantern.timings }));
+  const round = (value) => (typeof value === 'number' ? Math.round(value) : null);
+  console.log(JSON.stringify({
+    firstLanternMs: round(timings.firstLanternMs),
+    sampleDesignedMs: round(timings.sampleDesignedMs),
+    workerDesignedMs: round(timings.workerDesignedMs),
+    longestFrameWhileDesigningMs: round(timings.longestFrameWhileDesigningMs),
+  }));
+} finally {
+  await app.close();
+}
