@@ -1006,6 +1006,7 @@ struct Inputs {
   const std::vector<double>& sampleValue;  // field value of each surface sample
   Vec3 axis;                               // a point on the ring's axis (ring centre)
   double maxEdgeLength;                    // no paper triangle edge longer than this
+  double splitAbove;                       // a band is split when its measured distance is above this
 };
 
 // Builds strips and pieces for one set of levels and measures them.
@@ -1084,9 +1085,12 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       }
     }
   }
-  // The developable triangles: centroids and points every eighth along each edge (a rung's distance to the
-  // surface peaks where it passes over an edge of the input, anywhere along it). A part that keeps its own
-  // triangles lies on the surface: nothing to measure there.
+  // The developable triangles: centroids and points every quarter along each edge, and every eighth where
+  // the distance could exceed the split threshold between quarters (a rung's distance to the surface peaks
+  // where it passes over an edge of the input, anywhere along it). The distance is 1-Lipschitz and zero at
+  // the ends (on the surface), so between samples a and b, δ apart, it stays below (a + b + δ)/2: an eighth
+  // point is skipped only when it cannot change a split. A part that keeps its own triangles lies on the
+  // surface: nothing to measure there.
   for (size_t t = 0; t < triangles.size(); ++t) {
     const Triangle& tri = triangles[t];
     const Strip& strip = parts.strips[stripOfTriangle[t]];
@@ -1094,21 +1098,27 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     if (measureBand && !(*measureBand)[band]) continue;
     if (strip.kept) continue;
     const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-    std::vector<Vec3> points{(a + b + c) / 3};
-    for (int k = 0; k < 3; ++k) {
-      // Each inner edge once (a strip's border edges lie on the surface: levels, region borders, the ring).
-      if (tri[k] > tri[(k + 1) % 3]) continue;
-      const Vec3& from = positions[tri[k]];
-      const Vec3& to = positions[tri[(k + 1) % 3]];
-      for (int step = 1; step < 8; ++step) points.push_back(from + (step / 8.0) * (to - from));
-    }
-    for (const Vec3& p : points) {
+    auto measure = [&](const Vec3& p) {
       double d = in.surfaceTree.distance(p);
       attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
       attempt.bandError[band] = std::max(attempt.bandError[band], d);
       result.hausdorff = std::max(result.hausdorff, d);
       attempt.bandSquares[band] += d * d;
       ++attempt.bandSamples[band];
+      return d;
+    };
+    measure((a + b + c) / 3);
+    for (int k = 0; k < 3; ++k) {
+      // Each inner edge once (a strip's border edges lie on the surface: levels, region borders, the ring).
+      if (tri[k] > tri[(k + 1) % 3]) continue;
+      const Vec3& from = positions[tri[k]];
+      const Vec3& to = positions[tri[(k + 1) % 3]];
+      const double quarter = 0.25 * (to - from).norm();
+      double value[5] = {0, 0, 0, 0, 0};
+      for (int step = 1; step < 4; ++step) value[step] = measure(from + (step / 4.0) * (to - from));
+      for (int step = 0; step < 4; ++step)
+        if (0.5 * (value[step] + value[step + 1] + quarter) > in.splitAbove)
+          measure(from + ((2 * step + 1) / 8.0) * (to - from));
     }
   }
   {
@@ -1758,7 +1768,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   // the pieces.
   auto refineAndBuild = [&](FieldSpec field, const std::vector<double>& sampleValues, double span,
                             double tolerance) -> Result<StripsResult> {
-    Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2};
+    Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
+                  0.9 * tolerance};
     Attempt attempt;
     // Bands keep their measures while their two levels stay; only split bands are built and measured again.
     std::vector<double> knownError, knownSquares;
