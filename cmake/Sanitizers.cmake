@@ -9,7 +9,10 @@ option(SKY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(SKY_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies the sanitizers)" OFF)
 
 if(SKY_SANITIZE OR SKY_FUZZ)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Line tables are all a sanitizer report needs (file:line in its stack); full debug info of the Eigen-heavy
+  # core made the instrumented build the slowest part of scripts/test.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SKY_FUZZ)
