@@ -39,6 +39,19 @@ void publish(benchmark::State& state, const std::map<std::string, double>& sums)
   for (const auto& [stage, sum] : sums) state.counters[stage + "_ms"] = sum / runs;
 }
 
+// One timed run inside a benchmark loop: the stages that ran are added to `sums` and their time is the
+// iteration's. False (the benchmark marked skipped, with the error) when the design fails.
+bool timedRun(benchmark::State& state, sky::Pipeline& pipeline, const sky::DesignParams& params,
+              std::map<std::string, double>& sums) {
+  auto design = pipeline.run(params);
+  if (!design) {
+    state.SkipWithError(design.error().message.c_str());
+    return false;
+  }
+  state.SetIterationTime(recordStages(**design, sums) / 1000.0);
+  return true;
+}
+
 void designBenchmark(benchmark::State& state, const std::string& mesh) {
   auto bytes = readTestMesh(mesh);
   if (bytes.empty()) {
@@ -50,12 +63,7 @@ void designBenchmark(benchmark::State& state, const std::string& mesh) {
   for (auto _ : state) {
     sky::Pipeline pipeline;
     pipeline.setModel(mesh, bytes);
-    auto design = pipeline.run(params);
-    if (!design) {
-      state.SkipWithError(design.error().message.c_str());
-      return;
-    }
-    state.SetIterationTime(recordStages(**design, sums) / 1000.0);
+    if (!timedRun(state, pipeline, params, sums)) return;
   }
   publish(state, sums);
 }
@@ -84,12 +92,7 @@ void changeBenchmark(benchmark::State& state, const std::string& mesh, Edit edit
   int k = 0;
   for (auto _ : state) {
     edit(params, k++ % 2, first->get());
-    auto design = pipeline.run(params);
-    if (!design) {
-      state.SkipWithError(design.error().message.c_str());
-      return;
-    }
-    state.SetIterationTime(recordStages(**design, sums) / 1000.0);
+    if (!timedRun(state, pipeline, params, sums)) return;
   }
   publish(state, sums);
 }
