@@ -21,18 +21,6 @@ Vec2 directionToSheet(const Vec2& direction, double rotation) {
   return rotated(Vec2(direction.x(), -direction.y()), rotation);
 }
 
-bool insidePolygon(const Polygon2& polygon, const Vec2& point) {
-  bool inside = false;
-  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Vec2& a = polygon[i];
-    const Vec2& b = polygon[j];
-    if ((a.y() > point.y()) != (b.y() > point.y()) &&
-        point.x() < (b.x() - a.x()) * (point.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
 
 double distanceToSegment(const Vec2& point, const Vec2& a, const Vec2& b) {
   const Vec2 along = b - a;

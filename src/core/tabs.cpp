@@ -164,18 +164,6 @@ bool segmentsMeet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   return true;
 }
 
-bool inside(const Polygon2& polygon, const Vec2& point) {
-  bool in = false;
-  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Vec2& a = polygon[i];
-    const Vec2& b = polygon[j];
-    if ((a.y() > point.y()) != (b.y() > point.y()) &&
-        point.x() < (b.x() - a.x()) * (point.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
 
 // A stretch of the outline that gets one tab: the fold polyline, the outline edge under each of its
 // segments, and how far the outer side stops short of each end.
@@ -246,7 +234,7 @@ bool clearOfPiece(const Polygon2& tab, const ClipperLib::Path& tabPath, const Ru
     const double length = along.norm();
     if (length <= 1e-9) continue;
     const Vec2 probe = (run.points[segment] + run.points[segment + 1]) / 2 + Vec2(along.y(), -along.x()) / length * 1e-4;
-    if (inside(tab, probe) && inside(piece.outline, probe)) return false;
+    if (insidePolygon(tab, probe) && insidePolygon(piece.outline, probe)) return false;
   }
   const int foldPoints = static_cast<int>(run.points.size());
   const int tabCount = static_cast<int>(tab.size());
@@ -273,9 +261,9 @@ bool clearOfPiece(const Polygon2& tab, const ClipperLib::Path& tabPath, const Ru
       const Vec2& shared = meetsEnd ? a : b;
       const Vec2& far = meetsEnd ? b : a;
       const double step = std::min(1e-5, 0.01 * (b - a).norm());
-      undecided = inside(tab, shared + step * (far - shared).normalized()) || inside(tab, far);
+      undecided = insidePolygon(tab, shared + step * (far - shared).normalized()) || insidePolygon(tab, far);
     } else {
-      undecided = inside(tab, a) || inside(tab, b);
+      undecided = insidePolygon(tab, a) || insidePolygon(tab, b);
     }
   }
   if (!undecided) return true;
@@ -353,7 +341,7 @@ bool fitTab(const Run& run, double width, double minimumWidth, const PieceGeomet
     const Vec2 along = run.points[segment + 1] - run.points[segment];
     const double length = along.norm();
     const Vec2 probe = (run.points[segment] + run.points[segment + 1]) / 2 + Vec2(along.y(), -along.x()) / std::max(length, 1e-12) * 1e-4;
-    touching += inside(piece.outline, probe) ? 1 : 0;
+    touching += insidePolygon(piece.outline, probe) ? 1 : 0;
   }
   if (touching == probes) return false;
   std::vector<Polygon2> natural;  // the first shape at each width, to clip when nothing fits whole
@@ -804,6 +792,19 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
     }
   }
   return result;
+}
+
+bool insidePolygon(const Polygon2& polygon, const Vec2& point) {
+  bool in = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[j];
+    if ((a.y() > point.y()) != (b.y() > point.y()) &&
+        point.x() < (b.x() - a.x()) * (point.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      in = !in;
+    }
+  }
+  return in;
 }
 
 }  // namespace sky

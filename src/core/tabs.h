@@ -19,6 +19,9 @@ namespace sky {
 
 using Polygon2 = std::vector<Vec2>;
 
+// Whether `point` lies inside the closed `polygon` (even-odd rule, by crossings of a horizontal ray).
+bool insidePolygon(const Polygon2& polygon, const Vec2& point);
+
 struct TabParams {
   double tabWidth = 0.008;        // metres, seam tabs
   double ringTabWidth = 0.015;    // metres, enough to wrap a 3–5 mm bamboo ring and glue back on the paper
