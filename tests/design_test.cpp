@@ -17,6 +17,7 @@
 
 #include "core/pipeline.h"
 #include "support/distance.h"
+#include "support/shapes.h"
 #include "support/test_support.h"
 
 namespace {
@@ -47,31 +48,6 @@ const sky::OutputFile* findFile(const std::vector<sky::OutputFile>& files, const
 
 std::string text(const sky::OutputFile& file) { return {file.bytes.begin(), file.bytes.end()}; }
 
-// A minimal OBJ reader for the files the pipeline writes (v and f lines only).
-sky::Mesh parseObj(const std::string& source) {
-  sky::Mesh mesh;
-  std::istringstream in(source);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::string tag;
-    row >> tag;
-    if (tag == "v") {
-      double x, y, z;
-      row >> x >> y >> z;
-      mesh.positions.emplace_back(x, y, z);
-    } else if (tag == "f") {
-      sky::Triangle t;
-      for (int& index : t) {
-        std::string token;
-        row >> token;
-        index = std::stoi(token.substr(0, token.find('/'))) - 1;
-      }
-      mesh.triangles.push_back(t);
-    }
-  }
-  return mesh;
-}
 
 sky::Vec3 vec3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 sky::Vec2 vec2(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>()}; }
@@ -168,7 +144,7 @@ TEST_P(Design, MeetsTheOutputContract) {
   for (const char* key : {"tolerance_mm", "hausdorff_mm", "pieces"}) EXPECT_TRUE(report["approximation"].contains(key)) << key;
 
   // Physics by hand from optimized.obj (mm): the volume closed by the ring disk, the area, the ring length.
-  sky::Mesh optimized = parseObj(text(*findFile(*files, "optimized.obj")));
+  sky::Mesh optimized = skytest::parseObj(text(*findFile(*files, "optimized.obj")));
   auto topology = sky::edgeTopology(optimized);
   auto loops = sky::boundaryLoops(optimized, topology);
   ASSERT_EQ(loops.size(), 1u) << "the optimized surface has exactly one opening";
@@ -184,7 +160,7 @@ TEST_P(Design, MeetsTheOutputContract) {
   // The pieces (lantern.obj) within the tolerance of the optimized surface, both ways. The files carry 9
   // significant digits (under 1 µm at lantern sizes), hence the 0.01 mm of slack.
   {
-    sky::Mesh lantern = parseObj(text(*findFile(*files, "lantern.obj")));
+    sky::Mesh lantern = skytest::parseObj(text(*findFile(*files, "lantern.obj")));
     ASSERT_GT(lantern.triangleCount(), 0);
     double tolerance = report["approximation"]["tolerance_mm"].get<double>();
     auto distance = skytest::surfaceDistance(lantern, optimized);

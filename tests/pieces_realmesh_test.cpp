@@ -14,6 +14,7 @@
 #include "core/strips.h"
 #include "core/unfold.h"
 #include "support/distance.h"
+#include "support/shapes.h"
 #include "support/test_support.h"
 
 namespace {
@@ -22,33 +23,10 @@ using sky::Mesh;
 using sky::Vec2;
 using sky::Vec3;
 
-// A tiny OBJ reader: `v x y z` and `f a b c ...` (slashes, negative indices, polygons fanned).
+// A testdata OBJ as written (not welded), read without the intake stage.
 Mesh readObj(const std::string& path) {
-  Mesh mesh;
   auto bytes = skytest::readFile(path);
-  if (!bytes) return mesh;
-  std::string text(bytes->begin(), bytes->end());
-  std::istringstream lines(text);
-  std::string line;
-  while (std::getline(lines, line)) {
-    std::istringstream words(line);
-    std::string kind;
-    words >> kind;
-    if (kind == "v") {
-      double x, y, z;
-      words >> x >> y >> z;
-      mesh.positions.emplace_back(x, y, z);
-    } else if (kind == "f") {
-      std::vector<int> face;
-      std::string word;
-      while (words >> word) {
-        int index = std::stoi(word.substr(0, word.find('/')));
-        face.push_back(index < 0 ? mesh.vertexCount() + index : index - 1);
-      }
-      for (size_t i = 1; i + 1 < face.size(); ++i) mesh.triangles.push_back({face[0], face[i], face[i + 1]});
-    }
-  }
-  return mesh;
+  return bytes ? skytest::parseObj(std::string(bytes->begin(), bytes->end())) : Mesh{};
 }
 
 // Up axis to +Z, lowest point at z = 0, height `height` metres; then keep the triangles above `cutFraction`

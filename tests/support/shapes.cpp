@@ -11,38 +11,48 @@
 
 namespace skytest {
 
-// So the shape stages can be tested on the real meshes without depending on the intake stage.
-sky::Mesh loadObj(const std::string& relative) {
+sky::Mesh parseObj(const std::string& text) {
   sky::Mesh mesh;
-  auto bytes = readFile(testdataPath(relative));
-  if (!bytes) return mesh;
-  std::string text(bytes->begin(), bytes->end());
   std::istringstream in(text);
   std::string line;
-  std::vector<int> weld;
-  std::map<std::array<double, 3>, int> byPosition;
   while (std::getline(in, line)) {
     std::istringstream words(line);
     std::string kind;
     words >> kind;
     if (kind == "v") {
-      std::array<double, 3> p{};
-      words >> p[0] >> p[1] >> p[2];
-      auto [it, added] = byPosition.emplace(p, mesh.vertexCount());
-      if (added) mesh.positions.emplace_back(p[0], p[1], p[2]);
-      weld.push_back(it->second);
+      double x, y, z;
+      words >> x >> y >> z;
+      mesh.positions.emplace_back(x, y, z);
     } else if (kind == "f") {
       std::vector<int> polygon;
       std::string corner;
       while (words >> corner) {
         int index = std::stoi(corner.substr(0, corner.find('/')));
-        polygon.push_back(weld[index > 0 ? index - 1 : static_cast<int>(weld.size()) + index]);
+        polygon.push_back(index > 0 ? index - 1 : mesh.vertexCount() + index);
       }
-      for (size_t k = 2; k < polygon.size(); ++k) {
-        sky::Triangle t{polygon[0], polygon[k - 1], polygon[k]};
-        if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) mesh.triangles.push_back(t);
-      }
+      for (size_t k = 2; k < polygon.size(); ++k) mesh.triangles.push_back({polygon[0], polygon[k - 1], polygon[k]});
     }
+  }
+  return mesh;
+}
+
+// So the shape stages can be tested on the real meshes without depending on the intake stage: parsed, then
+// welded by exact position (first occurrence keeps its place), dropping the triangles that weld collapses.
+sky::Mesh loadObj(const std::string& relative) {
+  auto bytes = readFile(testdataPath(relative));
+  if (!bytes) return sky::Mesh{};
+  sky::Mesh parsed = parseObj(std::string(bytes->begin(), bytes->end()));
+  sky::Mesh mesh;
+  std::vector<int> weld;
+  std::map<std::array<double, 3>, int> byPosition;
+  for (const sky::Vec3& p : parsed.positions) {
+    auto [it, added] = byPosition.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, mesh.vertexCount());
+    if (added) mesh.positions.push_back(p);
+    weld.push_back(it->second);
+  }
+  for (const sky::Triangle& original : parsed.triangles) {
+    sky::Triangle t{weld[original[0]], weld[original[1]], weld[original[2]]};
+    if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) mesh.triangles.push_back(t);
   }
   return mesh;
 }

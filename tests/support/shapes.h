@@ -7,6 +7,9 @@
 
 namespace skytest {
 
+// An OBJ text as written (`v x y z` and `f a b c ...`; slashes, negative indices, polygons fanned), vertices
+// not welded: the pipeline's own output files and the testdata meshes, read independently of the core.
+sky::Mesh parseObj(const std::string& text);
 // The testdata OBJ at `relative` (v and f lines; polygons fanned; vertices welded by exact position), or an
 // empty mesh when it cannot be read.
 sky::Mesh loadObj(const std::string& relative);
