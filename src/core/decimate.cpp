@@ -2,9 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
-#include <queue>
 
 namespace sky {
 namespace {
@@ -48,64 +48,96 @@ struct Quadric {
   }
 };
 
-// A heap entry, kept to 16 bytes (sifting through the heap's megabytes is a third of the decimation, bound by
-// cache misses): the position is recomputed when it is popped; the cost is a float (it only orders); the
-// stamps are the endpoints' versions modulo 2¹⁶ when it was computed (lazy deletion). A stale entry that
-// slips through a wrapped stamp is harmless: the pop recomputes the collapse and checks it like any other.
-struct Candidate {
-  float cost;
-  int keep, remove;                         // `remove` is collapsed into `keep`
-  std::uint16_t keepStamp, removeStamp;
-};
-static_assert(sizeof(Candidate) == 16, "heap entries should stay small");
-
-// A 4-ary min-heap of candidates by cost: half the depth of a binary heap, and a node's four children share a
-// cache line or two, which matters because sifting through ~300k entries is a third of the decimation.
-class CandidateHeap {
+// An addressable 4-ary min-heap of edges by cost: every live edge has at most one entry, and a collapse
+// changes its neighbours' keys in place. The lazy heap used before pushed a fresh entry per change and
+// skipped stale ones on popping: on koala 342k pops (302k of them stale) through a heap of up to 400k
+// entries, a third of the decimation's time and most of its cache misses. Entries are 8 bytes (the cost, a
+// float since it only orders, and the edge); ties go to the lower edge index, so the order does not depend
+// on the heap's history.
+class EdgeHeap {
  public:
-  void reserve(size_t n) { entries_.reserve(n); }
+  void reset(int edgeCount) {
+    slot_.assign(edgeCount, -1);
+    entries_.clear();
+    entries_.reserve(edgeCount);
+  }
   bool empty() const { return entries_.empty(); }
-  const Candidate& top() const { return entries_.front(); }
-  void clear() { entries_.clear(); }
-  void assign(std::vector<Candidate> all) {
-    entries_ = std::move(all);
+  int top() const { return entries_.front().edge; }
+  void clear() {
+    for (const Entry& e : entries_) slot_[e.edge] = -1;
+    entries_.clear();
+  }
+  // Every live edge's first key at once (a heapify is linear, a push per edge is not).
+  void assign(const std::vector<std::pair<float, int>>& keys) {
+    clear();
+    for (const auto& [cost, edge] : keys) entries_.push_back({cost, edge});
+    for (size_t i = 0; i < entries_.size(); ++i) slot_[entries_[i].edge] = static_cast<int>(i);
     if (entries_.size() < 2) return;
     for (size_t i = (entries_.size() - 2) / 4 + 1; i-- > 0;) siftDown(i);
   }
-  void push(const Candidate& c) {
-    entries_.push_back(c);
-    size_t i = entries_.size() - 1;
-    while (i > 0) {
-      size_t parent = (i - 1) / 4;
-      if (!(entries_[parent].cost > c.cost)) break;
-      entries_[i] = entries_[parent];
-      i = parent;
+  // Inserts the edge or moves it to its new key.
+  void set(int edge, float cost) {
+    int i = slot_[edge];
+    if (i < 0) {
+      entries_.push_back({cost, edge});
+      siftUp(entries_.size() - 1);
+      return;
     }
-    entries_[i] = c;
+    Entry old = entries_[i];
+    entries_[i].cost = cost;
+    if (less(entries_[i], old)) siftUp(i);
+    else siftDown(i);
   }
-  void pop() {
-    entries_.front() = entries_.back();
+  void erase(int edge) {
+    int i = slot_[edge];
+    if (i < 0) return;
+    slot_[edge] = -1;
+    Entry last = entries_.back();
     entries_.pop_back();
-    if (!entries_.empty()) siftDown(0);
+    if (static_cast<size_t>(i) == entries_.size()) return;
+    entries_[i] = last;
+    slot_[last.edge] = i;
+    siftUp(i);
+    siftDown(slot_[last.edge]);
   }
 
  private:
+  struct Entry {
+    float cost;
+    int edge;
+  };
+  static bool less(const Entry& a, const Entry& b) { return a.cost < b.cost || (a.cost == b.cost && a.edge < b.edge); }
+  void place(size_t i, const Entry& e) {
+    entries_[i] = e;
+    slot_[e.edge] = static_cast<int>(i);
+  }
+  void siftUp(size_t i) {
+    Entry moving = entries_[i];
+    while (i > 0) {
+      size_t parent = (i - 1) / 4;
+      if (!less(moving, entries_[parent])) break;
+      place(i, entries_[parent]);
+      i = parent;
+    }
+    place(i, moving);
+  }
   void siftDown(size_t i) {
     const size_t n = entries_.size();
-    Candidate moving = entries_[i];
+    Entry moving = entries_[i];
     for (;;) {
       size_t first = 4 * i + 1;
       if (first >= n) break;
       size_t best = first, last = std::min(first + 4, n);
       for (size_t k = first + 1; k < last; ++k)
-        if (entries_[k].cost < entries_[best].cost) best = k;
-      if (!(entries_[best].cost < moving.cost)) break;
-      entries_[i] = entries_[best];
+        if (less(entries_[k], entries_[best])) best = k;
+      if (!less(entries_[best], moving)) break;
+      place(i, entries_[best]);
       i = best;
     }
-    entries_[i] = moving;
+    place(i, moving);
   }
-  std::vector<Candidate> entries_;
+  std::vector<Entry> entries_;
+  std::vector<int> slot_;  // per edge: its index in entries_, or −1
 };
 
 class Decimator {
@@ -115,7 +147,8 @@ class Decimator {
     spatialOrder(mesh);
   }
 
-  // Builds adjacency, boundary flags and quadrics; false (with the count) when an edge has more than two faces.
+  // Builds adjacency, edges, boundary flags and quadrics; false (with the count) when an edge has more than two
+  // faces.
   bool setUp(int& nonManifoldEdges) {
     const int vertexCount = static_cast<int>(positions_.size());
     const int triangleCount = static_cast<int>(triangles_.size());
@@ -123,13 +156,16 @@ class Decimator {
     for (auto& list : vertexTriangles_) list.reserve(8);
     for (int t = 0; t < triangleCount; ++t)
       for (int v : triangles_[t]) vertexTriangles_[v].push_back(t);
-    // An edge is on the boundary when one face uses it, and breaks the manifold when more than two do;
-    // counted from the faces around its first end (no global edge table needed).
+    // An edge is on the boundary when one face uses it, and breaks the manifold when more than two do.
+    // Each side of each face gets its edge's index: the first face to reach an edge names it for the others.
     locked_.assign(vertexCount, 0);
+    triangleEdges_.assign(triangleCount, {-1, -1, -1});
+    edgeEnds_.clear();
+    edgeEnds_.reserve(triangleCount * 3 / 2 + 16);
     nonManifoldEdges = 0;
-    for (const Triangle& t : triangles_)
+    for (int t = 0; t < triangleCount; ++t)
       for (int k = 0; k < 3; ++k) {
-        int a = t[k], b = t[(k + 1) % 3];
+        const int a = triangles_[t][k], b = triangles_[t][(k + 1) % 3];
         int faces = 0;
         for (int other : vertexTriangles_[a]) {
           const Triangle& u = triangles_[other];
@@ -137,11 +173,20 @@ class Decimator {
         }
         if (faces == 1) locked_[a] = locked_[b] = 1;
         else if (faces > 2) ++nonManifoldEdges;
+        if (triangleEdges_[t][k] >= 0) continue;
+        const int edge = static_cast<int>(edgeEnds_.size());
+        edgeEnds_.push_back({a, b});
+        triangleEdges_[t][k] = edge;
+        for (int other : vertexTriangles_[a]) {
+          if (other == t) continue;
+          int side = sideOf(other, a, b);
+          if (side >= 0 && triangleEdges_[other][side] < 0) triangleEdges_[other][side] = edge;
+        }
       }
     if (nonManifoldEdges > 0) return false;
+    edgeAlive_.assign(edgeEnds_.size(), 1);
     alive_.assign(triangleCount, 1);
     liveTriangles_ = triangleCount;
-    stamp_.assign(vertexCount, 0);
     mark_.assign(vertexCount, 0);
     quadrics_.assign(vertexCount, Quadric());
     for (const Triangle& t : triangles_) {
@@ -154,35 +199,32 @@ class Decimator {
       Quadric plane = Quadric::plane(normal, -normal.dot(p), 0.5 * doubleArea);
       for (int v : t) quadrics_[v] += plane;
     }
+    heap_.reset(static_cast<int>(edgeEnds_.size()));
     return true;
   }
 
   DecimateResult run() {
     DecimateResult result;
     const int target = std::max(params_.targetTriangles, 4);
-    // A refused candidate is dropped; the next pass (a fresh heap of every live edge) looks at it again,
-    // since the collapses around it may have made it legal. Passes end when one makes no progress.
+    // A refused edge leaves the heap; it comes back when a collapse at one of its ends changes it, and the
+    // next pass (a fresh heap of every live edge) looks at it again. Passes end when one makes no progress.
     // Every collapse removes the edge's two faces: stop before one would go below the target.
     while (liveTriangles_ >= target + 2) {
       ++result.passes;
       int before = result.collapses;
       fillHeap();
       while (!heap_.empty() && liveTriangles_ >= target + 2) {
-        Candidate candidate = heap_.top();
-        heap_.pop();
-        if (static_cast<std::uint16_t>(stamp_[candidate.keep]) != candidate.keepStamp ||
-            static_cast<std::uint16_t>(stamp_[candidate.remove]) != candidate.removeStamp)
-          continue;  // stale: an endpoint moved or went since
-        Candidate fresh;
-        Vec3 position;
-        this->candidate(candidate.keep, candidate.remove, fresh, position);
-        int refusal = tryCollapse(candidate, position);
+        const int edge = heap_.top();
+        heap_.erase(edge);
+        Collapse collapse;
+        if (!candidate(edgeEnds_[edge][0], edgeEnds_[edge][1], collapse)) continue;
+        int refusal = tryCollapse(edge, collapse);
         if (refusal == 1) ++result.rejectedTopology;
         else if (refusal == 2) ++result.rejectedNormals;
         else {
           ++result.collapses;
-          result.largestError = std::max(result.largestError, static_cast<double>(fresh.cost));
-          pushEdgesOf(candidate.keep);
+          result.largestError = std::max(result.largestError, static_cast<double>(collapse.cost));
+          updateEdgesOf(collapse.keep);
         }
       }
       heap_.clear();
@@ -242,9 +284,25 @@ class Decimator {
     for (const Triangle& r : renumbered) triangles_[bucketStart[r[0]]++] = r;
   }
 
+  struct Collapse {
+    int keep = -1, remove = -1;  // `remove` is collapsed into `keep`
+    float cost = 0;              // the quadric error of the new position (it only orders)
+    Vec3 position = Vec3::Zero();
+  };
+
+  // The side of triangle t running between a and b (either way), or −1.
+  int sideOf(int t, int a, int b) const {
+    const Triangle& tri = triangles_[t];
+    for (int k = 0; k < 3; ++k) {
+      int p = tri[k], q = tri[(k + 1) % 3];
+      if ((p == a && q == b) || (p == b && q == a)) return k;
+    }
+    return -1;
+  }
+
   // The collapse of this edge that the quadrics like best: onto a locked endpoint if there is one, else the
   // quadric's minimiser when it is well defined and near the edge, else the best of the ends and the middle.
-  bool candidate(int first, int second, Candidate& out, Vec3& position) const {
+  bool candidate(int first, int second, Collapse& out) const {
     if (locked_[first] && locked_[second]) return false;
     int keep = first, remove = second;
     if (locked_[second]) std::swap(keep, remove);
@@ -272,50 +330,48 @@ class Decimator {
         }
       }
     }
-    out = {static_cast<float>(std::max(bestCost, 0.0)), keep, remove, static_cast<std::uint16_t>(stamp_[keep]),
-           static_cast<std::uint16_t>(stamp_[remove])};
-    position = best;
+    out.keep = keep;
+    out.remove = remove;
+    out.cost = static_cast<float>(std::max(bestCost, 0.0));
+    out.position = best;
     return true;
   }
 
-  void push(int a, int b) {
-    Candidate c;
-    Vec3 position;
-    if (candidate(a, b, c, position)) heap_.push(c);
+  void fillHeap() {
+    std::vector<std::pair<float, int>> keys;
+    keys.reserve(edgeEnds_.size());
+    for (size_t e = 0; e < edgeEnds_.size(); ++e) {
+      if (!edgeAlive_[e]) continue;
+      Collapse collapse;
+      if (candidate(edgeEnds_[e][0], edgeEnds_[e][1], collapse)) keys.push_back({collapse.cost, static_cast<int>(e)});
+    }
+    heap_.assign(keys);
   }
 
-  void fillHeap() {
-    std::vector<Candidate> all;
-    all.reserve(3 * liveTriangles_ + 16);  // room for the pushes that follow, so the heap never reallocates
-    for (size_t t = 0; t < triangles_.size(); ++t) {
-      if (!alive_[t]) continue;
+  // After a collapse into `vertex`, its edges have new costs (its quadric and position changed); no other
+  // edge's cost depends on them.
+  void updateEdgesOf(int vertex) {
+    ++markRound_;
+    for (int t : vertexTriangles_[vertex]) {
       const Triangle& tri = triangles_[t];
       for (int k = 0; k < 3; ++k) {
         int a = tri[k], b = tri[(k + 1) % 3];
-        // Each interior edge once: from the triangle where it runs from the smaller index up; boundary edges
-        // have both ends locked and are never candidates.
-        if (a > b) continue;
-        Candidate c;
-        Vec3 position;
-        if (candidate(a, b, c, position)) all.push_back(c);
+        if (a != vertex && b != vertex) continue;
+        int other = a == vertex ? b : a;
+        if (mark_[other] == markRound_) continue;  // each edge is on two of the vertex's faces
+        mark_[other] = markRound_;
+        const int edge = triangleEdges_[t][k];
+        Collapse collapse;
+        if (candidate(vertex, other, collapse)) heap_.set(edge, collapse.cost);
+        else heap_.erase(edge);
       }
     }
-    heap_.assign(std::move(all));
-  }
-
-  void pushEdgesOf(int vertex) {
-    ++markRound_;
-    for (int t : vertexTriangles_[vertex])
-      for (int v : triangles_[t])
-        if (v != vertex && mark_[v] != markRound_) {
-          mark_[v] = markRound_;
-          push(vertex, v);
-        }
   }
 
   // 0 when the collapse was made; 1 refused by the link condition; 2 refused by the normal guard.
-  int tryCollapse(const Candidate& c, const Vec3& position) {
+  int tryCollapse(int edge, const Collapse& c) {
     const int keep = c.keep, remove = c.remove;
+    const Vec3& position = c.position;
     // Link condition: the vertices adjacent to both ends must be exactly the apexes of the edge's faces.
     ++markRound_;
     const unsigned keepRound = markRound_;
@@ -360,6 +416,34 @@ class Decimator {
     for (int t : vertexTriangles_[remove])
       if (faceTurnsTooFar(t)) return 2;
 
+    // The edges: on each of the edge's faces (keep, remove, x), the side (remove, x) merges into (keep, x),
+    // so the face beyond it, which stays, takes the index of (keep, x); the other edges of `remove` keep
+    // their index and take `keep` as their end.
+    edgeAlive_[edge] = 0;
+    for (int t : vertexTriangles_[remove]) {
+      const Triangle& tri = triangles_[t];
+      if (tri[0] != keep && tri[1] != keep && tri[2] != keep) continue;
+      const int apex = tri[0] != keep && tri[0] != remove ? tri[0] : tri[1] != keep && tri[1] != remove ? tri[1] : tri[2];
+      const int kept = triangleEdges_[t][sideOf(t, keep, apex)], merged = triangleEdges_[t][sideOf(t, remove, apex)];
+      for (int beyond : vertexTriangles_[remove]) {
+        const Triangle& other = triangles_[beyond];
+        if (beyond == t || other[0] == keep || other[1] == keep || other[2] == keep) continue;
+        int side = sideOf(beyond, remove, apex);
+        if (side >= 0) {
+          triangleEdges_[beyond][side] = kept;
+          break;
+        }
+      }
+      edgeAlive_[merged] = 0;
+      heap_.erase(merged);
+    }
+    for (int t : vertexTriangles_[remove])
+      for (int k = 0; k < 3; ++k) {
+        auto& ends = edgeEnds_[triangleEdges_[t][k]];
+        if (ends[0] == remove) ends[0] = keep;
+        if (ends[1] == remove) ends[1] = keep;
+      }
+
     // Collapse: the edge's faces go, the rest of `remove`'s faces take `keep` instead.
     for (int t : vertexTriangles_[remove]) {
       Triangle& tri = triangles_[t];
@@ -381,8 +465,6 @@ class Decimator {
     vertexTriangles_[remove].clear();
     positions_[keep] = position;
     quadrics_[keep] += quadrics_[remove];
-    ++stamp_[keep];
-    ++stamp_[remove];
     return 0;
   }
 
@@ -407,13 +489,15 @@ class Decimator {
   std::vector<Triangle> triangles_;
   DecimateParams params_;
   double cosineLimit_ = 0.5;
-  std::vector<char> locked_, alive_;
+  std::vector<char> locked_, alive_, edgeAlive_;
   std::vector<std::vector<int>> vertexTriangles_;
-  std::vector<unsigned> stamp_, mark_;
+  std::vector<std::array<int, 3>> triangleEdges_;  // per face: the edge of side (t[k], t[k+1])
+  std::vector<std::array<int, 2>> edgeEnds_;
+  std::vector<unsigned> mark_;
   unsigned markRound_ = 0;
   std::vector<Quadric> quadrics_;
   int liveTriangles_ = 0;
-  CandidateHeap heap_;
+  EdgeHeap heap_;
 };
 
 }  // namespace

@@ -2,7 +2,8 @@
 // In: a manifold triangle mesh (closed, or with holes whose boundaries must stay exactly as they are) and a
 // target triangle count. Out: the coarser mesh, still manifold with the same genus and the same boundary
 // loops, and what the decimation did. Method: Garland & Heckbert 1997 (quadric error metrics, area-weighted
-// plane quadrics, optimal placement with an endpoint/midpoint fallback), edge collapses from a lazy min-heap,
+// plane quadrics, optimal placement with an endpoint/midpoint fallback), edge collapses from an addressable
+// min-heap of edges (a collapse re-keys its neighbours in place),
 // the link condition of Dey et al. 1999 (no collapse changes the topology), a normal-deviation guard (no
 // face turns by more than a given angle, so no fold) and boundary vertices locked.
 //
