@@ -5,6 +5,8 @@
 // this file with SKY_PATTERN_PIECES_ONLY defined (the tests folder has no shared header of ours).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -250,6 +252,28 @@ inline PieceSet frustumLantern(double r1 = 0.05, double r2 = 0.1, double height 
   return set;
 }
 
+// A cone (base radius, height; the base is the ring) cut open along the ruling at angle 0, whose two sides
+// are seam 1 on the one piece. Its sector spans 2π·r/l of the plane: at height 0 a whole disk, so the cut's two
+// sides lie on each other (a slit); a low cone leaves a thin wedge between them.
+inline PieceSet slitCone(double radius = 0.1, double height = 0, int segments = 24) {
+  PieceSet set;
+  Piece cone;
+  cone.name = "A1";
+  for (int k = 0; k <= segments; ++k) {
+    const double angle = 2 * kPi * k / segments;
+    cone.positions3d.emplace_back(radius * std::cos(angle), radius * std::sin(angle), 0);
+  }
+  cone.positions3d.emplace_back(0, 0, height);
+  const int apex = segments + 1;
+  for (int k = 0; k < segments; ++k) cone.triangles.push_back({k, k + 1, apex});
+  unfold(cone);
+  // The cut's edges end at the apex, above the centre; the rest is the rim.
+  outlineOf(cone, [&](const Vec3& a, const Vec3& b) { return a.head<2>().norm() < 1e-12 || b.head<2>().norm() < 1e-12 ? 1 : -1; });
+  set.pieces.push_back(std::move(cone));
+  addSeams(set);
+  return set;
+}
+
 // Every polygon a placed piece puts on its sheet: the outline and its tabs.
 inline std::vector<sky::Polygon2> piecePolygons(const sky::PatternPiece& piece) {
   std::vector<sky::Polygon2> polygons = {piece.outlinePolygon()};
@@ -298,6 +322,56 @@ void expectTabsClear(const PieceSet& set, const sky::TabsResult& tabs) {
   }
 }
 
+// Every seam is glued: each seam edge lies under a tab or a glue strip, on its own side or on the other
+// side's edge with the same 3D end points. Only stretches shorter than minimumBareLength on seams that have
+// tabs may stay bare (the corners that slanted tab ends leave).
+void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tabs, const sky::TabParams& params = {}) {
+  auto key = [](const Vec3& a, const Vec3& b) {
+    auto round = [](const Vec3& p) {
+      return std::array<long long, 3>{std::llround(p.x() * 1e7), std::llround(p.y() * 1e7), std::llround(p.z() * 1e7)};
+    };
+    return std::minmax(round(a), round(b));
+  };
+  auto edgeKey = [&](int piece, int edge) {
+    const Piece& p = set.pieces[piece];
+    return key(p.positions3d[p.outline[edge]], p.positions3d[p.outline[(edge + 1) % p.outline.size()]]);
+  };
+  std::set<decltype(edgeKey(0, 0))> glued;
+  std::set<int> tabbedSeams;
+  for (std::size_t piece = 0; piece < set.pieces.size(); ++piece) {
+    for (const auto& tab : tabs.tabsOfPiece[piece]) {
+      if (tab.seam < 0) continue;
+      tabbedSeams.insert(tab.seam);
+      for (int edge : tab.edges) glued.insert(edgeKey(static_cast<int>(piece), edge));
+    }
+  }
+  for (const auto& strip : tabs.glueStrips) {
+    for (int edge : strip.edges) glued.insert(edgeKey(strip.piece, edge));
+  }
+  for (std::size_t k = 0; k < tabs.seamIds.size(); ++k) {
+    EXPECT_TRUE(tabs.tabPieceOfSeam[k] >= 0 || tabs.glueStripsOfSeam[k] > 0) << "seam " << tabs.seamIds[k] << " has no glue";
+  }
+  EXPECT_EQ(tabs.ungluedSeamCount, 0);
+  for (std::size_t piece = 0; piece < set.pieces.size(); ++piece) {
+    const Piece& p = set.pieces[piece];
+    const int count = static_cast<int>(p.outline.size());
+    for (const sky::OutlineChain& chain : sky::outlineChains(p)) {
+      if (chain.seam < 0) continue;
+      const double allowed = tabbedSeams.count(chain.seam) ? params.minimumBareLength + 1e-12 : 0.0;
+      double bare = 0;
+      for (std::size_t slot = 0; slot <= chain.edges.size(); ++slot) {
+        if (slot < chain.edges.size() && !glued.count(edgeKey(static_cast<int>(piece), chain.edges[slot]))) {
+          const int edge = chain.edges[slot];
+          bare += (p.positions2d[p.outline[(edge + 1) % count]] - p.positions2d[p.outline[edge]]).norm();
+          continue;
+        }
+        EXPECT_LE(bare, allowed) << p.name << " seam " << chain.seam << " is bare for " << bare * 1000 << " mm";
+        bare = 0;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TEST(TestPieces, AnalyticLanternsFlattenExactly) {
@@ -329,6 +403,8 @@ TEST(Tabs, CylinderGoresGetOneTabSidePerSeamAndOverlapNothing) {
   auto tabs = sky::glueTabs(set);
   ASSERT_TRUE(tabs.ok()) << tabs.error().message;
   expectTabsClear(set, *tabs);
+  expectEverySeamGlued(set, *tabs);
+  EXPECT_TRUE(tabs->glueStrips.empty());  // straight seams between different gores: tabs fit everywhere
   EXPECT_LT(tabs->largestOverlapArea, 1e-10);
   ASSERT_EQ(tabs->seamIds.size(), 16u);
   for (std::size_t k = 0; k < tabs->seamIds.size(); ++k) {
@@ -391,6 +467,7 @@ TEST(Tabs, ConeCapAndSectorBandWithSelfSeamsOverlapNothing) {
   auto tabs = sky::glueTabs(set);
   ASSERT_TRUE(tabs.ok()) << tabs.error().message;
   expectTabsClear(set, *tabs);
+  expectEverySeamGlued(set, *tabs);
   ASSERT_EQ(tabs->seamIds, (std::vector<int>{1, 2, 3}));
   for (int piece : tabs->tabPieceOfSeam) EXPECT_GE(piece, 0);
   // The self-seams (1 on the band, 3 on the cap) carry tabs on one of their two sides only.
@@ -412,6 +489,7 @@ TEST(Tabs, SphereGoresCurvedSeams) {
   auto tabs = sky::glueTabs(set);
   ASSERT_TRUE(tabs.ok()) << tabs.error().message;
   expectTabsClear(set, *tabs);
+  expectEverySeamGlued(set, *tabs);
   EXPECT_EQ(tabs->seamIds.size(), 8u);
   // The last edge before the pole is short and sharp; everything else must have its tab.
   EXPECT_LE(tabs->droppedEdgeCount, 8);
@@ -420,6 +498,81 @@ TEST(Tabs, SphereGoresCurvedSeams) {
   // A gore's side curls by about 50° in the plane: two or three tabs per meridian, not one per edge.
   EXPECT_GE(tabs->seamTabCount, 8);
   EXPECT_LE(tabs->seamTabCount, 8 * 3);
+}
+
+namespace {
+double distanceToPolyline(const sky::Polygon2& line, const Vec2& point) {
+  double nearest = 1e300;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const Vec2 along = line[i] - line[i - 1];
+    const double t = std::clamp((point - line[i - 1]).dot(along) / along.squaredNorm(), 0.0, 1.0);
+    nearest = std::min(nearest, (point - (line[i - 1] + t * along)).norm());
+  }
+  return nearest;
+}
+}  // namespace
+
+TEST(Tabs, ASlitGetsAGlueStripInsteadOfATab) {
+  // A flat disk cut along a radius: the cut's two sides lie on each other, no tab fits on either. A cone 4 mm
+  // high leaves a wedge 0.8 mm wide at the rim: still no room for a tab.
+  for (const double height : {0.0, 0.004}) {
+    const PieceSet set = slitCone(0.1, height);
+    sky::TabParams params;
+    auto tabs = sky::glueTabs(set, params);
+    ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+    expectTabsClear(set, *tabs);
+    expectEverySeamGlued(set, *tabs, params);
+    ASSERT_EQ(tabs->seamIds, std::vector<int>{1});
+    EXPECT_EQ(tabs->tabPieceOfSeam[0], -1) << "height " << height;
+    EXPECT_EQ(tabs->glueStripSeamCount, 1);
+    ASSERT_EQ(tabs->glueStripsOfSeam[0], 1);  // a straight cut: one strip
+    const sky::GlueStrip& strip = tabs->glueStrips.front();
+    EXPECT_EQ(strip.seam, 1);
+    EXPECT_EQ(strip.piece, 0);
+    // Under one side of the cut, all of it: as long as the ruling, twice the tab width wide, square ends.
+    const double slant = std::hypot(0.1, height);
+    EXPECT_NEAR(strip.length, slant, 1e-12);
+    ASSERT_EQ(strip.edges.size(), 1u);
+    EXPECT_EQ(set.pieces[0].outlineSeam[strip.edges[0]], 1);
+    EXPECT_GT(sky::signedArea(strip.polygon), 0);
+    EXPECT_NEAR(sky::signedArea(strip.polygon), 2 * params.tabWidth * slant, 1e-8);
+    double farthest = 0;
+    for (const Vec2& point : strip.polygon) farthest = std::max(farthest, distanceToPolyline(strip.centre, point));
+    EXPECT_NEAR(farthest, params.tabWidth, 1e-6);
+    // The strip's centre is the cut itself: from the apex (the one vertex off the ring) to the rim.
+    const Piece& cone = set.pieces[0];
+    const Vec2 from = cone.positions2d[cone.outline[strip.edges[0]]];
+    const Vec2 to = cone.positions2d[cone.outline[(strip.edges[0] + 1) % cone.outline.size()]];
+    EXPECT_NEAR((strip.centre.front() - from).norm(), 0, 1e-12);
+    EXPECT_NEAR((strip.centre.back() - to).norm(), 0, 1e-12);
+    EXPECT_EQ(tabs->glueStripEdgeCount, 1);
+    EXPECT_EQ(tabs->droppedEdgeCount, 1);
+  }
+}
+
+TEST(Tabs, ShortSeamGetsAGluePatchAtLeastTheMinimumLong) {
+  // A 3 mm seam between two triangles is too short for any tab with slanted ends: it gets a strip, made
+  // minimumGlueStripLength long along the seam so there is something to hold.
+  PieceSet set;
+  for (int side = 0; side < 2; ++side) {
+    Piece piece;
+    piece.name = side ? "A2" : "A1";
+    const double y = side ? -0.04 : 0.04;
+    piece.positions3d = {Vec3(0, 0, 0), Vec3(0.003, 0, 0), Vec3(0.0015, y, 0)};
+    piece.triangles = {side ? sky::Triangle{1, 0, 2} : sky::Triangle{0, 1, 2}};
+    unfold(piece);
+    outlineOf(piece, [](const Vec3& a, const Vec3& b) { return std::abs(a.y()) < 1e-12 && std::abs(b.y()) < 1e-12 ? 1 : -1; });
+    set.pieces.push_back(std::move(piece));
+  }
+  addSeams(set);
+  sky::TabParams params;
+  auto tabs = sky::glueTabs(set, params);
+  ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  expectEverySeamGlued(set, *tabs, params);
+  ASSERT_EQ(tabs->glueStrips.size(), 1u);
+  const sky::GlueStrip& strip = tabs->glueStrips.front();
+  EXPECT_NEAR(strip.length, 0.003, 1e-12);
+  EXPECT_NEAR(sky::signedArea(strip.polygon), 2 * params.tabWidth * params.minimumGlueStripLength, 1e-8);
 }
 
 TEST(Tabs, RejectsClockwiseOutline) {
@@ -562,6 +715,21 @@ void expectPatternSound(const sky::Pattern& pattern) {
           << pattern.pieces[i].id << " overlaps " << pattern.pieces[j].id;
     }
   }
+  // Glue strips are packed like pieces: inside the margins, clear of the pieces and of each other.
+  for (std::size_t i = 0; i < pattern.glueStrips.size(); ++i) {
+    const auto& strip = pattern.glueStrips[i];
+    ASSERT_GE(strip.sheet, 0);
+    ASSERT_LT(strip.sheet, pattern.sheetCount);
+    EXPECT_LT(sky::areaOutsideRectangle({strip.polygon}, low, high), 1e-12) << "glue strip of seam " << strip.seam;
+    for (const auto& piece : pattern.pieces) {
+      if (piece.sheet != strip.sheet) continue;
+      EXPECT_LT(sky::intersectionArea({strip.polygon}, piecePolygons(piece)), 1e-12) << "glue strip of seam " << strip.seam << " on " << piece.id;
+    }
+    for (std::size_t j = i + 1; j < pattern.glueStrips.size(); ++j) {
+      if (pattern.glueStrips[j].sheet != strip.sheet) continue;
+      EXPECT_LT(sky::intersectionArea({strip.polygon}, {pattern.glueStrips[j].polygon}), 1e-12) << "glue strips " << i << ", " << j;
+    }
+  }
   // Tabs on the sheet still overlap neither their piece nor each other (the mirror and rotation keep that).
   for (const auto& piece : pattern.pieces) {
     auto polygons = piecePolygons(piece);
@@ -674,6 +842,48 @@ TEST(Layout, CylinderLanternOnOneSheet) {
   }
   EXPECT_EQ(pattern->buildOrder.front(), "B1");  // the crown first
   EXPECT_EQ(pattern->buildOrder.size(), set.pieces.size());
+}
+
+TEST(Layout, GlueStripsArePackedLabelledAndClear) {
+  const PieceSet set = slitCone(0.1, 0.004);
+  sky::LayoutParams params;
+  params.modelName = "slit cone";
+  auto pattern = sky::layoutPattern(set, params);
+  ASSERT_TRUE(pattern.ok()) << pattern.error().message;
+  expectPatternSound(*pattern);
+  ASSERT_EQ(pattern->glueStrips.size(), 1u);
+  EXPECT_EQ(pattern->seamCount, 1);
+  EXPECT_EQ(pattern->seamsWithTabs, 0);
+  EXPECT_EQ(pattern->seamsWithGlueStripsOnly, 1);
+  EXPECT_EQ(pattern->ungluedSeams, 0);
+  const sky::PatternGlueStrip& strip = pattern->glueStrips.front();
+  EXPECT_EQ(strip.seam, 1);
+  EXPECT_EQ(strip.pieceId, "A1");
+  ASSERT_GE(strip.sheet, 0);
+  ASSERT_LT(strip.sheet, pattern->sheetCount);
+  // Inside the margins, clear of every piece with its tabs on its sheet.
+  const Vec2 low(pattern->sheetMargin, pattern->sheetMargin);
+  const Vec2 high(pattern->sheetWidth - pattern->sheetMargin, pattern->sheetHeight - pattern->sheetMargin);
+  EXPECT_LT(sky::areaOutsideRectangle({strip.polygon}, low, high), 1e-12);
+  for (const auto& piece : pattern->pieces) {
+    if (piece.sheet == strip.sheet) EXPECT_LT(sky::intersectionArea({strip.polygon}, piecePolygons(piece)), 1e-12);
+  }
+  // On the sheet it keeps its shape: the centre as long as the seam in 3D, the strip the tab width either side.
+  double centreLength = 0;
+  for (std::size_t i = 1; i < strip.centre.size(); ++i) centreLength += (strip.centre[i] - strip.centre[i - 1]).norm();
+  EXPECT_NEAR(centreLength, std::hypot(0.1, 0.004), 1e-9);
+  EXPECT_NEAR(std::abs(sky::signedArea(strip.polygon)), 2 * params.tabWidth * centreLength, 1e-8);
+  // Labelled with its seam number and what it is, both on the strip.
+  ASSERT_EQ(strip.labels.size(), 2u);
+  EXPECT_EQ(strip.labels[0].text, "1");
+  EXPECT_EQ(strip.labels[0].kind, sky::LabelKind::Seam);
+  EXPECT_EQ(strip.labels[1].text, "glue strip");
+  for (const auto& label : strip.labels) {
+    EXPECT_TRUE(insideOutline(strip.polygon, label.position)) << label.text;
+    EXPECT_GE(label.height, 0.0025) << label.text;  // readable
+  }
+  // The seam's number is still printed on both sides of the cut on the piece.
+  expectSeamLabelsTwice(set, *pattern);
 }
 
 TEST(Layout, SphereGoresFoldMountainsAboveThreshold) {

@@ -16,6 +16,8 @@
 #include "core/export/pattern_json.h"
 #include "core/export/pdf.h"
 #include "core/export/svg.h"
+#include "core/pipeline.h"
+#include "support/test_support.h"
 
 using namespace patterntest;
 
@@ -153,4 +155,95 @@ TEST(PatternFiles, CylinderLanternDirectOnA3) {
   expectFilesAgree(written, set);
   EXPECT_EQ(written.json["print"]["mode"], "direct");
   removeUnlessKept(written);
+}
+
+namespace {
+std::string fileText(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+}  // namespace
+
+TEST(PatternFiles, GlueStripOfASlitInEveryFile) {
+  sky::LayoutParams params;
+  params.modelName = "slit cone";
+  const PieceSet set = slitCone(0.1, 0.004);
+  const Written written = writeAll(set, params, "slit-cone");
+  expectFilesAgree(written, set);
+  // pattern.json: a tab of A1 flagged as a glue strip, with its own sheet and centre line, 16 mm wide.
+  const auto& tabs = written.json["pieces"][0]["tabs"];
+  int strips = 0;
+  for (const auto& tab : tabs) {
+    if (!tab.value("glue_strip", false)) continue;
+    ++strips;
+    EXPECT_EQ(tab["seam"], 1);
+    EXPECT_GE(tab["sheet"].get<int>(), 1);
+    EXPECT_LE(tab["sheet"].get<int>(), written.json["sheets"].get<int>());
+    ASSERT_EQ(tab["centre"].size(), 2u);
+    sky::Polygon2 polygon;
+    for (const auto& point : tab["polygon"]) polygon.emplace_back(point[0].get<double>(), point[1].get<double>());
+    const auto& a = tab["centre"][0];
+    const auto& b = tab["centre"][1];
+    const double length = std::hypot(a[0].get<double>() - b[0].get<double>(), a[1].get<double>() - b[1].get<double>());
+    EXPECT_NEAR(length, std::hypot(100.0, 4.0), 0.01);
+    EXPECT_NEAR(std::abs(sky::signedArea(polygon)), 16 * length, 0.5);  // mm²
+  }
+  EXPECT_EQ(strips, 1);
+  // Drawn in the SVG (cut and tab layers, its labels), the DXF and the PDF.
+  std::string svg;
+  for (int sheet = 1; sheet <= written.svgCount; ++sheet) svg += fileText(written.directory + "/sheet-" + std::to_string(sheet) + ".svg");
+  EXPECT_NE(svg.find(">glue strip</text>"), std::string::npos);
+  EXPECT_NE(fileText(written.directory + "/pattern.dxf").find("\n1\nglue strip\n"), std::string::npos);
+  if (std::system("command -v pdftotext >/dev/null 2>&1") == 0) {
+    std::system(("pdftotext " + written.directory + "/pattern.pdf " + written.directory + "/pattern.txt").c_str());
+    const std::string text = fileText(written.directory + "/pattern.txt");
+    EXPECT_NE(text.find("glue strip"), std::string::npos);   // on its page
+    EXPECT_NE(text.find("1 glue strip "), std::string::npos);  // and explained in the guide
+  }
+  removeUnlessKept(written);
+}
+
+// The real pieces of a mesh with many slits (the pieces stage leaves penguin's wide pieces joined to
+// themselves along their bands): every seam gets a tab or a glue strip, and nothing overlaps in pattern.json.
+TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
+  SKY_REQUIRE_TESTDATA();
+  const std::string path = skytest::testdataPath("good/odedstein-meshes/penguin.obj");
+  sky::Pipeline pipeline;
+  auto bytes = skytest::readFile(path);
+  ASSERT_TRUE(bytes.has_value()) << path;
+  pipeline.setModel("penguin.obj", std::move(*bytes));
+  auto design = pipeline.run(sky::DesignParams{});
+  ASSERT_TRUE(design.ok()) << design.error().message;
+  const PieceSet& set = (*design)->pieces.pieces;
+  const sky::Pattern& pattern = (*design)->pattern;
+  EXPECT_EQ(pattern.ungluedSeams, 0);
+  EXPECT_EQ(pattern.seamsWithTabs + pattern.seamsWithGlueStripsOnly, pattern.seamCount);
+  // Per seam, from the pattern itself: a tab on some piece or a strip.
+  std::set<int> glued;
+  for (const auto& piece : pattern.pieces) {
+    for (const auto& tab : piece.tabs) glued.insert(tab.seam);
+  }
+  for (const auto& strip : pattern.glueStrips) glued.insert(strip.seam);
+  for (const auto& piece : set.pieces) {
+    for (int seam : piece.outlineSeam) {
+      if (seam >= 0) EXPECT_TRUE(glued.count(seam)) << "seam " << seam << " of " << piece.name << " has no glue";
+    }
+  }
+  // The strips are packed clear of the pieces and each other, inside the margins.
+  const Vec2 low(pattern.sheetMargin, pattern.sheetMargin);
+  const Vec2 high(pattern.sheetWidth - pattern.sheetMargin, pattern.sheetHeight - pattern.sheetMargin);
+  std::vector<std::vector<sky::Polygon2>> onSheet(pattern.sheetCount);
+  for (const auto& piece : pattern.pieces) {
+    for (const auto& polygon : piecePolygons(piece)) onSheet[piece.sheet].push_back(polygon);
+  }
+  for (const auto& strip : pattern.glueStrips) {
+    EXPECT_LT(sky::areaOutsideRectangle({strip.polygon}, low, high), 1e-12);
+    EXPECT_LT(sky::intersectionArea({strip.polygon}, onSheet[strip.sheet]), 1e-12) << "strip of seam " << strip.seam;
+    onSheet[strip.sheet].push_back(strip.polygon);
+  }
+  std::printf("penguin: %zu pieces, %d seams (%d with tabs, %d with glue strips only), %d seam tabs, %zu glue strips, %d sheets\n",
+              set.pieces.size(), pattern.seamCount, pattern.seamsWithTabs, pattern.seamsWithGlueStripsOnly,
+              pattern.seamTabCount, pattern.glueStrips.size(), pattern.sheetCount);
 }

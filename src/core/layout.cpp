@@ -252,7 +252,56 @@ void addLegend(Page& page, int pageCount, int sheetCount, const std::string& mod
                                   Vec2(right - page.scaleBarLength / 2, bottom - footerHeight * 0.62), height));
 }
 
+// A glue strip on its sheet, with its labels: the seam number on one half, "glue strip" on the other, both
+// along the strip at its middle, as large as the strip's length and width allow.
+PatternGlueStrip placedGlueStrip(const GlueStrip& strip, const std::string& pieceId, const PackPlacement& placement,
+                                 double tabWidth) {
+  PatternGlueStrip placed;
+  placed.seam = strip.seam;
+  placed.piece = strip.piece;
+  placed.pieceId = pieceId;
+  placed.edges = strip.edges;
+  placed.sheet = placement.sheet;
+  placed.rotation = placement.rotation;
+  placed.translation = placement.translation;
+  placed.length = strip.length;
+  for (const Vec2& point : strip.polygon) placed.polygon.push_back(placed.toSheet(point));
+  for (const Vec2& point : strip.centre) placed.centre.push_back(placed.toSheet(point));
+  // The middle of the centre line by arc length, and the direction there.
+  double walked = 0;
+  Vec2 middle = placed.centre.front(), along(1, 0);
+  for (std::size_t i = 1; i < placed.centre.size(); ++i) {
+    const Vec2 segment = placed.centre[i] - placed.centre[i - 1];
+    const double length = segment.norm();
+    if (length <= 0) continue;
+    if (walked + length >= strip.length / 2) {
+      along = segment / length;
+      middle = placed.centre[i - 1] + segment * ((strip.length / 2 - walked) / length);
+      break;
+    }
+    walked += length;
+  }
+  along = readable(along);
+  const Vec2 across(-along.y(), along.x());
+  const double room = std::max(strip.length, 0.008) * 0.85;  // a short seam's strip is made 8 mm long
+  auto add = [&](const std::string& text, double largest, double side) {
+    Label label;
+    label.kind = text == "glue strip" ? LabelKind::GlueStrip : LabelKind::Seam;
+    label.seam = strip.seam;
+    label.text = text;
+    label.height = std::min({largest, 0.55 * tabWidth, room / (0.58 * double(text.size()))});
+    label.direction = along;
+    label.position = middle + side * across * (tabWidth / 2);
+    placed.labels.push_back(label);
+  };
+  add(std::to_string(strip.seam), 0.005, -1);
+  add("glue strip", 0.0032, 1);
+  return placed;
+}
+
 }  // namespace
+
+Vec2 PatternGlueStrip::toSheet(const Vec2& point) const { return rotated(point, rotation) + translation; }
 
 Vec2 PatternPiece::toSheet(const Vec2& point) const {
   return rotated(Vec2(point.x(), -point.y()), rotation) + translation;
@@ -337,6 +386,10 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
     for (const Tab& tab : tabs->tabsOfPiece[index]) item.polygons.push_back(mirror(tab.polygon));
     items.push_back(std::move(item));
   }
+  // Glue strips go unmirrored: they are printed seen from inside the lantern.
+  for (const GlueStrip& strip : tabs->glueStrips) {
+    items.push_back({"glue strip of seam " + std::to_string(strip.seam), {strip.polygon}});
+  }
   PackParams packParams;
   packParams.usableMin = Vec2(params.sheetMargin, params.sheetMargin);
   packParams.usableMax = Vec2(params.sheetWidth - params.sheetMargin,
@@ -357,6 +410,11 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
   pattern.seamTabCount = tabs->seamTabCount;
   pattern.ringTabCount = tabs->ringTabCount;
   pattern.droppedTabEdges = tabs->droppedEdgeCount;
+  pattern.glueStripEdges = tabs->glueStripEdgeCount;
+  pattern.seamCount = static_cast<int>(tabs->seamIds.size());
+  pattern.seamsWithGlueStripsOnly = tabs->glueStripSeamCount;
+  pattern.ungluedSeams = tabs->ungluedSeamCount;
+  pattern.seamsWithTabs = pattern.seamCount - pattern.seamsWithGlueStripsOnly - pattern.ungluedSeams;
   pattern.buildOrder = buildOrder(pieces);
 
   for (std::size_t index = 0; index < pieces.pieces.size(); ++index) {
@@ -468,7 +526,11 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
     }
     pattern.pieces.push_back(std::move(placed));
   }
-
+  for (std::size_t index = 0; index < tabs->glueStrips.size(); ++index) {
+    pattern.glueStrips.push_back(placedGlueStrip(tabs->glueStrips[index], pieces.pieces[tabs->glueStrips[index].piece].name,
+                                                 packing->placements[pieces.pieces.size() + index], params.tabWidth));
+    pattern.paperArea += std::abs(signedArea(tabs->glueStrips[index].polygon));
+  }
   return pattern;
 }
 

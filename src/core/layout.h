@@ -3,7 +3,8 @@
 // (origin top-left, y down, like SVG) and the pages to print, direct (page = sheet) or tiled (each sheet cut
 // into a grid of overlapping pages with alignment marks). Method: tabs (tabs.h), then bottom-left packing on
 // an occupancy raster (pack.h), then labels and folds placed on each piece (layoutSheets), then the pages
-// (paginatePattern); papercraft practice (Pepakura, rodrigorc/papercraft) for what a pattern shows.
+// (paginatePattern); papercraft practice (Pepakura, rodrigorc/papercraft) for what a pattern shows. Glue
+// strips (for seams where no tab fits) are packed like pieces and drawn with them.
 #pragma once
 #include <string>
 #include <vector>
@@ -35,7 +36,7 @@ struct FoldLine {
   double angleDegrees = 0;  // dihedral bend; 180 for a tab (folded flat under its neighbour)
 };
 
-enum class LabelKind { Piece, Seam, Up, Page };
+enum class LabelKind { Piece, Seam, Up, Page, GlueStrip };
 
 // Text centred on `position`, its baseline along `direction` (a unit vector in the same y-down frame).
 struct Label {
@@ -78,6 +79,24 @@ struct PatternPiece {
   Vec2 toSheet(const Vec2& pieceFramePoint) const;
 };
 
+// A loose glue strip on its sheet (see GlueStrip in tabs.h): glued under both sides of a seam that has no
+// tab there. It is printed seen from inside the lantern (its blank side goes against the pieces' blank
+// insides), so sheetPoint = R(rotation) · (x, y) + translation, without the pieces' mirror.
+struct PatternGlueStrip {
+  int seam = -1;
+  int piece = -1;          // index into the PieceSet: the piece whose edges it follows
+  std::string pieceId;
+  std::vector<int> edges;  // that piece's outline edges it lies under
+  int sheet = -1;
+  double rotation = 0;
+  Vec2 translation = Vec2::Zero();
+  Polygon2 polygon;        // sheet coordinates: the line to cut
+  Polygon2 centre;         // sheet coordinates: the seam, where the two pieces' edges meet
+  double length = 0;       // metres along the centre
+  std::vector<Label> labels;  // the seam number and "glue strip"
+  Vec2 toSheet(const Vec2& pieceFramePoint) const;
+};
+
 enum class MarkShape { Cross, Triangle };
 
 struct AlignmentMark {
@@ -112,11 +131,14 @@ struct Pattern {
   double pageWidth = 0, pageHeight = 0, pageMargin = 0;  // as printed (tiled pages may be landscape)
   int tileRows = 1, tileColumns = 1;  // pages per sheet in tiled mode
   std::vector<PatternPiece> pieces;
+  std::vector<PatternGlueStrip> glueStrips;  // packed on the sheets among the pieces
   std::vector<Page> pages;
   std::vector<std::string> buildOrder;  // piece ids, top first, each glued to one already built
   // Measures.
   int seamTabCount = 0, ringTabCount = 0, foldCount = 0;
   int droppedTabEdges = 0;  // seam edges where no tab fits on the chosen side
+  int glueStripEdges = 0;   // of those, the edges under a glue strip
+  int seamCount = 0, seamsWithTabs = 0, seamsWithGlueStripsOnly = 0, ungluedSeams = 0;
   double paperArea = 0;     // m², pieces and tabs
   std::vector<double> sheetFill;
 };

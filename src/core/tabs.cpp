@@ -506,6 +506,47 @@ std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain,
   return tabs;
 }
 
+// Glue strips along a bare stretch of seam: the stretch cut into runs like a tab's (a flat strip cannot follow
+// a seam that turns much), each run's polyline offset by the tab width to both sides with square ends
+// (Clipper's open-path offset: exact for any curve, where a mitred offset of a tight inward bend folds over).
+// A run shorter than minimumGlueStripLength is extended along its end directions to that length.
+std::vector<GlueStrip> glueStripsAlong(const Polygon2& outline, const Chain& stretch, const TabParams& params) {
+  std::vector<GlueStrip> strips;
+  for (const Run& run : chainRuns(outline, stretch, params, params.tabWidth)) {
+    if (run.points.size() < 2) continue;
+    GlueStrip strip;
+    strip.seam = stretch.seam;
+    strip.piece = stretch.piece;
+    for (int edge : run.segmentEdge) {
+      if (strip.edges.empty() || strip.edges.back() != edge) strip.edges.push_back(edge);
+    }
+    strip.centre = run.points;
+    for (std::size_t i = 1; i < run.points.size(); ++i) strip.length += (run.points[i] - run.points[i - 1]).norm();
+    if (strip.length <= 1e-9) continue;
+    Polygon2 spine = run.points;
+    if (strip.length < params.minimumGlueStripLength) {
+      const double extra = (params.minimumGlueStripLength - strip.length) / 2;
+      const Vec2 startDirection = (spine[0] - spine[1]).normalized();
+      const Vec2 endDirection = (spine[spine.size() - 1] - spine[spine.size() - 2]).normalized();
+      spine.front() += extra * startDirection;
+      spine.back() += extra * endDirection;
+    }
+    ClipperLib::ClipperOffset offset(2.0, 0.25e-4 * kClipperScale);
+    offset.AddPath(toPath(spine), ClipperLib::jtRound, ClipperLib::etOpenButt);
+    ClipperLib::Paths paths;
+    offset.Execute(paths, params.tabWidth * kClipperScale);
+    const ClipperLib::Path* largest = nullptr;
+    for (const auto& path : paths) {
+      if (!largest || std::abs(ClipperLib::Area(path)) > std::abs(ClipperLib::Area(*largest))) largest = &path;
+    }
+    if (!largest) continue;
+    strip.polygon = fromPath(*largest);
+    if (signedArea(strip.polygon) < 0) std::reverse(strip.polygon.begin(), strip.polygon.end());
+    strips.push_back(std::move(strip));
+  }
+  return strips;
+}
+
 double tabsArea(const std::vector<Candidate>& tabs) {
   double area = 0;
   for (const auto& candidate : tabs) area += signedArea(candidate.tab.polygon);
@@ -714,6 +755,11 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
   for (const auto& [seamId, chains] : chainsOfSeam) {
     result.seamIds.push_back(seamId);
     std::map<int, double> areaOnPiece;
+    struct BareStretch {
+      int piece = -1, chain = -1;
+      std::vector<int> edges;
+    };
+    std::vector<BareStretch> bare;  // stretches of the chosen sides that no tab covers
     for (const std::vector<std::vector<int>>& sides : seamSides(pieces, chains)) {
       // Both sides of this connected part of the seam are fitted, chain after chain; the better one is kept.
       int bestSide = -1, bestPiece = -1;
@@ -761,6 +807,13 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
           const bool isCovered = covered.count(edge) > 0;
           result.coveredSeamEdgeCount += isCovered ? 1 : 0;
           result.droppedEdgeCount += isCovered ? 0 : 1;
+          // Consecutive bare edges of the chain make one stretch for a glue strip.
+          if (isCovered) continue;
+          const bool continues = !bare.empty() && bare.back().piece == chain.piece && !bare.back().edges.empty() &&
+                                 bare.back().edges.back() == edge - 1 + (edge == 0 ? static_cast<int>(geometry[chain.piece].outline.size()) : 0) &&
+                                 bare.back().chain == chainIndex;
+          if (!continues) bare.push_back({chain.piece, chainIndex, {}});
+          bare.back().edges.push_back(edge);
         }
         for (Candidate& candidate : tabs) {
           placed[chain.piece].push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
@@ -778,6 +831,22 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
       if (carrier < 0 || area > areaOnPiece[carrier]) carrier = piece;
     }
     result.tabPieceOfSeam.push_back(carrier);
+    // Glue strips on the bare stretches: all of them when the seam has no tab, else the longer ones.
+    int strips = 0;
+    for (const BareStretch& stretch : bare) {
+      const Polygon2& outline = geometry[stretch.piece].outline;
+      const int count = static_cast<int>(outline.size());
+      double length = 0;
+      for (int edge : stretch.edges) length += (outline[(edge + 1) % count] - outline[edge]).norm();
+      if (carrier >= 0 && length < params.minimumBareLength) continue;
+      for (GlueStrip& strip : glueStripsAlong(outline, Chain{stretch.piece, seamId, stretch.edges}, params)) {
+        result.glueStripEdgeCount += static_cast<int>(strip.edges.size());
+        result.glueStrips.push_back(std::move(strip));
+        ++strips;
+      }
+    }
+    result.glueStripsOfSeam.push_back(strips);
+    if (carrier < 0) ++(strips > 0 ? result.glueStripSeamCount : result.ungluedSeamCount);
   }
 
   for (const Chain& chain : ringChains) {

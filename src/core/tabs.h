@@ -9,6 +9,9 @@
 // boxes and segment tests first, Clipper only where they cannot decide) and the piece's other tabs; a tab that
 // collides gets steeper ends, then is clipped by what it overlaps, then narrowed, then dropped. The side of a
 // seam that keeps more tab area carries it; ties go to the piece with fewer tabs, so tabs alternate.
+// Where no tab fits (a slit: the seam's two sides lie on one piece and touch in 2D, or a seam too short or
+// too cramped for any tab), the stretch gets a glue strip instead: a loose strip of paper twice the tab width
+// that follows the seam's shape and is glued under both sides, so every seam is glued somewhere.
 #pragma once
 #include <vector>
 
@@ -30,6 +33,10 @@ struct TabParams {
   double minimumTabWidth = 0.003; // narrower tabs are not worth gluing: the edge gets none
   double splitAngleDegrees = 30;  // a tab ends where the outline turns more sharply than this
   double maximumTabTurnDegrees = 30;  // a tab whose seam curls more than this in all is cut into shorter tabs
+  // A stretch of seam no tab covers gets a glue strip, unless it is shorter than this and its seam has tabs
+  // elsewhere (the corners the slanted tab ends leave bare; the tabs beside them hold it).
+  double minimumBareLength = 0.004;
+  double minimumGlueStripLength = 0.008;  // metres: a strip under a shorter seam is made this long (a glue patch)
 };
 
 // One tab, in its piece's own 2D frame. It hangs on a run of consecutive outline edges (a ring tab may begin
@@ -45,15 +52,32 @@ struct Tab {
   bool clipped = false;     // cut back where it would have overlapped its piece or another tab
 };
 
+// A loose strip of paper glued under both sides of a stretch of seam that has no tab, in the frame of the
+// piece whose outline it follows. `centre` is that stretch of the outline (the seam: both sides' edges butt
+// against it); `polygon` (counter-clockwise) reaches the tab width to either side of it, with square ends.
+struct GlueStrip {
+  int seam = -1;
+  int piece = -1;           // index into PieceSet::pieces: the piece whose edges `centre` runs along
+  std::vector<int> edges;   // the outline edges of that piece it lies under, in outline order
+  Polygon2 centre;
+  Polygon2 polygon;
+  double length = 0;        // metres along `centre`
+};
+
 struct TabsResult {
   std::vector<std::vector<Tab>> tabsOfPiece;  // indexed like PieceSet::pieces
+  std::vector<GlueStrip> glueStrips;
   std::vector<int> seamIds;                   // every seam id found on the outlines, ascending
   std::vector<int> tabPieceOfSeam;            // per entry of seamIds: the piece carrying its tabs (-1: none fit)
+  std::vector<int> glueStripsOfSeam;          // per entry of seamIds: how many glue strips it has
   int seamTabCount = 0;
   int ringTabCount = 0;
   int narrowedTabCount = 0;     // tabs made narrower than asked so they fit
   int clippedTabCount = 0;      // tabs cut back by what they would have overlapped
   int droppedEdgeCount = 0;     // seam edges on the chosen side that no tab covers
+  int glueStripEdgeCount = 0;   // of those, the edges a glue strip covers
+  int glueStripSeamCount = 0;   // seams glued by strips alone (no tab fitted anywhere on them)
+  int ungluedSeamCount = 0;     // seams with neither a tab nor a glue strip (expected 0)
   int coveredSeamEdgeCount = 0; // seam edges on the chosen side that a tab covers
   // m², the largest overlap of an accepted tab with its piece or another tab, as Clipper measured it where the
   // segment tests could not prove them disjoint (≈ 0)

@@ -173,6 +173,12 @@ std::string writeDxf(const Pattern& pattern) {
     for (const Label& label : piece.labels) text(out, frame, piece.sheet, label);
     for (const Polygon2& mark : piece.marks) polyline(out, "LABEL", frame, piece.sheet, mark, false);
   }
+  // Glue strips: cut out whole; the centre line (where the pieces' edges meet) is only a guide.
+  for (const PatternGlueStrip& strip : pattern.glueStrips) {
+    polyline(out, "CUT", frame, strip.sheet, strip.polygon, true);
+    polyline(out, "LABEL", frame, strip.sheet, strip.centre, false);
+    for (const Label& label : strip.labels) text(out, frame, strip.sheet, label);
+  }
   out.pair(0, "ENDSEC");
   out.pair(0, "EOF");
   return out.text;

@@ -26,6 +26,7 @@ nlohmann::json patternJson(const Pattern& pattern) {
                    {"page", {{"width", mm(pattern.pageWidth)}, {"height", mm(pattern.pageHeight)}, {"margin", mm(pattern.pageMargin)}}},
                    {"pages", static_cast<int>(pattern.pages.size())}};
   nlohmann::json pieces = nlohmann::json::array();
+  const std::vector<PatternGlueStrip>& glueStrips = pattern.glueStrips;
   for (const PatternPiece& piece : pattern.pieces) {
     nlohmann::json entry;
     entry["id"] = piece.id;
@@ -40,7 +41,17 @@ nlohmann::json patternJson(const Pattern& pattern) {
     entry["outline"] = points(piece.outlinePolygon());
     nlohmann::json tabs = nlohmann::json::array();
     for (const PlacedTab& tab : piece.tabs) {
-      tabs.push_back({{"edge", tab.outlineEdge}, {"edges", tab.edges}, {"polygon", points(tab.polygon)}, {"fold", points(tab.fold)}});
+      tabs.push_back({{"edge", tab.outlineEdge}, {"edges", tab.edges}, {"seam", tab.seam}, {"polygon", points(tab.polygon)},
+                      {"fold", points(tab.fold)}});
+    }
+    // DESIGN.md's pattern.json has no place for loose parts, so a glue strip is listed as a tab of the piece
+    // whose edges it follows, flagged "glue_strip", with its own sheet (it is packed like a piece, possibly on
+    // another sheet) and its centre line (the seam, on the strip) instead of a fold.
+    for (const PatternGlueStrip& strip : glueStrips) {
+      if (strip.piece != piece.piece) continue;
+      tabs.push_back({{"edge", strip.edges.empty() ? -1 : strip.edges.front()}, {"edges", strip.edges}, {"seam", strip.seam},
+                      {"polygon", points(strip.polygon)}, {"glue_strip", true}, {"sheet", strip.sheet + 1},
+                      {"centre", points(strip.centre)}});
     }
     entry["tabs"] = std::move(tabs);
     pieces.push_back(std::move(entry));

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 
 #include "core/units.h"
@@ -290,6 +291,25 @@ void drawGuide(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const Guide
   body("Cut out every piece with its grey tabs. Fold the dash-dot lines (and every tab) away from you, the "
        "dashed lines towards you. Glue the pieces in this order, each tab under the piece that carries the "
        "same seam number: " + order + ". Finish with the tabs along the opening, folded around the ring.");
+  if (!pattern.glueStrips.empty()) {
+    std::set<int> seams;
+    for (const PatternGlueStrip& strip : pattern.glueStrips) seams.insert(strip.seam);
+    std::string list;
+    int listed = 0;
+    for (int seam : seams) {
+      if (listed == 24) {
+        list += ", ...";
+        break;
+      }
+      list += (listed++ ? ", " : "") + std::to_string(seam);
+    }
+    body(std::to_string(pattern.glueStrips.size()) + " glue strip" + (pattern.glueStrips.size() == 1 ? "" : "s") +
+         " (grey strips labelled \"glue strip\" and a seam number: " + list +
+         "): where a seam has no tab, its two edges meet on a loose strip. Cut the strip out, glue it behind one "
+         "edge of that seam with its printed side facing into the lantern, half its width under the paper and the "
+         "dotted middle line along the edge, then butt the other edge against it on the dotted line and glue it "
+         "down.");
+  }
 
   heading("Frame");
   std::string frame;
@@ -392,6 +412,33 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
       canvas.stroke();
     }
     for (const Label& label : piece.labels) canvas.text(label.text, onPage(label.position), label.height, label.direction);
+  }
+  // Glue strips: grey all over like tabs (they are glue), cut along their outline, the seam dotted down
+  // the middle.
+  for (const PatternGlueStrip& strip : pattern.glueStrips) {
+    if (strip.sheet != page.sheet) continue;
+    Vec2 low = Vec2::Constant(1e300), high = Vec2::Constant(-1e300);
+    for (const Vec2& point : strip.polygon) {
+      low = low.cwiseMin(point);
+      high = high.cwiseMax(point);
+    }
+    if (!reaches(low, high)) continue;
+    canvas.gray(0.88);
+    canvas.path(polygonOnPage(strip.polygon), true);
+    canvas.fill();
+    canvas.gray(0);
+    canvas.width(0.45);
+    canvas.dash({});
+    canvas.path(polygonOnPage(strip.polygon), true);
+    canvas.stroke();
+    canvas.gray(0.35);
+    canvas.width(0.3);
+    canvas.dash({1, 1});
+    canvas.path(polygonOnPage(strip.centre), false);
+    canvas.stroke();
+    canvas.dash({});
+    canvas.gray(0);
+    for (const Label& label : strip.labels) canvas.text(label.text, onPage(label.position), label.height, label.direction);
   }
   // Alignment marks in the overlaps, and the overlap's inner edge on tiles that have a neighbour.
   canvas.gray(0);

@@ -73,6 +73,15 @@ std::string writeSheetSvg(const Pattern& pattern, int sheet) {
     for (const Label& text : piece.labels) addText(label, text);
     for (const Polygon2& mark : piece.marks) label += "<path fill=\"none\" d=\"" + pathData(mark, false) + "\"/>\n";
   }
+  // A glue strip is cut out whole and is glue all over (tab grey); its centre line, where the two pieces'
+  // edges meet, is a thin dotted guide in the label group.
+  for (const PatternGlueStrip& strip : pattern.glueStrips) {
+    if (strip.sheet != sheet) continue;
+    cut += "<path d=\"" + pathData(strip.polygon, true) + "\"/>\n";
+    tab += "<path d=\"" + pathData(strip.polygon, true) + "\"/>\n";
+    label += "<path fill=\"none\" stroke-width=\"0.15\" stroke-dasharray=\"0.6 0.6\" d=\"" + pathData(strip.centre, false) + "\"/>\n";
+    for (const Label& text : strip.labels) addText(label, text);
+  }
   label += "<rect fill=\"none\" stroke=\"#bbb\" x=\"0\" y=\"0\" width=\"" + mm(pattern.sheetWidth) + "\" height=\"" +
            mm(pattern.sheetHeight) + "\"/>\n";
   Label legend;
