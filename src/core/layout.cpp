@@ -252,8 +252,8 @@ void addLegend(Page& page, int pageCount, int sheetCount, const std::string& mod
                                   Vec2(right - page.scaleBarLength / 2, bottom - footerHeight * 0.62), height));
 }
 
-// A glue strip on its sheet, with its labels: the seam number on one half, "glue strip" on the other, both
-// along the strip at its middle, as large as the strip's length and width allow.
+// A glue strip on its sheet, with its labels: the seam number on one half, "glue strip" (on a short patch
+// "glue") on the other, both along the strip at its middle, as large as the strip's length and width allow.
 PatternGlueStrip placedGlueStrip(const GlueStrip& strip, const std::string& pieceId, const PackPlacement& placement,
                                  double tabWidth) {
   PatternGlueStrip placed;
@@ -286,7 +286,7 @@ PatternGlueStrip placedGlueStrip(const GlueStrip& strip, const std::string& piec
   const double room = std::max(strip.length, 0.008) * 0.85;  // a short seam's strip is made 8 mm long
   auto add = [&](const std::string& text, double largest, double side) {
     Label label;
-    label.kind = text == "glue strip" ? LabelKind::GlueStrip : LabelKind::Seam;
+    label.kind = text.rfind("glue", 0) == 0 ? LabelKind::GlueStrip : LabelKind::Seam;
     label.seam = strip.seam;
     label.text = text;
     label.height = std::min({largest, 0.55 * tabWidth, room / (0.58 * double(text.size()))});
@@ -295,7 +295,8 @@ PatternGlueStrip placedGlueStrip(const GlueStrip& strip, const std::string& piec
     placed.labels.push_back(label);
   };
   add(std::to_string(strip.seam), 0.005, -1);
-  add("glue strip", 0.0032, 1);
+  // A patch under a short seam has no room for the words at a readable size.
+  add(room < 0.6 * 0.0025 * 10 ? "glue" : "glue strip", 0.0032, 1);
   return placed;
 }
 
@@ -388,7 +389,7 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
   }
   // Glue strips go unmirrored: they are printed seen from inside the lantern.
   for (const GlueStrip& strip : tabs->glueStrips) {
-    items.push_back({"glue strip of seam " + std::to_string(strip.seam), {strip.polygon}});
+    items.push_back({"glue strip of seam " + std::to_string(strip.seam), {strip.polygon}, true});
   }
   PackParams packParams;
   packParams.usableMin = Vec2(params.sheetMargin, params.sheetMargin);

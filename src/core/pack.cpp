@@ -347,8 +347,10 @@ class Finder {
 // Quarter turns of the item's own frame and of its principal axes, and every `stepDegrees` in between for
 // items long and thin enough that a slanted placement can matter (curved gores and bands).
 // `coarseCount` says how many of the returned angles (the first ones) are quarter turns.
-std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, double stepDegrees, std::size_t& coarseCount) {
-  std::vector<double> rotations = {0, kPi / 2, kPi, 3 * kPi / 2};
+std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, double stepDegrees, std::size_t& coarseCount,
+                                       bool principalAxesOnly) {
+  std::vector<double> rotations;
+  if (!principalAxesOnly) rotations = {0, kPi / 2, kPi, 3 * kPi / 2};
   auto add = [&](double angle) {
     angle = std::fmod(angle + 4 * kPi, 2 * kPi);
     for (double existing : rotations) {
@@ -365,7 +367,11 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, do
     }
   }
   coarseCount = rotations.size();
-  if (count < 3) return rotations;
+  if (count < 3) {
+    if (rotations.empty()) rotations = {0, kPi / 2, kPi, 3 * kPi / 2};
+    coarseCount = rotations.size();
+    return rotations;
+  }
   mean /= count;
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
   for (const auto& polygon : polygons) {
@@ -376,6 +382,7 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, do
   const double alignMajorWithX = -std::atan2(major.y(), major.x());
   for (int quarter = 0; quarter < 4; ++quarter) add(alignMajorWithX + quarter * kPi / 2);
   coarseCount = rotations.size();
+  if (principalAxesOnly) return rotations;
   const double elongation = std::sqrt(std::max(solver.eigenvalues()(1), 0.0) / std::max(solver.eigenvalues()(0), 1e-30));
   if (stepDegrees > 0 && elongation > 2) {
     const int steps = std::max(4, static_cast<int>(std::lround(360 / stepDegrees)));
@@ -384,9 +391,43 @@ std::vector<double> candidateRotations(const std::vector<Polygon2>& polygons, do
   return rotations;
 }
 
-// One complete packing in the given order: every item on the first sheet that takes it, in the rotation
-// that puts it highest up there (then leftmost).
-Result<PackResult> packOnce(const std::vector<PackItem>& items, const std::vector<std::vector<Raster>>& rasters,
+// An item's rasters: the quarter turns made at once, the in-between angles only when first needed (most
+// items never need them, and they are most of the rasterizing).
+struct ItemRasters {
+  std::vector<double> rotations;
+  std::size_t coarseCount = 0;
+  std::vector<Raster> coarse, fine;
+  bool fineMade = false;
+};
+
+// Where an item goes on one sheet among the given rasters: the one that puts it highest up (then leftmost).
+bool bestOnSheet(Finder& finder, const SheetGrid& sheet, const std::vector<Raster>& rasters, int gridWidth,
+                 int gridHeight, const Raster*& bestRaster, Finder::Position& bestPosition) {
+  bestRaster = nullptr;
+  long long bestScore = 0;
+  const int freeCells = gridWidth * gridHeight - sheet.occupiedCount;
+  for (const Raster& raster : rasters) {
+    if (raster.cellCount > freeCells) continue;  // cannot fit: no scan needed
+    // A later rotation only wins by starting higher up (or as high and further left): no need to look
+    // below the best so far.
+    const int rowLimit = bestRaster ? bestPosition.row + 1 : gridHeight + 1;
+    const Finder::Position position = finder.firstFit(sheet, raster, rowLimit);
+    if (position.column < 0) continue;
+    const long long score = (long long)position.row * (gridWidth + 1) + position.column;
+    if (!bestRaster || score < bestScore) {
+      bestScore = score;
+      bestPosition = position;
+      bestRaster = &raster;
+    }
+  }
+  return bestRaster != nullptr;
+}
+
+// One complete packing in the given order: every item on the first sheet that takes it in a quarter turn
+// (of its frame or its principal axes), in the rotation that puts it highest up there; failing every open
+// sheet, the first that takes it in an in-between angle (a slanted piece is harder to cut along the sheet's
+// edge and only worth it when it saves a sheet); failing that, a new sheet.
+Result<PackResult> packOnce(const std::vector<PackItem>& items, std::vector<ItemRasters>& rasters,
                             const std::vector<double>& itemArea, const std::vector<std::size_t>& order,
                             const PackParams& params, int gridWidth, int gridHeight, int halo, const Vec2& gridOrigin) {
   const Vec2 usable = params.usableMax - params.usableMin;
@@ -395,60 +436,50 @@ Result<PackResult> packOnce(const std::vector<PackItem>& items, const std::vecto
   std::vector<SheetGrid> sheets;
   Finder finder;
   for (std::size_t index : order) {
-    bool placed = false;
-    for (std::size_t sheet = 0; sheet <= sheets.size() && !placed; ++sheet) {
-      if (sheet == sheets.size()) {
-        if (static_cast<int>(sheets.size()) >= params.maximumSheets) {
-          return cannotBuild("the pieces need more than " + std::to_string(params.maximumSheets) +
-                             " sheets; use a larger sheet or a smaller lantern");
+    ItemRasters& item = rasters[index];
+    auto fine = [&]() -> const std::vector<Raster>& {
+      if (!item.fineMade) {
+        for (std::size_t option = item.coarseCount; option < item.rotations.size(); ++option) {
+          item.fine.push_back(rasterize(items[index].polygons, item.rotations[option], halo, params.cellSize));
+          item.fine.back().fine = true;
         }
-        sheets.emplace_back(gridWidth, gridHeight);
+        item.fineMade = true;
       }
-      int bestRaster = -1;
-      Finder::Position bestPosition;
-      long long bestScore = 0;
-      const int freeCells = gridWidth * gridHeight - sheets[sheet].occupiedCount;
-      // Quarter turns (of the item and of its principal axes) first; in-between angles only where none of
-      // those fits this sheet: a slanted piece is harder to cut along the sheet's edge and only worth it
-      // when it saves a sheet.
-      for (std::size_t option = 0; option < 2 * rasters[index].size(); ++option) {
-        const bool finePass = option >= rasters[index].size();
-        if (finePass && bestRaster >= 0) break;
-        const Raster& raster = rasters[index][option % rasters[index].size()];
-        if (raster.fine != finePass) continue;
-        if (raster.cellCount > freeCells) continue;  // cannot fit: no scan needed
-        // A later rotation only wins by starting higher up (or as high and further left): no need to look
-        // below the best so far.
-        const int rowLimit = bestRaster >= 0 ? bestPosition.row + 1 : gridHeight + 1;
-        const Finder::Position position = finder.firstFit(sheets[sheet], raster, rowLimit);
-        if (position.column < 0) continue;
-        const long long score = (long long)position.row * (gridWidth + 1) + position.column;
-        if (bestRaster < 0 || score < bestScore) {
-          bestScore = score;
-          bestPosition = position;
-          bestRaster = static_cast<int>(option % rasters[index].size());
-        }
+      return item.fine;
+    };
+    const Raster* raster = nullptr;
+    Finder::Position position;
+    std::size_t sheet = 0;
+    for (int pass = 0; pass < 2 && !raster; ++pass) {
+      if (pass == 1 && item.rotations.size() == item.coarseCount) break;
+      const std::vector<Raster>& options = pass == 0 ? item.coarse : fine();
+      for (sheet = 0; sheet < sheets.size(); ++sheet) {
+        if (bestOnSheet(finder, sheets[sheet], options, gridWidth, gridHeight, raster, position)) break;
       }
-      if (bestRaster < 0) {
-        if (sheets[sheet].occupiedCount == 0) {
-          const Raster& upright = rasters[index][0];
-          return cannotBuild("piece " + items[index].name + " (" +
-                             millimetreText((upright.width - 2 * halo) * params.cellSize) + " × " +
-                             millimetreText((upright.height - 2 * halo) * params.cellSize) +
-                             " mm with its tabs) does not fit the sheet's usable " + millimetreText(usable.x()) +
-                             " × " + millimetreText(usable.y()) +
-                             " mm in any rotation; use a larger sheet or more, smaller pieces");
-        }
-        continue;
-      }
-      const Raster& raster = rasters[index][bestRaster];
-      sheets[sheet].place(raster, bestPosition.column, bestPosition.row);
-      PackPlacement& placement = result.placements[index];
-      placement.sheet = static_cast<int>(sheet);
-      placement.rotation = raster.rotation;
-      placement.translation = gridOrigin + Vec2(bestPosition.column, bestPosition.row) * params.cellSize - raster.origin;
-      placed = true;
     }
+    if (!raster) {
+      if (static_cast<int>(sheets.size()) >= params.maximumSheets) {
+        return cannotBuild("the pieces need more than " + std::to_string(params.maximumSheets) +
+                           " sheets; use a larger sheet or a smaller lantern");
+      }
+      sheets.emplace_back(gridWidth, gridHeight);
+      sheet = sheets.size() - 1;
+      if (!bestOnSheet(finder, sheets[sheet], item.coarse, gridWidth, gridHeight, raster, position) &&
+          !bestOnSheet(finder, sheets[sheet], fine(), gridWidth, gridHeight, raster, position)) {
+        const Raster& upright = item.coarse[0];
+        return cannotBuild("piece " + items[index].name + " (" +
+                           millimetreText((upright.width - 2 * halo) * params.cellSize) + " × " +
+                           millimetreText((upright.height - 2 * halo) * params.cellSize) +
+                           " mm with its tabs) does not fit the sheet's usable " + millimetreText(usable.x()) +
+                           " × " + millimetreText(usable.y()) +
+                           " mm in any rotation; use a larger sheet or more, smaller pieces");
+      }
+    }
+    sheets[sheet].place(*raster, position.column, position.row);
+    PackPlacement& placement = result.placements[index];
+    placement.sheet = static_cast<int>(sheet);
+    placement.rotation = raster->rotation;
+    placement.translation = gridOrigin + Vec2(position.column, position.row) * params.cellSize - raster->origin;
   }
   result.sheetCount = static_cast<int>(sheets.size());
   result.sheetFill.assign(sheets.size(), 0);
@@ -479,15 +510,15 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
   const int gridHeight = static_cast<int>(std::floor(usable.y() / params.cellSize + 1e-9)) + 2 * halo;
   const Vec2 gridOrigin = params.usableMin - Vec2::Constant(halo * params.cellSize);
 
-  std::vector<std::vector<Raster>> rasters(items.size());
+  std::vector<ItemRasters> rasters(items.size());
   std::vector<double> itemArea(items.size(), 0), boxArea(items.size(), 1e300);
   for (std::size_t index = 0; index < items.size(); ++index) {
-    std::size_t coarseCount = 0;
-    const std::vector<double> rotations = candidateRotations(items[index].polygons, params.rotationStepDegrees, coarseCount);
-    for (std::size_t option = 0; option < rotations.size(); ++option) {
-      rasters[index].push_back(rasterize(items[index].polygons, rotations[option], halo, params.cellSize));
-      rasters[index].back().fine = option >= coarseCount;
-      boxArea[index] = std::min(boxArea[index], double(rasters[index].back().width) * rasters[index].back().height);
+    ItemRasters& item = rasters[index];
+    item.rotations = candidateRotations(items[index].polygons, params.rotationStepDegrees, item.coarseCount,
+                                        items[index].principalAxesOnly);
+    for (std::size_t option = 0; option < item.coarseCount; ++option) {
+      item.coarse.push_back(rasterize(items[index].polygons, item.rotations[option], halo, params.cellSize));
+      boxArea[index] = std::min(boxArea[index], double(item.coarse.back().width) * item.coarse.back().height);
     }
     for (const auto& polygon : items[index].polygons) itemArea[index] += std::abs(signedArea(polygon));
   }

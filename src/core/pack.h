@@ -30,6 +30,8 @@ struct PackParams {
 struct PackItem {
   std::string name;                 // for error messages ("piece A3 ...")
   std::vector<Polygon2> polygons;   // counter-clockwise in the frame they are given in
+  // Only the quarter turns of the principal axes: for simple strips, whose own frame means nothing.
+  bool principalAxesOnly = false;
 };
 
 // sheetPoint = R(rotation) · itemPoint + translation.

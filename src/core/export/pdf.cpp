@@ -304,7 +304,7 @@ void drawGuide(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const Guide
       list += (listed++ ? ", " : "") + std::to_string(seam);
     }
     body(std::to_string(pattern.glueStrips.size()) + " glue strip" + (pattern.glueStrips.size() == 1 ? "" : "s") +
-         " (grey strips labelled \"glue strip\" and a seam number: " + list +
+         " (grey strips labelled \"glue strip\" or \"glue\" and a seam number: " + list +
          "): where a seam has no tab, its two edges meet on a loose strip. Cut the strip out, glue it behind one "
          "edge of that seam with its printed side facing into the lantern, half its width under the paper and the "
          "dotted middle line along the edge, then butt the other edge against it on the dotted line and glue it "
