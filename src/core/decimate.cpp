@@ -140,6 +140,69 @@ class EdgeHeap {
   std::vector<int> slot_;  // per edge: its index in entries_, or −1
 };
 
+// The faces around each vertex in one pool: vertex v's are pool_[start_[v], start_[v] + count_[v]), with room
+// up to capacity_[v]. A list that would outgrow its room moves to the end of the pool with twice the room.
+// One allocation instead of one per vertex, and a list is one cache line away from the next vertex's.
+class VertexFaces {
+ public:
+  struct Span {
+    const int* first;
+    const int* last;
+    const int* begin() const { return first; }
+    const int* end() const { return last; }
+  };
+  void build(int vertexCount, const std::vector<Triangle>& triangles) {
+    count_.assign(vertexCount, 0);
+    for (const Triangle& t : triangles)
+      for (int v : t) ++count_[v];
+    start_.resize(vertexCount);
+    capacity_.resize(vertexCount);
+    size_t total = 0;
+    for (int v = 0; v < vertexCount; ++v) {
+      start_[v] = total;
+      capacity_[v] = count_[v] + 4;  // a collapse into v brings the other end's faces
+      total += capacity_[v];
+    }
+    pool_.assign(total, -1);
+    pool_.reserve(total + total / 4);
+    std::fill(count_.begin(), count_.end(), 0);
+    for (size_t t = 0; t < triangles.size(); ++t)
+      for (int v : triangles[t]) pool_[start_[v] + count_[v]++] = static_cast<int>(t);
+  }
+  Span operator[](int v) const {
+    const int* first = pool_.data() + start_[v];
+    return {first, first + count_[v]};
+  }
+  bool empty(int v) const { return count_[v] == 0; }
+  int size(int v) const { return count_[v]; }
+  // Makes room for `extra` more faces at v, so that adding them moves no list (and no span taken after).
+  void reserve(int v, int extra) {
+    if (count_[v] + extra <= capacity_[v]) return;
+    const int capacity = 2 * (count_[v] + extra);
+    const size_t start = pool_.size();
+    pool_.resize(start + capacity, -1);
+    std::copy(pool_.begin() + start_[v], pool_.begin() + start_[v] + count_[v], pool_.begin() + start);
+    start_[v] = start;
+    capacity_[v] = capacity;
+  }
+  void add(int v, int t) { pool_[start_[v] + count_[v]++] = t; }  // after reserve
+  // The order of a list does not matter (every use is a set operation), so the last takes the place.
+  void erase(int v, int t) {
+    int* first = pool_.data() + start_[v];
+    int* last = first + count_[v];
+    int* where = std::find(first, last, t);
+    if (where == last) return;
+    *where = *(last - 1);
+    --count_[v];
+  }
+  void clear(int v) { count_[v] = 0; }
+
+ private:
+  std::vector<int> pool_;
+  std::vector<size_t> start_;
+  std::vector<int> count_, capacity_;
+};
+
 class Decimator {
  public:
   Decimator(const Mesh& mesh, const DecimateParams& params) : params_(params) {
@@ -150,12 +213,9 @@ class Decimator {
   // Builds adjacency, edges, boundary flags and quadrics; false (with the count) when an edge has more than two
   // faces.
   bool setUp(int& nonManifoldEdges) {
-    const int vertexCount = static_cast<int>(positions_.size());
+    const int vertexCount = static_cast<int>(vertices_.size());
     const int triangleCount = static_cast<int>(triangles_.size());
-    vertexTriangles_.assign(vertexCount, {});
-    for (auto& list : vertexTriangles_) list.reserve(8);
-    for (int t = 0; t < triangleCount; ++t)
-      for (int v : triangles_[t]) vertexTriangles_[v].push_back(t);
+    vertexTriangles_.build(vertexCount, triangles_);
     // An edge is on the boundary when one face uses it, and breaks the manifold when more than two do.
     // Each side of each face gets its edge's index: the first face to reach an edge names it for the others.
     locked_.assign(vertexCount, 0);
@@ -188,16 +248,16 @@ class Decimator {
     alive_.assign(triangleCount, 1);
     liveTriangles_ = triangleCount;
     mark_.assign(vertexCount, 0);
-    quadrics_.assign(vertexCount, Quadric());
+    for (VertexRecord& record : vertices_) record.quadric = Quadric();
     for (const Triangle& t : triangles_) {
-      const Vec3 &p = positions_[t[0]], &q = positions_[t[1]], &r = positions_[t[2]];
+      const Vec3 &p = vertices_[t[0]].position, &q = vertices_[t[1]].position, &r = vertices_[t[2]].position;
       Vec3 normal = (q - p).cross(r - p);
       double doubleArea = normal.norm();
       if (!(doubleArea > 0)) continue;
       normal /= doubleArea;
       // Area-weighted, so a big face pulls harder than a sliver.
       Quadric plane = Quadric::plane(normal, -normal.dot(p), 0.5 * doubleArea);
-      for (int v : t) quadrics_[v] += plane;
+      for (int v : t) vertices_[v].quadric += plane;
     }
     heap_.reset(static_cast<int>(edgeEnds_.size()));
     return true;
@@ -262,10 +322,10 @@ class Decimator {
     }
     std::sort(order.begin(), order.end());
     std::vector<int> newIndex(vertexCount);
-    positions_.resize(vertexCount);
+    vertices_.resize(vertexCount);
     for (int i = 0; i < vertexCount; ++i) {
       newIndex[order[i].second] = i;
-      positions_[i] = mesh.positions[order[i].second];
+      vertices_[i].position = mesh.positions[order[i].second];
     }
     // Triangles by their smallest vertex, with a counting sort (a comparison sort of 100k triangles cost as much
     // as a tenth of the decimation); each rotated so that vertex comes first: the same triangle, the same
@@ -306,9 +366,9 @@ class Decimator {
     if (locked_[first] && locked_[second]) return false;
     int keep = first, remove = second;
     if (locked_[second]) std::swap(keep, remove);
-    Quadric sum = quadrics_[keep];
-    sum += quadrics_[remove];
-    const Vec3 &p = positions_[keep], &q = positions_[remove];
+    Quadric sum = vertices_[keep].quadric;
+    sum += vertices_[remove].quadric;
+    const Vec3 &p = vertices_[keep].position, &q = vertices_[remove].position;
     Vec3 best = p;
     double bestCost = 0;
     if (locked_[keep]) {
@@ -342,6 +402,7 @@ class Decimator {
     keys.reserve(edgeEnds_.size());
     for (size_t e = 0; e < edgeEnds_.size(); ++e) {
       if (!edgeAlive_[e]) continue;
+      if (e + 8 < edgeEnds_.size()) prefetchVertex(edgeEnds_[e + 8][1]);  // the first end is near in order
       Collapse collapse;
       if (candidate(edgeEnds_[e][0], edgeEnds_[e][1], collapse)) keys.push_back({collapse.cost, static_cast<int>(e)});
     }
@@ -350,8 +411,12 @@ class Decimator {
 
   // After a collapse into `vertex`, its edges have new costs (its quadric and position changed); no other
   // edge's cost depends on them.
+  // The neighbours are gathered first and their quadrics and positions prefetched: the collapses jump
+  // around the mesh, so each neighbour's data is a cache miss, and fetched one candidate at a time those
+  // misses were half of a candidate's time.
   void updateEdgesOf(int vertex) {
     ++markRound_;
+    neighbours_.clear();
     for (int t : vertexTriangles_[vertex]) {
       const Triangle& tri = triangles_[t];
       for (int k = 0; k < 3; ++k) {
@@ -360,12 +425,23 @@ class Decimator {
         int other = a == vertex ? b : a;
         if (mark_[other] == markRound_) continue;  // each edge is on two of the vertex's faces
         mark_[other] = markRound_;
-        const int edge = triangleEdges_[t][k];
-        Collapse collapse;
-        if (candidate(vertex, other, collapse)) heap_.set(edge, collapse.cost);
-        else heap_.erase(edge);
+        neighbours_.push_back({other, triangleEdges_[t][k]});
+        prefetchVertex(other);
       }
     }
+    for (const auto& [other, edge] : neighbours_) {
+      Collapse collapse;
+      if (candidate(vertex, other, collapse)) heap_.set(edge, collapse.cost);
+      else heap_.erase(edge);
+    }
+  }
+
+  void prefetchVertex(int v) const {
+#if defined(__GNUC__) || defined(__clang__)
+    const char* record = reinterpret_cast<const char*>(&vertices_[v]);
+    __builtin_prefetch(record);
+    __builtin_prefetch(record + 64);
+#endif
   }
 
   // 0 when the collapse was made; 1 refused by the link condition; 2 refused by the normal guard.
@@ -401,7 +477,7 @@ class Decimator {
       if (std::count(tri.begin(), tri.end(), keep) && std::count(tri.begin(), tri.end(), remove)) return false;
       Vec3 corners[3], moved[3];
       for (int k = 0; k < 3; ++k) {
-        corners[k] = positions_[tri[k]];
+        corners[k] = vertices_[tri[k]].position;
         moved[k] = (tri[k] == keep || tri[k] == remove) ? position : corners[k];
       }
       Vec3 before = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
@@ -444,37 +520,36 @@ class Decimator {
         if (ends[1] == remove) ends[1] = keep;
       }
 
-    // Collapse: the edge's faces go, the rest of `remove`'s faces take `keep` instead.
+    // Collapse: the edge's faces go, the rest of `remove`'s faces take `keep` instead (the faces go first,
+    // so that keep's list never holds more than it will keep).
     for (int t : vertexTriangles_[remove]) {
-      Triangle& tri = triangles_[t];
-      bool shared = tri[0] == keep || tri[1] == keep || tri[2] == keep;
-      if (shared) {
-        alive_[t] = 0;
-        --liveTriangles_;
-        for (int v : tri)
-          if (v != remove) {
-            auto& list = vertexTriangles_[v];
-            list.erase(std::find(list.begin(), list.end(), t));
-          }
-      } else {
-        for (int& v : tri)
-          if (v == remove) v = keep;
-        vertexTriangles_[keep].push_back(t);
-      }
+      const Triangle& tri = triangles_[t];
+      if (tri[0] != keep && tri[1] != keep && tri[2] != keep) continue;
+      alive_[t] = 0;
+      --liveTriangles_;
+      for (int v : tri)
+        if (v != remove) vertexTriangles_.erase(v, t);
     }
-    vertexTriangles_[remove].clear();
-    positions_[keep] = position;
-    quadrics_[keep] += quadrics_[remove];
+    vertexTriangles_.reserve(keep, vertexTriangles_.size(remove) - sharedFaces);
+    for (int t : vertexTriangles_[remove]) {
+      if (!alive_[t]) continue;
+      for (int& v : triangles_[t])
+        if (v == remove) v = keep;
+      vertexTriangles_.add(keep, t);
+    }
+    vertexTriangles_.clear(remove);
+    vertices_[keep].position = position;
+    vertices_[keep].quadric += vertices_[remove].quadric;
     return 0;
   }
 
   Mesh compacted() const {
     Mesh mesh;
-    std::vector<int> newIndex(positions_.size(), -1);
-    for (size_t v = 0; v < positions_.size(); ++v)
-      if (!vertexTriangles_[v].empty()) {
+    std::vector<int> newIndex(vertices_.size(), -1);
+    for (size_t v = 0; v < vertices_.size(); ++v)
+      if (!vertexTriangles_.empty(static_cast<int>(v))) {
         newIndex[v] = static_cast<int>(mesh.positions.size());
-        mesh.positions.push_back(positions_[v]);
+        mesh.positions.push_back(vertices_[v].position);
       }
     mesh.triangles.reserve(liveTriangles_);
     for (size_t t = 0; t < triangles_.size(); ++t)
@@ -485,17 +560,23 @@ class Decimator {
     return mesh;
   }
 
-  std::vector<Vec3> positions_;
+  // A vertex's quadric and position side by side in two cache lines: every candidate reads both for a
+  // neighbour whose data is not in cache.
+  struct alignas(64) VertexRecord {
+    Quadric quadric;
+    Vec3 position;
+  };
+  std::vector<VertexRecord> vertices_;
   std::vector<Triangle> triangles_;
   DecimateParams params_;
   double cosineLimit_ = 0.5;
   std::vector<char> locked_, alive_, edgeAlive_;
-  std::vector<std::vector<int>> vertexTriangles_;
+  VertexFaces vertexTriangles_;
   std::vector<std::array<int, 3>> triangleEdges_;  // per face: the edge of side (t[k], t[k+1])
   std::vector<std::array<int, 2>> edgeEnds_;
   std::vector<unsigned> mark_;
+  std::vector<std::pair<int, int>> neighbours_;     // (vertex, edge) around the vertex just collapsed into
   unsigned markRound_ = 0;
-  std::vector<Quadric> quadrics_;
   int liveTriangles_ = 0;
   EdgeHeap heap_;
 };
