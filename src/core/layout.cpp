@@ -111,12 +111,16 @@ std::vector<OutlineChain> seamChains(const Piece& piece) {
   return chains;
 }
 
-// Seam number labels, in the piece frame, just inside each chain: per chain the places worth trying, best
-// first (the middle by arc length, then further along either way, then smaller), so the caller can take the
-// first that stays clear of the labels already on the piece (on a narrow strip the numbers of its two long
-// sides and its id otherwise print over each other).
-std::vector<std::vector<Label>> seamLabelChoices(const Piece& piece, const Polygon2& outline) {
-  std::vector<std::vector<Label>> choices;
+// Whether two labels' boxes overlap (defined below).
+bool labelsCollide(const Label& first, const Label& second);
+
+// Seam number labels, just inside each chain, appended to `labels` (sheet coordinates): per chain the places
+// worth trying, best first (the middle by arc length, then further along either way, then smaller), the first
+// that stays clear of the labels already on the piece (on a narrow strip the numbers of its two long sides
+// and its id otherwise print over each other). A place is worked out (shrunk to fit a narrow piece) only
+// when the ones before it collide: most chains take the first. `toSheet` maps a piece-frame label.
+template <class ToSheet>
+void addSeamLabels(const Piece& piece, const Polygon2& outline, const ToSheet& toSheet, std::vector<Label>& labels) {
   const int count = static_cast<int>(outline.size());
   for (const OutlineChain& chain : seamChains(piece)) {
     double total = 0;
@@ -136,9 +140,11 @@ std::vector<std::vector<Label>> seamLabelChoices(const Piece& piece, const Polyg
       }
       return outline[chain.edges.front()];
     };
-    choices.emplace_back();
+    Label first;
+    bool placed = false;
     for (double scale : {1.0, 0.7}) {
       for (double fraction : {0.5, 0.3, 0.7, 0.15, 0.85}) {
+        if (placed) break;
         Vec2 along;
         const Vec2 at = pointAt(total * fraction, along);
         const Vec2 inward(-along.y(), along.x());
@@ -154,11 +160,16 @@ std::vector<std::vector<Label>> seamLabelChoices(const Piece& piece, const Polyg
           label.height *= 0.8;
           label.position = at + inward * (0.0015 + label.height / 2);
         }
-        choices.back().push_back(label);
+        label = toSheet(label);
+        if (scale == 1.0 && fraction == 0.5) first = label;
+        if (std::none_of(labels.begin(), labels.end(), [&](const Label& other) { return labelsCollide(label, other); })) {
+          labels.push_back(label);
+          placed = true;
+        }
       }
     }
+    if (!placed) labels.push_back(first);
   }
-  return choices;
 }
 
 // Whether two labels' boxes (text width by about the cap height, with a little room) overlap: separating
@@ -483,24 +494,11 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
     if (!hasUp) idLabel.direction = Vec2(1, 0);
     placed.labels.push_back(idLabel);
     // Seam numbers, each at the first of its places that stays clear of the labels before it.
-    for (const std::vector<Label>& choices : seamLabelChoices(piece, outline)) {
-      std::vector<Label> onSheet;
-      for (Label label : choices) {
-        label.position = placed.toSheet(label.position);
-        label.direction = readable(directionToSheet(label.direction, placed.rotation));
-        onSheet.push_back(label);
-      }
-      const Label* chosen = &onSheet.front();
-      for (const Label& label : onSheet) {
-        const bool clear = std::none_of(placed.labels.begin(), placed.labels.end(),
-                                        [&](const Label& other) { return labelsCollide(label, other); });
-        if (clear) {
-          chosen = &label;
-          break;
-        }
-      }
-      placed.labels.push_back(*chosen);
-    }
+    addSeamLabels(piece, outline, [&](Label label) {
+      label.position = placed.toSheet(label.position);
+      label.direction = readable(directionToSheet(label.direction, placed.rotation));
+      return label;
+    }, placed.labels);
     if (hasUp) {
       const double arrowLength = std::clamp(room * 0.8, 0.004, 0.02);
       for (double side : {1.0, -1.0}) {

@@ -48,7 +48,10 @@ struct Raster {
 // Per row band [y0, y1] a polygon covers at most its cross-sections at y0 and y1 plus the x extent of its
 // edges inside the band (a point inside either sees the polygon to the band's top or bottom, or the boundary
 // on its way): the union of those is a conservative cover, found from each edge's own rows only.
+void finishRaster(Raster& raster);
+
 Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int halo, double cellSize) {
+  using Bits = std::uint64_t;
   Raster raster;
   raster.rotation = rotation;
   const double cosine = std::cos(rotation), sine = std::sin(rotation);
@@ -75,22 +78,30 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
   const int innerHeight = std::max(1, static_cast<int>(std::ceil((maxY - minY) / cellSize - 1e-9)));
   raster.width = innerWidth + 2 * halo;
   raster.height = innerHeight + 2 * halo;
-  const int height = raster.height;
-  auto column = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - raster.origin.x()) / cellSize)), 0, raster.width - 1); };
-  const double top = raster.origin.y();
-  struct RowSpan {
-    int row, first, last;
-    bool operator<(const RowSpan& other) const {
-      return row != other.row ? row < other.row : (first != other.first ? first < other.first : last < other.last);
+  const int height = raster.height, width = raster.width;
+  // The cover is drawn into a bitmap (rows of 64-bit words): ranges are set word by word, the dilation is
+  // shifts and ors, and the spans are read off at the end; no sorting of spans.
+  const int words = (width + 63) / 64;
+  std::vector<Bits> bits(std::size_t(height) * words, 0);
+  auto setRange = [&](int row, int first, int last) {  // cells first … last, inclusive
+    Bits* target = &bits[std::size_t(row) * words];
+    const int firstWord = first >> 6, lastWord = last >> 6;
+    const Bits firstMask = ~Bits(0) << (first & 63), lastMask = ~Bits(0) >> (63 - (last & 63));
+    if (firstWord == lastWord) {
+      target[firstWord] |= firstMask & lastMask;
+      return;
     }
+    target[firstWord] |= firstMask;
+    for (int word = firstWord + 1; word < lastWord; ++word) target[word] = ~Bits(0);
+    target[lastWord] |= lastMask;
   };
-  std::vector<RowSpan> cover;
-  struct Crossing {
-    int boundary;
-    double x;
-    bool operator<(const Crossing& other) const { return boundary != other.boundary ? boundary < other.boundary : x < other.x; }
-  };
-  std::vector<Crossing> crossings;
+  auto column = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - raster.origin.x()) / cellSize)), 0, width - 1); };
+  const double top = raster.origin.y();
+  // Crossings of the row boundaries y = top + k·cell, bucketed by boundary (a counting sort: each bucket
+  // holds a few crossings, sorted by x on their own).
+  std::vector<std::pair<int, double>> crossings;
+  std::vector<int> bucketStart(height + 2, 0);
+  std::vector<double> sorted;
   std::size_t polygonBegin = 0;
   for (std::size_t end : polygonEnd) {
     crossings.clear();
@@ -111,76 +122,96 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
           x0 = a.x() + t0 * (b.x() - a.x());
           x1 = a.x() + t1 * (b.x() - a.x());
         }
-        cover.push_back({row, column(std::min(x0, x1)), column(std::max(x0, x1))});
+        setRange(row, column(std::min(x0, x1)), column(std::max(x0, x1)));
       }
-      // Crossings of the row boundaries y = top + k·cell (half-open, so a vertex on a boundary counts once).
+      // Half-open, so a vertex on a boundary counts once.
       if (high > low) {
         const int firstBoundary = static_cast<int>(std::ceil((low - top) / cellSize));
         for (int boundary = std::max(firstBoundary, 0); boundary <= height; ++boundary) {
           const double y = top + boundary * cellSize;
           if (y >= high) break;
           if (y < low) continue;
-          crossings.push_back({boundary, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x())});
+          crossings.emplace_back(boundary, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
         }
       }
     }
+    std::fill(bucketStart.begin(), bucketStart.end(), 0);
+    for (const auto& crossing : crossings) ++bucketStart[crossing.first + 1];
+    for (int boundary = 0; boundary <= height; ++boundary) bucketStart[boundary + 1] += bucketStart[boundary];
+    sorted.resize(crossings.size());
+    {
+      std::vector<int> next(bucketStart.begin(), bucketStart.end() - 1);
+      for (const auto& crossing : crossings) sorted[next[crossing.first]++] = crossing.second;
+    }
     // Between pairs of crossings of one boundary the polygon is inside: the band above and the one below
     // both hold that cross-section.
-    std::sort(crossings.begin(), crossings.end());
-    for (std::size_t i = 0; i < crossings.size();) {
-      std::size_t j = i;
-      while (j < crossings.size() && crossings[j].boundary == crossings[i].boundary) ++j;
-      const int boundary = crossings[i].boundary;
-      for (std::size_t k = i; k + 1 < j; k += 2) {
-        const int first = column(crossings[k].x), last = column(crossings[k + 1].x);
-        if (boundary < height) cover.push_back({boundary, first, last});
-        if (boundary > 0) cover.push_back({boundary - 1, first, last});
+    for (int boundary = 0; boundary <= height; ++boundary) {
+      const int from = bucketStart[boundary], to = bucketStart[boundary + 1];
+      if (to - from < 2) continue;
+      std::sort(sorted.begin() + from, sorted.begin() + to);
+      for (int k = from; k + 1 < to; k += 2) {
+        const int first = column(sorted[k]), last = column(sorted[k + 1]);
+        if (boundary < height) setRange(boundary, first, last);
+        if (boundary > 0) setRange(boundary - 1, first, last);
       }
-      i = j;
     }
     polygonBegin = end;
   }
-  // Bucket the cover by row (a counting sort: rows are few), and merge each row's spans.
-  auto mergeInPlace = [](std::vector<Span>& spans, std::size_t from) {
-    std::sort(spans.begin() + from, spans.end());
-    std::size_t kept = from;
-    for (std::size_t i = from + 1; i < spans.size(); ++i) {
-      if (spans[i].first <= spans[kept].second + 1) {
-        spans[kept].second = std::max(spans[kept].second, spans[i].second);
-      } else {
-        spans[++kept] = spans[i];
+  // Square dilation by `halo` cells: sideways by shifts within each row, then each row takes the rows within
+  // `halo` of it.
+  const Bits lastWordMask = (width & 63) ? (Bits(1) << (width & 63)) - 1 : ~Bits(0);
+  for (int step = 0; step < halo; ++step) {
+    for (int row = 0; row < height; ++row) {
+      Bits* line = &bits[std::size_t(row) * words];
+      Bits carryLeft = 0;
+      for (int word = 0; word < words; ++word) {
+        const Bits value = line[word];
+        const Bits fromRight = word + 1 < words ? line[word + 1] << 63 : 0;
+        line[word] = value | (value << 1) | carryLeft | (value >> 1) | fromRight;
+        carryLeft = value >> 63;
       }
+      line[words - 1] &= lastWordMask;
     }
-    if (spans.size() > from) spans.resize(kept + 1);
-  };
-  std::vector<int> start(height + 1, 0);
-  for (const RowSpan& span : cover) ++start[span.row + 1];
-  for (int row = 0; row < height; ++row) start[row + 1] += start[row];
-  std::vector<Span> byRow(cover.size());
-  {
-    std::vector<int> next(start.begin(), start.end() - 1);
-    for (const RowSpan& span : cover) byRow[next[span.row]++] = Span(span.first, span.last);
   }
-  std::vector<Span> merged;
-  std::vector<int> mergedStart(height + 1, 0);
+  std::vector<Bits> dilated(bits.size(), 0);
   for (int row = 0; row < height; ++row) {
-    const std::size_t from = merged.size();
-    merged.insert(merged.end(), byRow.begin() + start[row], byRow.begin() + start[row + 1]);
-    mergeInPlace(merged, from);
-    mergedStart[row + 1] = static_cast<int>(merged.size());
+    Bits* out = &dilated[std::size_t(row) * words];
+    for (int other = std::max(0, row - halo); other <= std::min(height - 1, row + halo); ++other) {
+      const Bits* line = &bits[std::size_t(other) * words];
+      for (int word = 0; word < words; ++word) out[word] |= line[word];
+    }
   }
-  // Square dilation by `halo` cells: each row takes the spans of the rows within `halo`, grown sideways.
   raster.rowStart.assign(height + 1, 0);
   for (int row = 0; row < height; ++row) {
-    const std::size_t from = raster.spans.size();
-    for (int other = std::max(0, row - halo); other <= std::min(height - 1, row + halo); ++other) {
-      for (int i = mergedStart[other]; i < mergedStart[other + 1]; ++i) {
-        raster.spans.emplace_back(std::max(0, merged[i].first - halo), std::min(raster.width - 1, merged[i].second + halo));
-      }
+    const Bits* line = &dilated[std::size_t(row) * words];
+    int cell = 0;
+    while (cell < width) {
+      // The next set bit from `cell`, then the next clear one.
+      int word = cell >> 6;
+      Bits value = line[word] & (~Bits(0) << (cell & 63));
+      while (!value && ++word < words) value = line[word];
+      if (!value) break;
+      const int first = word * 64 + __builtin_ctzll(value);
+      word = first >> 6;
+      Bits clear = ~line[word] & (~Bits(0) << (first & 63));
+      while (!clear && ++word < words) clear = ~line[word];
+      const int past = clear ? std::min(width, word * 64 + __builtin_ctzll(clear)) : width;
+      raster.spans.emplace_back(first, past - 1);
+      cell = past;
     }
-    mergeInPlace(raster.spans, from);
     raster.rowStart[row + 1] = static_cast<int>(raster.spans.size());
   }
+  finishRaster(raster);
+  return raster;
+}
+
+// The measures and probe orders a raster's search uses, from its spans.
+void finishRaster(Raster& raster) {
+  const int height = raster.height;
+  raster.cellCount = 0;
+  raster.widestRow = raster.widestSpan = 0;
+  raster.screeningRows.clear();
+  raster.probeOrder.clear();
   std::vector<int> widestOfRow(height, 0);
   for (int row = 0; row < height; ++row) {
     for (const auto& [first, last] : raster.row(row)) {
@@ -211,7 +242,41 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
   for (int step = 1 << 14; step >= 1; step /= 2) {
     for (int row = step / 2; row < height; row += step) take(row);
   }
-  return raster;
+}
+
+// The raster of the same polygons turned a quarter turn further (p → (−y, x)), from the raster's cells
+// instead of the polygons: cell (column i, row j) becomes (column H − 1 − j, row i). The cells cover the turned
+// polygons exactly as the originals covered them (the grid is the original one turned), so the cover stays
+// conservative; it is a transposition of the cells, much cheaper than rasterizing a long outline again.
+Raster quarterTurned(const Raster& raster, double cellSize) {
+  Raster turned;
+  turned.rotation = std::fmod(raster.rotation + kPi / 2, 2 * kPi);
+  turned.width = raster.height;
+  turned.height = raster.width;
+  turned.origin = Vec2(-(raster.origin.y() + raster.height * cellSize), raster.origin.x());
+  // Column runs of the original are the new rows: per original column i (new row i), the rows j it covers
+  // map to new columns H − 1 − j, walked from the bottom row up so the spans come out ascending.
+  std::vector<std::vector<Span>> rows(turned.height);
+  for (int j = raster.height - 1; j >= 0; --j) {
+    const int column = raster.height - 1 - j;
+    for (const auto& [first, last] : raster.row(j)) {
+      for (int i = first; i <= last; ++i) {
+        std::vector<Span>& row = rows[i];
+        if (!row.empty() && row.back().second == column - 1) {
+          row.back().second = column;
+        } else {
+          row.emplace_back(column, column);
+        }
+      }
+    }
+  }
+  turned.rowStart.assign(turned.height + 1, 0);
+  for (int row = 0; row < turned.height; ++row) {
+    turned.spans.insert(turned.spans.end(), rows[row].begin(), rows[row].end());
+    turned.rowStart[row + 1] = static_cast<int>(turned.spans.size());
+  }
+  finishRaster(turned);
+  return turned;
 }
 
 // Bit rows: bit (x mod 64) of word (x / 64) is cell x.
@@ -235,6 +300,24 @@ struct SheetGrid {
   std::vector<int> longestFree;
   int occupiedCount = 0;
   int longestFreeAnywhere = 0;
+  // Sizes (shorter side, longer side, in cells) of simple items that found no place here: a simple item at
+  // least as large both ways finds none either (a heuristic for rectangles, which is what they are; it can
+  // only cost a place, never overlap anything), so it skips the sheet without a scan. Pareto-minimal.
+  std::vector<std::pair<int, int>> simpleFailures;
+  bool simpleWouldFail(const std::pair<int, int>& size) const {
+    return std::any_of(simpleFailures.begin(), simpleFailures.end(), [&](const std::pair<int, int>& failed) {
+      return failed.first <= size.first && failed.second <= size.second;
+    });
+  }
+  void simpleFailed(const std::pair<int, int>& size) {
+    if (simpleWouldFail(size)) return;
+    simpleFailures.erase(std::remove_if(simpleFailures.begin(), simpleFailures.end(),
+                                        [&](const std::pair<int, int>& failed) {
+                                          return size.first <= failed.first && size.second <= failed.second;
+                                        }),
+                         simpleFailures.end());
+    simpleFailures.push_back(size);
+  }
 
   SheetGrid(int gridWidth, int gridHeight)
       : width(gridWidth), height(gridHeight), words((gridWidth + 63) / 64), longestFree(gridHeight, gridWidth),
@@ -450,11 +533,15 @@ Result<PackResult> packOnce(const std::vector<PackItem>& items, std::vector<Item
     const Raster* raster = nullptr;
     Finder::Position position;
     std::size_t sheet = 0;
+    const bool simple = items[index].principalAxesOnly;
+    const std::pair<int, int> simpleSize = std::minmax(item.coarse[0].width, item.coarse[0].height);
     for (int pass = 0; pass < 2 && !raster; ++pass) {
       if (pass == 1 && item.rotations.size() == item.coarseCount) break;
       const std::vector<Raster>& options = pass == 0 ? item.coarse : fine();
       for (sheet = 0; sheet < sheets.size(); ++sheet) {
+        if (simple && sheets[sheet].simpleWouldFail(simpleSize)) continue;
         if (bestOnSheet(finder, sheets[sheet], options, gridWidth, gridHeight, raster, position)) break;
+        if (simple) sheets[sheet].simpleFailed(simpleSize);
       }
     }
     if (!raster) {
@@ -517,7 +604,14 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
     item.rotations = candidateRotations(items[index].polygons, params.rotationStepDegrees, item.coarseCount,
                                         items[index].principalAxesOnly);
     for (std::size_t option = 0; option < item.coarseCount; ++option) {
-      item.coarse.push_back(rasterize(items[index].polygons, item.rotations[option], halo, params.cellSize));
+      // A quarter turn of a rotation already rasterized is that raster's cells turned.
+      const Raster* base = nullptr;
+      for (const Raster& made : item.coarse) {
+        if (std::abs(std::remainder(item.rotations[option] - made.rotation - kPi / 2, 2 * kPi)) < 1e-9) base = &made;
+      }
+      item.coarse.push_back(base ? quarterTurned(*base, params.cellSize)
+                                 : rasterize(items[index].polygons, item.rotations[option], halo, params.cellSize));
+      item.coarse.back().rotation = item.rotations[option];
       boxArea[index] = std::min(boxArea[index], double(item.coarse.back().width) * item.coarse.back().height);
     }
     for (const auto& polygon : items[index].polygons) itemArea[index] += std::abs(signedArea(polygon));
