@@ -522,8 +522,19 @@ Result<PackResult> packOnce(const std::vector<PackItem>& items, std::vector<Item
     ItemRasters& item = rasters[index];
     auto fine = [&]() -> const std::vector<Raster>& {
       if (!item.fineMade) {
+        item.fine.reserve(item.rotations.size() - item.coarseCount);
         for (std::size_t option = item.coarseCount; option < item.rotations.size(); ++option) {
-          item.fine.push_back(rasterize(items[index].polygons, item.rotations[option], halo, params.cellSize));
+          // As for the quarter turns: a quarter turn of an angle already rasterized is its cells turned.
+          const double rotation = item.rotations[option];
+          const Raster* base = nullptr;
+          for (const std::vector<Raster>* made : {&item.coarse, &item.fine}) {
+            for (const Raster& raster : *made) {
+              if (std::abs(std::remainder(rotation - raster.rotation - kPi / 2, 2 * kPi)) < 1e-9) base = &raster;
+            }
+          }
+          item.fine.push_back(base ? quarterTurned(*base, params.cellSize)
+                                   : rasterize(items[index].polygons, rotation, halo, params.cellSize));
+          item.fine.back().rotation = rotation;
           item.fine.back().fine = true;
         }
         item.fineMade = true;

@@ -133,6 +133,7 @@ ClipperLib::Paths pieceNear(const PieceGeometry& piece, const Box& box) {
 struct PlacedShape {
   ClipperLib::Path path;
   Box box;
+  Polygon2 polygon;
 };
 
 double overlapWith(const ClipperLib::Path& tab, const ClipperLib::Paths& others) {
@@ -273,11 +274,26 @@ bool clearOfPiece(const Polygon2& tab, const ClipperLib::Path& tabPath, const Ru
   return true;
 }
 
-bool clearOfTabs(const ClipperLib::Path& tabPath, const Box& box, const std::vector<PlacedShape>& placed,
-                 double& overlap) {
+// Whether two small polygons are certainly apart: no side of one meets a side of the other (touching counts
+// as meeting) and neither holds a corner of the other. False means "ask Clipper", not "they overlap".
+bool certainlyApart(const Polygon2& first, const Polygon2& second) {
+  const std::size_t n = first.size(), m = second.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = first[i];
+    const Vec2& b = first[(i + 1) % n];
+    for (std::size_t j = 0; j < m; ++j) {
+      if (segmentsMeet(a, b, second[j], second[(j + 1) % m])) return false;
+    }
+  }
+  return !insidePolygon(second, first.front()) && !insidePolygon(first, second.front());
+}
+
+bool clearOfTabs(const Polygon2& tab, const ClipperLib::Path& tabPath, const Box& box,
+                 const std::vector<PlacedShape>& placed, double& overlap) {
   double largest = 0;
   for (const PlacedShape& other : placed) {
     if (!other.box.overlaps(box)) continue;
+    if (certainlyApart(tab, other.polygon)) continue;
     const double measured = overlapWith(tabPath, {other.path});
     if (measured > kOverlapTolerance) return false;
     largest = std::max(largest, measured);
@@ -357,7 +373,7 @@ bool fitTab(const Run& run, double width, double minimumWidth, const PieceGeomet
       if (first) natural.push_back(polygon);
       first = false;
       double overlap = 0;
-      if (!clearOfPiece(polygon, path, run, piece, overlap) || !clearOfTabs(path, box, placed, overlap)) continue;
+      if (!clearOfPiece(polygon, path, run, piece, overlap) || !clearOfTabs(polygon, path, box, placed, overlap)) continue;
       out.overlap = overlap;
       out.tab.polygon = std::move(polygon);
       out.narrowed = widthFactor < 1.0;
@@ -500,7 +516,7 @@ std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain,
       if (candidate.tab.edges.empty() || candidate.tab.edges.back() != edge) candidate.tab.edges.push_back(edge);
     }
     candidate.tab.outlineEdge = candidate.tab.edges.front();
-    placed.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
+    placed.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon), candidate.tab.polygon});
     tabs.push_back(std::move(candidate));
   }
   return tabs;
@@ -776,7 +792,7 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
           if (placedHere == trial.end()) placedHere = trial.emplace(chain.piece, placed[chain.piece]).first;
           std::vector<Candidate> tabs = chainTabs(geometry[chain.piece], chain, params, placedHere->second);
           for (const Candidate& candidate : tabs) {
-            placedHere->second.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
+            placedHere->second.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon), candidate.tab.polygon});
           }
           area += tabsArea(tabs);
           fitted.emplace_back(chainIndex, std::move(tabs));
@@ -816,7 +832,7 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
           bare.back().edges.push_back(edge);
         }
         for (Candidate& candidate : tabs) {
-          placed[chain.piece].push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
+          placed[chain.piece].push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon), candidate.tab.polygon});
           result.narrowedTabCount += candidate.narrowed ? 1 : 0;
           result.clippedTabCount += candidate.tab.clipped ? 1 : 0;
           result.largestOverlapArea = std::max(result.largestOverlapArea, candidate.overlap);
@@ -852,7 +868,7 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
   for (const Chain& chain : ringChains) {
     std::vector<Candidate> tabs = chainTabs(geometry[chain.piece], chain, params, placed[chain.piece]);
     for (Candidate& candidate : tabs) {
-      placed[chain.piece].push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon)});
+      placed[chain.piece].push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon), candidate.tab.polygon});
       result.narrowedTabCount += candidate.narrowed ? 1 : 0;
       result.clippedTabCount += candidate.tab.clipped ? 1 : 0;
       result.largestOverlapArea = std::max(result.largestOverlapArea, candidate.overlap);
