@@ -216,8 +216,9 @@ class Decimator {
     const int vertexCount = static_cast<int>(vertices_.size());
     const int triangleCount = static_cast<int>(triangles_.size());
     vertexTriangles_.build(vertexCount, triangles_);
-    // An edge is on the boundary when one face uses it, and breaks the manifold when more than two do.
-    // Each side of each face gets its edge's index: the first face to reach an edge names it for the others.
+    // Each side of each face gets its edge's index: the first face to reach an edge names it for the others
+    // and counts them. An edge is on the boundary when one face uses it, and breaks the manifold when more
+    // than two do.
     locked_.assign(vertexCount, 0);
     triangleEdges_.assign(triangleCount, {-1, -1, -1});
     edgeEnds_.clear();
@@ -225,23 +226,21 @@ class Decimator {
     nonManifoldEdges = 0;
     for (int t = 0; t < triangleCount; ++t)
       for (int k = 0; k < 3; ++k) {
+        if (triangleEdges_[t][k] >= 0) continue;  // named from an earlier face, which counted its faces
         const int a = triangles_[t][k], b = triangles_[t][(k + 1) % 3];
-        int faces = 0;
-        for (int other : vertexTriangles_[a]) {
-          const Triangle& u = triangles_[other];
-          faces += (u[0] == b || u[1] == b || u[2] == b);
-        }
-        if (faces == 1) locked_[a] = locked_[b] = 1;
-        else if (faces > 2) ++nonManifoldEdges;
-        if (triangleEdges_[t][k] >= 0) continue;
         const int edge = static_cast<int>(edgeEnds_.size());
         edgeEnds_.push_back({a, b});
         triangleEdges_[t][k] = edge;
+        int faces = 1;
         for (int other : vertexTriangles_[a]) {
           if (other == t) continue;
           int side = sideOf(other, a, b);
-          if (side >= 0 && triangleEdges_[other][side] < 0) triangleEdges_[other][side] = edge;
+          if (side < 0) continue;
+          ++faces;
+          if (triangleEdges_[other][side] < 0) triangleEdges_[other][side] = edge;
         }
+        if (faces == 1) locked_[a] = locked_[b] = 1;
+        else if (faces > 2) nonManifoldEdges += faces;  // every triangle side on it
       }
     if (nonManifoldEdges > 0) return false;
     edgeAlive_.assign(edgeEnds_.size(), 1);
