@@ -92,8 +92,42 @@ struct CutContext {
     double meanEdge = topology.edges.empty() ? 0 : total / topology.edges.size();
     // A twentieth of an edge: a clipped triangle is then never thinner than that, and no vertex moves by more.
     snapDistance = std::max(0.05 * meanEdge, 1e-9 * height);
+    // For the boundary counts: which triangles can reach a plane, found by binary search instead of a pass
+    // over the whole mesh (the automatic search looks at some 40 heights).
+    const int vertexCount = input.vertexCount(), triangleCount = input.triangleCount();
+    level.resize(vertexCount);
+    for (int v = 0; v < vertexCount; ++v) level[v] = normal.dot(input.positions[v]);
+    std::vector<std::pair<double, int>> lowest(triangleCount);
+    for (int t = 0; t < triangleCount; ++t) {
+      const Triangle& tri = input.triangles[t];
+      double low = std::min({level[tri[0]], level[tri[1]], level[tri[2]]});
+      double high = std::max({level[tri[0]], level[tri[1]], level[tri[2]]});
+      lowest[t] = {low, t};
+      tallestTriangle = std::max(tallestTriangle, high - low);
+    }
+    tallestTriangle += 1e-12 * (height + tallestTriangle);  // rounding must not leave a triangle out
+    std::sort(lowest.begin(), lowest.end());
+    trianglesByLowest.resize(triangleCount);
+    lowestLevels.resize(triangleCount);
+    for (int i = 0; i < triangleCount; ++i) lowestLevels[i] = lowest[i].first, trianglesByLowest[i] = lowest[i].second;
+    for (int e = 0; e < static_cast<int>(topology.edges.size()); ++e)
+      if (topology.faceCountOf(e) == 1) holeEdges.push_back(e);
   }
+  // Per vertex: normal·x, so a vertex's signed distance to the plane at `offset` is level − offset.
+  std::vector<double> level;
+  // Triangles in the order of their lowest vertex level; the largest level span of a triangle.
+  std::vector<int> trianglesByLowest;
+  std::vector<double> lowestLevels;
+  double tallestTriangle = 0;
+  std::vector<int> holeEdges;  // edges with one face: the input's own holes
+
   double offset(double fraction) const { return normal.dot(axisPoint + Vec3(0, 0, fraction * height)); }
+  // The side of the plane at `offset` a vertex is on: 0 within the snap distance, as classify says.
+  signed char sideAt(int v, double planeOffset) const {
+    double s = level[v] - planeOffset;
+    if (std::abs(s) < snapDistance) return 0;
+    return s > 0 ? 1 : -1;
+  }
   double heightFractionOf(const Vec3& p) const { return (p.z() - box.min.z()) / height; }
 
   // Signed distances to the plane, 0 for the snapped vertices; sign per vertex.
@@ -103,7 +137,7 @@ struct CutContext {
     distance.resize(n);
     side.resize(n);
     for (int v = 0; v < n; ++v) {
-      double s = normal.dot(mesh.positions[v]) - d;
+      double s = level[v] - d;
       if (std::abs(s) < snapDistance) s = 0;
       distance[v] = s;
       side[v] = s > 0 ? 1 : (s < 0 ? -1 : 0);
@@ -115,9 +149,101 @@ bool isKept(const Triangle& t, const std::vector<signed char>& side) {
   return side[t[0]] > 0 || side[t[1]] > 0 || side[t[2]] > 0;
 }
 
-// boundaryOnly: count only the boundary loops (openings, holes above, pinches) and leave components and genus
-// at 0 — the search's first look at a height, since the loops alone rule out most heights.
-CutCount countWith(const CutContext& context, double fraction, bool boundaryOnly = false) {
+// The boundary loops alone (openings, holes above, pinches; components and genus left at 0): the search's
+// first look at a height, since the loops alone rule out most heights. The same segments as countWith's
+// boundary graph, gathered only from the triangles that reach the plane and from the input's hole edges.
+CutCount countBoundary(const CutContext& context, double fraction) {
+  const Mesh& mesh = context.mesh;
+  const FlatTopology& topology = context.topology;
+  const int vertexCount = mesh.vertexCount();
+  const double d = context.offset(fraction), snap = context.snapDistance;
+  auto side = [&](int v) { return context.sideAt(v, d); };
+  auto kept = [&](int t) {
+    const Triangle& tri = mesh.triangles[t];
+    return side(tri[0]) > 0 || side(tri[1]) > 0 || side(tri[2]) > 0;
+  };
+  // Nodes: vertices, then one crossing point per edge (vertexCount + edge).
+  std::vector<std::array<int, 2>> segments;
+  const auto first = std::lower_bound(context.lowestLevels.begin(), context.lowestLevels.end(),
+                                      d - snap - context.tallestTriangle);
+  const auto last = std::upper_bound(first, context.lowestLevels.end(), d + snap);
+  for (auto it = first; it != last; ++it) {
+    const int t = context.trianglesByLowest[it - context.lowestLevels.begin()];
+    const Triangle& tri = mesh.triangles[t];
+    const signed char sides[3] = {side(tri[0]), side(tri[1]), side(tri[2])};
+    int plus = 0, minus = 0;
+    for (signed char s : sides) plus += s > 0, minus += s < 0;
+    if (plus == 3 || minus == 3) continue;
+    for (int k = 0; k < 3; ++k) {
+      // An edge on the plane is on an opening when exactly one of its faces is kept; looked at from its
+      // first face (every face of such an edge touches the plane, so it is among these triangles).
+      if (sides[k] != 0 || sides[(k + 1) % 3] != 0) continue;
+      const int edge = topology.triangleEdges[t][k];
+      if (topology.faces[topology.faceStart[edge]] != t) continue;
+      int keptFaces = 0;
+      for (int f = topology.faceStart[edge]; f < topology.faceStart[edge + 1]; ++f) keptFaces += kept(topology.faces[f]);
+      if (keptFaces == 1) segments.push_back({tri[k], tri[(k + 1) % 3]});
+    }
+    if (plus == 0 || minus == 0) continue;  // not clipped
+    int planePoints[2], found = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (sides[k] == 0 && found < 2) planePoints[found++] = tri[k];
+      if (sides[k] * sides[(k + 1) % 3] < 0 && found < 2) planePoints[found++] = vertexCount + topology.triangleEdges[t][k];
+    }
+    if (found == 2) segments.push_back({planePoints[0], planePoints[1]});
+  }
+  for (int e : context.holeEdges) {
+    const int a = topology.edges[e][0], b = topology.edges[e][1];
+    const signed char sa = side(a), sb = side(b);
+    if (!(sa > 0 || sb > 0)) continue;
+    const int from = sa > 0 ? a : b, to = sa > 0 ? b : a;
+    segments.push_back({from, (sa > 0 ? sb : sa) < 0 ? vertexCount + e : to});
+  }
+
+  CutCount count;
+  std::vector<int> nodes;
+  nodes.reserve(2 * segments.size());
+  for (const auto& s : segments) nodes.push_back(s[0]), nodes.push_back(s[1]);
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  auto local = [&](int node) { return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), node) - nodes.begin()); };
+  UnionFind loops(static_cast<int>(nodes.size()));
+  std::vector<int> degree(nodes.size(), 0);
+  for (const auto& s : segments) {
+    int a = local(s[0]), b = local(s[1]);
+    loops.unite(a, b);
+    ++degree[a], ++degree[b];
+  }
+  std::vector<int> loopOf(nodes.size(), -1);
+  std::vector<char> loopAbove;
+  std::vector<double> loopTop;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    if (degree[i] > 2) ++count.pinches;
+    int root = loops.find(static_cast<int>(i));
+    if (loopOf[root] < 0) {
+      loopOf[root] = static_cast<int>(loopAbove.size());
+      loopAbove.push_back(0);
+      loopTop.push_back(0);
+    }
+    int loop = loopOf[root], node = nodes[i];
+    if (node < vertexCount && side(node) > 0) {
+      loopAbove[loop] = 1;
+      loopTop[loop] = std::max(loopTop[loop], context.heightFractionOf(mesh.positions[node]));
+    }
+  }
+  for (size_t loop = 0; loop < loopAbove.size(); ++loop) {
+    if (loopAbove[loop]) {
+      ++count.holesAbove;
+      count.holeTop = std::max(count.holeTop, loopTop[loop]);
+    } else {
+      ++count.openings;
+    }
+  }
+  return count;
+}
+
+// The whole count of one plane: boundary loops, connected parts above and their genus (Euler).
+CutCount countWith(const CutContext& context, double fraction) {
   const Mesh& mesh = context.mesh;
   const FlatTopology& topology = context.topology;
   std::vector<double> distance;
@@ -130,7 +256,7 @@ CutCount countWith(const CutContext& context, double fraction, bool boundaryOnly
   for (int t = 0; t < triangleCount; ++t) kept[t] = isKept(mesh.triangles[t], side);
 
   // Parts: kept triangles joined through an edge that survives the cut.
-  UnionFind parts(boundaryOnly ? 0 : triangleCount);
+  UnionFind parts(triangleCount);
   // Boundary graph: nodes are vertices, then one crossing point per edge.
   UnionFind boundary(vertexCount + edgeCount);
   std::vector<unsigned char> onBoundary(vertexCount + edgeCount, 0);  // segments at each node
@@ -155,7 +281,7 @@ CutCount countWith(const CutContext& context, double fraction, bool boundaryOnly
     bool survives = side[a] > 0 || side[b] > 0 || (side[a] == 0 && side[b] == 0);
     if (survives) ++outEdges;
     if (side[a] * side[b] < 0) ++outVertices;  // a crossing point
-    if (survives && keptFaces >= 2 && !boundaryOnly)
+    if (survives && keptFaces >= 2)
       for (int k = 0; k < faceCount; ++k)
         if (kept[faces[k]]) parts.unite(firstKept, faces[k]);
     if (side[a] == 0 && side[b] == 0 && keptFaces == 1) segment(a, b);  // an opening edge on the plane
@@ -217,7 +343,6 @@ CutCount countWith(const CutContext& context, double fraction, bool boundaryOnly
       ++count.openings;
     }
   }
-  if (boundaryOnly) return count;
   std::vector<char> partSeen(triangleCount, 0);
   for (int t = 0; t < triangleCount; ++t)
     if (kept[t]) {
@@ -244,7 +369,7 @@ const double kLowest = 0.02, kHighest = 0.95, kStep = 0.01;
 // The count the search uses: the boundary loops first (on a quadruped every height through the legs has
 // several openings, and the loops alone say so), the whole count only where they leave one clean opening.
 CutCount searchCount(const CutContext& context, double fraction) {
-  CutCount loops = countWith(context, fraction, true);
+  CutCount loops = countBoundary(context, fraction);
   if (loops.openings != 1 || loops.holesAbove != 0 || loops.pinches != 0) return loops;
   return countWith(context, fraction);
 }
