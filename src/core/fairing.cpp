@@ -70,6 +70,50 @@ void splitSystem(const SparseMatrix& matrix, const std::vector<int>& freeIndex, 
   coupling.setFromTriplets(couplingEntries.begin(), couplingEntries.end());
 }
 
+// x = A⁻¹ b for three right-hand sides with A's SimplicialLDLT factorization P A Pᵀ = L D Lᵀ: the arithmetic of
+// Eigen's own solve, column by column, but one pass over L for all three columns instead of one per column
+// (the fairing's nine solves were 15% of its instructions, most of them index loads repeated per column).
+Positions solveThree(const Eigen::SimplicialLDLT<SparseMatrix>& solver, const Positions& right) {
+  using RowPositions = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  RowPositions x = solver.permutationP() * right;
+  const SparseMatrix& lower = solver.matrixL().nestedExpression();
+  const Eigen::VectorXd& diagonal = solver.vectorD();
+  const int n = static_cast<int>(lower.cols());
+  const int* outer = lower.outerIndexPtr();
+  const int* innerNonZeros = lower.innerNonZeroPtr();
+  const int* inner = lower.innerIndexPtr();
+  const double* value = lower.valuePtr();
+  auto columnEnd = [&](int j) { return innerNonZeros ? outer[j] + innerNonZeros[j] : outer[j + 1]; };
+  double* data = x.data();
+  for (int j = 0; j < n; ++j) {  // L y = P b (unit diagonal)
+    const double a = data[3 * j], b = data[3 * j + 1], c = data[3 * j + 2];
+    if (a == 0 && b == 0 && c == 0) continue;
+    for (int k = outer[j], end = columnEnd(j); k < end; ++k) {
+      const int i = inner[k];
+      if (i <= j) continue;
+      data[3 * i] -= a * value[k];
+      data[3 * i + 1] -= b * value[k];
+      data[3 * i + 2] -= c * value[k];
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // D z = y
+    const double inverse = 1.0 / diagonal[i];
+    for (int axis = 0; axis < 3; ++axis) data[3 * i + axis] = inverse * data[3 * i + axis];
+  }
+  for (int j = n - 1; j >= 0; --j) {  // Lᵀ w = z
+    double a = data[3 * j], b = data[3 * j + 1], c = data[3 * j + 2];
+    for (int k = outer[j], end = columnEnd(j); k < end; ++k) {
+      const int i = inner[k];
+      if (i <= j) continue;
+      a -= value[k] * data[3 * i];
+      b -= value[k] * data[3 * i + 1];
+      c -= value[k] * data[3 * i + 2];
+    }
+    data[3 * j] = a, data[3 * j + 1] = b, data[3 * j + 2] = c;
+  }
+  return solver.permutationPinv() * x;
+}
+
 Positions vertexNormals(const Mesh& mesh, const Positions& x) {
   Positions normals = Positions::Zero(x.rows(), 3);
   for (const Triangle& t : mesh.triangles) {
@@ -184,7 +228,7 @@ Result<FairingResult> fairSurface(const Mesh& surface, const std::vector<int>& o
   Eigen::SimplicialLDLT<SparseMatrix> smoothingSolver(freeBlock);
   if (smoothingSolver.info() != Eigen::Success)
     return cannotBuild("the smoothing system could not be factored (degenerate triangles?); re-run intake");
-  Positions x = assemble(smoothingSolver.solve(freeRight));
+  Positions x = assemble(solveThree(smoothingSolver, freeRight));
   if (!x.allFinite()) return cannotBuild("the smoothing solve failed (degenerate triangles?); re-run intake");
 
   auto distances = [&](const Positions& positions) {
@@ -248,7 +292,7 @@ Result<FairingResult> fairSurface(const Mesh& surface, const std::vector<int>& o
       for (int v = 0; v < n; ++v)
         if (freeIndex[v] >= 0) freeRightFlow.row(freeIndex[v]) = right.row(v);
       freeRightFlow -= coupled;
-      Positions next = assemble(flowSolver.solve(freeRightFlow));
+      Positions next = assemble(solveThree(flowSolver, freeRightFlow));
       if (!next.allFinite()) break;
       bool clampedNow = false;
       for (int v = 0; v < n; ++v) {
