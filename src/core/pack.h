@@ -24,7 +24,7 @@ struct PackParams {
   double cellSize = 0.001;            // metres, the occupancy grid's resolution
   double spacing = 0.002;             // metres kept free between items
   int maximumSheets = 500;
-  double rotationStepDegrees = 15;    // extra rotations for elongated items (0: quarter turns and principal axes only)
+  double rotationStepDegrees = 7.5;   // extra rotations for elongated items (0: quarter turns and principal axes only)
 };
 
 struct PackItem {

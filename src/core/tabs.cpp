@@ -91,7 +91,28 @@ struct PieceGeometry {
 // area: for overlaps with something inside the box it is the polygon, with a few dozen vertices instead of
 // hundreds.
 Polygon2 clipToBox(const Polygon2& polygon, const Box& box) {
-  Polygon2 current = polygon, next;
+  // First, every run of three or more consecutive vertices strictly outside one and the same side of the box
+  // keeps only its two ends: what the run adds between them lies in that open half-plane, which the clip
+  // removes whole, so the result is the same, from a polygon of a few dozen vertices instead of thousands
+  // (and no copy of the whole outline per tab).
+  auto outside = [&](const Vec2& point) {
+    return (point.x() < box.low.x() ? 1 : 0) | (point.x() > box.high.x() ? 2 : 0) | (point.y() < box.low.y() ? 4 : 0) |
+           (point.y() > box.high.y() ? 8 : 0);
+  };
+  Polygon2 current, next;
+  const std::size_t count = polygon.size();
+  for (std::size_t i = 0; i < count;) {
+    int shared = outside(polygon[i]);
+    std::size_t j = i + 1;
+    while (shared && j < count && (shared & outside(polygon[j]))) shared &= outside(polygon[j++]);
+    if (j - i >= 3) {
+      current.push_back(polygon[i]);
+      current.push_back(polygon[j - 1]);
+    } else {
+      for (std::size_t k = i; k < j; ++k) current.push_back(polygon[k]);
+    }
+    i = j;
+  }
   for (int axis = 0; axis < 2; ++axis) {
     for (int upper = 0; upper < 2; ++upper) {
       const double limit = upper ? box.high[axis] : box.low[axis];
@@ -500,10 +521,26 @@ std::vector<Run> chainRuns(const Polygon2& outline, const Chain& chain, const Ta
 }
 
 // Tabs along one chain, run by run, every new tab checked against the piece and the tabs before it.
+// Only the tabs already placed near the chain (within a few tab widths of its box) can meet its tabs: they are
+// the ones copied, not all of the piece's.
 std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain, const TabParams& params,
-                                 std::vector<PlacedShape> placed) {
+                                 const std::vector<PlacedShape>& placedBefore,
+                                 const std::vector<PlacedShape>& placedInTrial = {}) {
   std::vector<Candidate> tabs;
   const double width = chain.seam < 0 ? params.ringTabWidth : params.tabWidth;
+  Box reach;
+  const int count = static_cast<int>(piece.outline.size());
+  for (int edge : chain.edges) {
+    reach.add(piece.outline[edge]);
+    reach.add(piece.outline[(edge + 1) % count]);
+  }
+  reach = grown(reach, 3 * std::max(width, params.ringTabWidth));
+  std::vector<PlacedShape> placed;
+  for (const std::vector<PlacedShape>* shapes : {&placedBefore, &placedInTrial}) {
+    for (const PlacedShape& shape : *shapes) {
+      if (shape.box.overlaps(reach)) placed.push_back(shape);
+    }
+  }
   for (const Run& run : chainRuns(piece.outline, chain, params, width)) {
     if (run.points.size() < 2) continue;
     Candidate candidate;
@@ -788,11 +825,10 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
         double area = 0;
         for (int chainIndex : sides[side]) {
           const Chain& chain = chains[chainIndex];
-          auto placedHere = trial.find(chain.piece);
-          if (placedHere == trial.end()) placedHere = trial.emplace(chain.piece, placed[chain.piece]).first;
-          std::vector<Candidate> tabs = chainTabs(geometry[chain.piece], chain, params, placedHere->second);
+          std::vector<PlacedShape>& placedHere = trial[chain.piece];  // this trial's tabs only
+          std::vector<Candidate> tabs = chainTabs(geometry[chain.piece], chain, params, placed[chain.piece], placedHere);
           for (const Candidate& candidate : tabs) {
-            placedHere->second.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon), candidate.tab.polygon});
+            placedHere.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon), candidate.tab.polygon});
           }
           area += tabsArea(tabs);
           fitted.emplace_back(chainIndex, std::move(tabs));
