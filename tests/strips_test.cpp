@@ -10,6 +10,7 @@
 #include "core/approximation.h"
 #include "core/strips.h"
 #include "core/unfold.h"
+#include "support/shapes.h"
 
 namespace {
 
@@ -18,62 +19,9 @@ using sky::Vec2;
 using sky::Vec3;
 constexpr double kPi = 3.14159265358979323846;
 
-// A surface of revolution around +Z from a profile of (radius, height) rows, bottom row first (the opening).
-// A last row of radius 0 becomes a single apex vertex; `capTop` closes the top row with a flat fan.
-struct Revolution {
-  Mesh mesh;
-  std::vector<int> opening;
-};
-Revolution revolve(const std::vector<std::pair<double, double>>& profile, int segments, bool capTop = false) {
-  Revolution out;
-  std::vector<int> rowStart;
-  for (size_t r = 0; r < profile.size(); ++r) {
-    rowStart.push_back(out.mesh.vertexCount());
-    if (profile[r].first == 0) {
-      out.mesh.positions.emplace_back(0, 0, profile[r].second);
-      continue;
-    }
-    for (int s = 0; s < segments; ++s) {
-      double angle = 2 * kPi * s / segments;
-      out.mesh.positions.emplace_back(profile[r].first * std::cos(angle), profile[r].first * std::sin(angle),
-                                      profile[r].second);
-    }
-  }
-  for (size_t r = 0; r + 1 < profile.size(); ++r) {
-    bool apex = profile[r + 1].first == 0;
-    for (int s = 0; s < segments; ++s) {
-      int a = rowStart[r] + s, b = rowStart[r] + (s + 1) % segments;
-      if (apex) {
-        out.mesh.triangles.push_back({a, b, rowStart[r + 1]});
-        continue;
-      }
-      int c = rowStart[r + 1] + (s + 1) % segments, d = rowStart[r + 1] + s;
-      out.mesh.triangles.push_back({a, b, c});
-      out.mesh.triangles.push_back({a, c, d});
-    }
-  }
-  if (capTop && profile.back().first > 0) {
-    int centre = out.mesh.vertexCount();
-    out.mesh.positions.emplace_back(0, 0, profile.back().second);
-    int top = rowStart.back();
-    for (int s = 0; s < segments; ++s) out.mesh.triangles.push_back({top + s, top + (s + 1) % segments, centre});
-  }
-  // The opening runs as the bottom triangles' edges do.
-  for (int s = segments - 1; s >= 0; --s) out.opening.push_back(s);
-  return out;
-}
-
-Revolution sphereCap(double radius, double bottomHeightFraction, int rows, int segments) {
-  // Sphere of `radius` centred above the opening so the opening is at z = 0 and the apex on top.
-  double bottomPolar = std::acos(2 * bottomHeightFraction - 1);  // polar angle of the bottom ring from the top
-  std::vector<std::pair<double, double>> profile;
-  double zBottom = radius * std::cos(bottomPolar);
-  for (int r = 0; r <= rows; ++r) {
-    double polar = bottomPolar * (1.0 - double(r) / rows);
-    profile.push_back({r == rows ? 0.0 : radius * std::sin(polar), radius * std::cos(polar) - zBottom});
-  }
-  return revolve(profile, segments);
-}
+using skytest::Revolution;
+using skytest::revolve;
+using skytest::sphereCap;
 
 // Exact point-to-surface distance by brute force over every triangle (independent of the stage's own tree).
 double bruteDistance(const Vec3& p, const Mesh& mesh) {
@@ -286,6 +234,27 @@ TEST(Strips, GoresOnASphereCapStayWithinTolerance) {
   EXPECT_LE(worst, params.tolerance);
   std::printf("gores: %d pieces from %d strips, %d gores, H=%.3f mm (brute %.3f), fallback %d\n", result->pieceCount,
               result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000, result->fallbackParts);
+}
+
+// Ring-distance strips on a sphere cap: the distance from the ring is the latitude arc, so the strips are
+// the cap's latitude bands, exact on paper, within the tolerance, and a cone cap at the pole.
+TEST(Strips, GeodesicStripsOnASphereCapStayWithinTolerance) {
+  auto lantern = sphereCap(0.15, 0.1, 40, 96);
+  sky::StripParams params;
+  params.mode = sky::StripMode::Geodesic;
+  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_EQ(result->modeUsed, "geodesic");
+  expectValidPieces(*result, params);
+  EXPECT_EQ(result->fallbackParts, 0);
+  double worst = 0;
+  for (const Vec3& p : denseSamples(result->developable, 2)) worst = std::max(worst, bruteDistance(p, lantern.mesh));
+  EXPECT_LE(worst, params.tolerance);
+  // A sphere of radius 15 cm: the sagitta bound gives strips of about √(8·0.15·0.002) = 4.9 cm along an
+  // arc of about 44 cm from the ring to the pole, so about a dozen levels, not hundreds.
+  EXPECT_LE(result->levels, 24);
+  std::printf("geodesic: %d pieces from %d strips, %d levels, H=%.3f mm (brute %.3f)\n", result->pieceCount,
+              result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000);
 }
 
 TEST(Strips, GoresFindTheirPoleInsideATriangle) {

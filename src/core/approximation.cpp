@@ -71,10 +71,15 @@ int TriangleTree::build(int first, int count) {
   return index;
 }
 
-double TriangleTree::distance(const Vec3& point, int* nearestTriangle) const {
+double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint) const {
   double best = std::numeric_limits<double>::infinity();
   int bestTriangle = -1;
   if (nodes_.empty()) return best;
+  if (hint >= 0 && hint < static_cast<int>(triangles_.size())) {
+    const Triangle& tri = triangles_[hint];
+    best = (closestPointOnTriangle(point, positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]) - point).squaredNorm();
+    bestTriangle = hint;
+  }
   int stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -140,14 +145,16 @@ ApproximationDistance approximationDistance(const Mesh& approximation, const Mes
   double sumSquares = 0;
   double forwardSum = 0, backwardSum = 0;
   auto forward = surfaceSamples(approximation.positions, approximation.triangles, sampleSpacing);
+  int hint = -1;  // samples come triangle by triangle: the last answer is a good first guess
   for (const Vec3& p : forward) {
-    double d = referenceTree.distance(p);
+    double d = referenceTree.distance(p, &hint, hint);
     result.forwardMax = std::max(result.forwardMax, d);
     forwardSum += d * d;
   }
   auto backward = surfaceSamples(reference.positions, reference.triangles, sampleSpacing);
+  hint = -1;
   for (const Vec3& p : backward) {
-    double d = approximationTree.distance(p);
+    double d = approximationTree.distance(p, &hint, hint);
     result.backwardMax = std::max(result.backwardMax, d);
     backwardSum += d * d;
   }

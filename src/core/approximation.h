@@ -15,8 +15,11 @@ class TriangleTree {
  public:
   TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles);
   // Exact distance from `point` to the nearest triangle (infinity when there are none); `nearestTriangle`
-  // receives that triangle's index when not null.
-  double distance(const Vec3& point, int* nearestTriangle = nullptr) const;
+  // receives that triangle's index when not null. `hint` (a triangle index, or -1) is a guess of the nearest
+  // triangle — e.g. the answer for the previous of a run of nearby points: its distance bounds the search
+  // from the start, so most of the tree is pruned at once. The answer does not depend on the hint (up to
+  // which of several equally near triangles is named).
+  double distance(const Vec3& point, int* nearestTriangle = nullptr, int hint = -1) const;
   bool empty() const { return nodes_.empty(); }
 
  private:

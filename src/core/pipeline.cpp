@@ -31,7 +31,8 @@ Result<StripMode> stripModeOf(const std::string& name) {
   if (name == "auto") return StripMode::Auto;
   if (name == "bands") return StripMode::Bands;
   if (name == "gores") return StripMode::Gores;
-  return badArgument("--strips " + name + " is not available yet; give auto, bands or gores");
+  if (name == "geodesic") return StripMode::Geodesic;
+  return badArgument("--strips " + name + " is not a strip mode; give auto, bands, gores or geodesic");
 }
 
 // The material sheet in mm: the user's, else the preset's.

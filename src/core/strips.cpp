@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "core/approximation.h"
+#include "core/geodesic.h"
 #include "core/segment.h"
 #include "core/unfold.h"
 
@@ -1041,6 +1042,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   attempt.bandSamples.assign(std::max(bandCount, 1), 0);
   bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
   TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{});
+  int sampleHint = -1;  // the nearest triangle of the previous sample: consecutive samples lie close together
   for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
     double v = in.sampleValue[i];
     if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
@@ -1048,7 +1050,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     band = std::max(0, std::min(bandCount - 1, band));
     if (measureBand && !(*measureBand)[band]) continue;
     int nearest = -1;
-    double d = developableTree.distance(in.surfaceSamples[i], &nearest);
+    double d = developableTree.distance(in.surfaceSamples[i], &nearest, sampleHint);
+    sampleHint = nearest;
     if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
     attempt.bandError[band] = std::max(attempt.bandError[band], d);
     result.hausdorff = std::max(result.hausdorff, d);
@@ -1067,7 +1070,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
       auto measure = [&](const Vec3& p) {
         int nearest = -1;
-        double d = developableTree.distance(p, &nearest);
+        double d = developableTree.distance(p, &nearest, sampleHint);
+        sampleHint = nearest;
         if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
         attempt.bandError[band] = std::max(attempt.bandError[band], d);
         result.hausdorff = std::max(result.hausdorff, d);
@@ -1091,6 +1095,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   // the ends (on the surface), so between samples a and b, δ apart, it stays below (a + b + δ)/2: an eighth
   // point is skipped only when it cannot change a split. A part that keeps its own triangles lies on the
   // surface: nothing to measure there.
+  int surfaceHint = -1;
   for (size_t t = 0; t < triangles.size(); ++t) {
     const Triangle& tri = triangles[t];
     const Strip& strip = parts.strips[stripOfTriangle[t]];
@@ -1099,7 +1104,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     if (strip.kept) continue;
     const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
     auto measure = [&](const Vec3& p) {
-      double d = in.surfaceTree.distance(p);
+      double d = in.surfaceTree.distance(p, &surfaceHint, surfaceHint);
       attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
       attempt.bandError[band] = std::max(attempt.bandError[band], d);
       result.hausdorff = std::max(result.hausdorff, d);
@@ -1265,19 +1270,36 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
                                    std::max(works[wa].identity, works[wb].identity) * 1000003L + pair.second};
         if (failed.count(memo)) continue;
         bool joinedThem = false;
-        // The hinge: the shared link nearest the middle of the shared border.
+        // The hinge: nearest the middle of the shared border, else at either end. Two strips hinged at
+        // one point turn apart along their border by the difference of its geodesic curvature on the two sides
+        // (the strips meet at a fold): from a middle hinge one half always closes onto the other strip, from
+        // the end where the border opens the whole border does.
         const auto& links = shared[pair];
+        auto middleOf = [&](int l) { return Vec3(0.5 * (positions[graph.links[l].u] + positions[graph.links[l].v])); };
         Vec3 centre = Vec3::Zero();
-        for (int l : links) centre += 0.5 * (positions[graph.links[l].u] + positions[graph.links[l].v]);
+        for (int l : links) centre += middleOf(l);
         centre /= static_cast<double>(links.size());
-        std::vector<int> candidates(links.begin(), links.end());
-        std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
-          auto distance = [&](int l) {
-            return (0.5 * (positions[graph.links[l].u] + positions[graph.links[l].v]) - centre).squaredNorm();
-          };
-          return distance(a) < distance(b);
-        });
-        if (candidates.size() > 3) candidates.resize(3);
+        auto farthestFrom = [&](const Vec3& point) {
+          return *std::max_element(links.begin(), links.end(), [&](int a, int b) {
+            return (middleOf(a) - point).squaredNorm() < (middleOf(b) - point).squaredNorm();
+          });
+        };
+        std::vector<int> candidates;
+        {
+          const int firstEnd = farthestFrom(centre);
+          const int secondEnd = farthestFrom(middleOf(firstEnd));
+          const int middle = *std::min_element(links.begin(), links.end(), [&](int a, int b) {
+            return (middleOf(a) - centre).squaredNorm() < (middleOf(b) - centre).squaredNorm();
+          });
+          for (int l : {middle, firstEnd, secondEnd})
+            if (std::find(candidates.begin(), candidates.end(), l) == candidates.end()) candidates.push_back(l);
+          // A small work (a few triangles of a part that kept the surface's own) may fit only through one
+          // particular edge: try every shared edge, up to a dozen.
+          if (std::min(works[wa].triangles.size(), works[wb].triangles.size()) <= 24)
+            for (int l : links)
+              if (candidates.size() < 12 && std::find(candidates.begin(), candidates.end(), l) == candidates.end())
+                candidates.push_back(l);
+        }
         for (int hinge : candidates) {
           const auto& link = graph.links[hinge];
           int ta = workOf[link.a] == wa ? link.a : link.b;
@@ -1795,8 +1817,11 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         // Also narrow the bands that hold a saddle: its part keeps the input's triangles (exact, but cut into
         // many small pieces), so the thinner it is the fewer pieces it costs.
         double gap = field.levels[k + 1] - field.levels[k];
+        // No strip narrower than a person can cut and glue: where halving would go below that, the parts
+        // still above the tolerance keep the surface's own triangles instead (below).
+        const double narrowest = field.period > 0 ? 0 : params.minStripWidth;
         bool saddle = attempt.bandFallback[k] && gap > span / 256;
-        if ((attempt.bandError[k] > 0.9 * tolerance && gap > 1e-6 * span) || saddle) {
+        if ((attempt.bandError[k] > 0.9 * tolerance && gap > std::max(1e-6 * span, 2 * narrowest)) || saddle) {
           next.push_back(0.5 * (field.levels[k] + field.levels[k + 1]));
           nextError.insert(nextError.end(), {0.0, 0.0});
           nextSquares.insert(nextSquares.end(), {0.0, 0.0});
@@ -1896,6 +1921,36 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     if (result.ok()) result->modeUsed = "gores";
     return result;
   };
+  // Geodesic distance from the ring: level sets evenly spaced on the paper everywhere (|∇φ| = 1), also where
+  // the surface runs nearly level (a flared skirt by the ring, a flat top), where height bands widen on the
+  // paper without bound.
+  std::vector<double> ringDistance;
+  auto geodesic = [&](double tolerance) -> Result<StripsResult> {
+    if (ringDistance.empty()) {
+      std::vector<int> sources = opening;
+      if (sources.empty())
+        sources.push_back(static_cast<int>(std::min_element(height.begin(), height.end()) - height.begin()));
+      auto distance = geodesicDistance(surface, sources);
+      if (!distance.ok()) return distance.error();
+      ringDistance = std::move(*distance);
+    }
+    FieldSpec field;
+    field.value = ringDistance;
+    std::vector<double> sampleValues = ringDistance;
+    for (const Triangle& tri : surface.triangles)
+      sampleValues.push_back((ringDistance[tri[0]] + ringDistance[tri[1]] + ringDistance[tri[2]]) / 3);
+    const double farthest = *std::max_element(ringDistance.begin(), ringDistance.end());
+    if (!(farthest > 0)) {
+      field.levels = {0, 1};
+    } else {
+      double width = std::sqrt(8 * radius * tolerance);
+      int count = std::max(1, static_cast<int>(std::ceil(farthest / (1.2 * width))));
+      field.levels = evenLevels(surface, ringDistance, 0, farthest, count);
+    }
+    auto result = refineAndBuild(field, sampleValues, std::max(farthest, 1e-12), tolerance);
+    if (result.ok()) result->modeUsed = "geodesic";
+    return result;
+  };
   // Fewer pieces first, then the smaller distance.
   auto better = [](const StripsResult& a, const StripsResult& b) {
     if (a.pieceCount != b.pieceCount) return a.pieceCount < b.pieceCount;
@@ -1906,13 +1961,21 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   double tolerance = params.tolerance;
   for (int budgetRound = 0; budgetRound < 6; ++budgetRound) {
     std::vector<StripsResult> candidates;
-    if (params.mode != StripMode::Gores) {
+    const bool automatic = params.mode == StripMode::Auto;
+    if (automatic || params.mode == StripMode::Bands) {
       auto result = bands(tolerance);
       if (!result.ok()) return result.error();
       candidates.push_back(std::move(*result));
     }
-    if (params.mode != StripMode::Bands) {
+    if (automatic || params.mode == StripMode::Gores) {
       auto result = gores(tolerance);
+      if (!result.ok()) return result.error();
+      candidates.push_back(std::move(*result));
+    }
+    // Auto leaves the ring-distance field out: on the testdata meshes it gave more pieces than bands on two
+    // of three organic models (koala 1009 against 609) at three to nine times the time; it is there to ask for.
+    if (params.mode == StripMode::Geodesic) {
+      auto result = geodesic(tolerance);
       if (!result.ok()) return result.error();
       candidates.push_back(std::move(*result));
     }
@@ -1933,7 +1996,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
                          " mm is above the tolerance of " + std::to_string(best.tolerance * 1000) + " mm");
   if (best.fallbackParts > 0)
     best.notes.push_back(std::to_string(best.fallbackParts) + " part(s) around saddles of the " +
-                         (best.modeUsed == "gores" ? "angle" : "height") +
+                         (best.modeUsed == "gores" ? "angle" : best.modeUsed == "geodesic" ? "ring-distance" : "height") +
                          " field keep the model's own triangles (more seams there)");
   return best;
 }

@@ -13,7 +13,9 @@
 //     border meets). The surface is cut exactly along the field's level sets (new vertices on mesh edges), so
 //     strip borders are polylines on the surface shared by both neighbours: seams are conforming by
 //     construction. Auto builds both and keeps the one with fewer pieces (then the smaller distance).
-//     Not done: the geodesic-distance field (heat method) of ALGORITHMS.md §4.
+//     A third field, `geodesic`, is the distance along the surface from the ring (heat method, geodesic.h):
+//     its levels are evenly spaced on the paper also where the surface runs nearly level; asked for only
+//     (on the testdata it gave more pieces than bands on koala and penguin).
 //  3. Each connected part between two consecutive levels (an edge of the field's Reeb graph) becomes a strip
 //     with no interior vertex: an annulus or a band crossing a region is lofted between its two border chains
 //     by a dynamic program minimizing the total dihedral angle (a minimum-twist developable loft); a part
@@ -25,7 +27,8 @@
 //     after refinement.
 //  4. Level spacing starts at the sagitta bound w = √(8Rε) (R of the sphere of equal area; gores: the widest
 //     radius) and is refined band by band — each band whose measured distance exceeds 0.9ε is halved — until
-//     all are within the tolerance. The distance is exact point-to-triangle, both directions: from the input's
+//     all are within the tolerance, but never below `minStripWidth` (1 cm): where a tight curl (a horn, an
+//     ear, the flare by the ring) would need slivers, its parts keep the surface's own triangles instead. The distance is exact point-to-triangle, both directions: from the input's
 //     vertices and centroids and from the surface cut along the levels (centroids, quarter points of edges:
 //     where input triangles are larger than a band the distance peaks part way along their edges), and from
 //     every eighth along the lofts' edges (a rung is farthest where it passes over an input edge). Only split
@@ -34,7 +37,10 @@
 //  5. Pieces are trees of triangles: each strip (split along rulings where it would overlap itself or not fit
 //     the sheet), then neighbouring strips joined through single hinge edges (plus any other shared edges that
 //     land in the same place, so flat strips glue along their whole border) while the union still flattens
-//     without overlap (outline crossings deeper than 1 µm) and fits the sheet less margins and tabs. Closed
+//     without overlap (outline crossings deeper than 1 µm) and fits the sheet less margins and tabs. The
+//     hinge is tried in the middle of the shared border and then at both its ends: two strips hinged at a
+//     point turn apart by the difference of their border's geodesic curvature, so from the right end the
+//     whole border opens where from the middle one half would close onto the other strip. Closed
 //     bands and cone caps are cut along the ruling at the back of the lantern: the −Y side in the lantern frame
 //     (the app shows +Y to the camera); the first gore border is at −Y too. Region borders (features) are
 //     never joined, so they are always seams.
@@ -49,7 +55,7 @@
 
 namespace sky {
 
-enum class StripMode { Auto, Bands, Gores };
+enum class StripMode { Auto, Bands, Gores, Geodesic };
 
 struct StripParams {
   StripMode mode = StripMode::Auto;
@@ -60,13 +66,17 @@ struct StripParams {
   double minRegionFraction = 0.002;  // feature-bounded regions smaller than this share of the area join a
                                      // neighbour (their border then is no seam)
   int maxRefinements = 8;     // rounds of band splitting while the measured error is above tolerance
+  // Bands (height or ring distance) are not split below this width (metres of field: height or distance);
+  // where a band part still misses the tolerance it keeps the surface's own triangles, unfolded like a
+  // papercraft model, rather than becoming a sliver of paper thinner than its glue tabs.
+  double minStripWidth = 0.01;
 };
 
 struct StripsResult {
   PieceSet pieces;
   Mesh developable;                  // every piece's 3D triangles as one conforming mesh
   std::vector<int> pieceOfTriangle;  // per triangle of `developable`
-  std::string modeUsed;              // "bands" or "gores"
+  std::string modeUsed;              // "bands", "gores" or "geodesic"
   double tolerance = 0;              // the tolerance finally used (relaxed for a piece budget)
   double hausdorff = 0, rms = 0;     // metres, both directions, developable vs surface
   double maxStrain = 0;              // largest relative edge-length change in the flattening

@@ -89,4 +89,55 @@ sky::Mesh icosphere(double radius, int levels) {
   return mesh;
 }
 
+Revolution revolve(const std::vector<std::pair<double, double>>& profile, int segments, bool capTop) {
+  Revolution out;
+  std::vector<int> rowStart;
+  for (size_t r = 0; r < profile.size(); ++r) {
+    rowStart.push_back(out.mesh.vertexCount());
+    if (profile[r].first == 0) {
+      out.mesh.positions.emplace_back(0, 0, profile[r].second);
+      continue;
+    }
+    for (int s = 0; s < segments; ++s) {
+      double angle = 2 * 3.14159265358979323846 * s / segments;
+      out.mesh.positions.emplace_back(profile[r].first * std::cos(angle), profile[r].first * std::sin(angle),
+                                      profile[r].second);
+    }
+  }
+  for (size_t r = 0; r + 1 < profile.size(); ++r) {
+    bool apex = profile[r + 1].first == 0;
+    for (int s = 0; s < segments; ++s) {
+      int a = rowStart[r] + s, b = rowStart[r] + (s + 1) % segments;
+      if (apex) {
+        out.mesh.triangles.push_back({a, b, rowStart[r + 1]});
+        continue;
+      }
+      int c = rowStart[r + 1] + (s + 1) % segments, d = rowStart[r + 1] + s;
+      out.mesh.triangles.push_back({a, b, c});
+      out.mesh.triangles.push_back({a, c, d});
+    }
+  }
+  if (capTop && profile.back().first > 0) {
+    int centre = out.mesh.vertexCount();
+    out.mesh.positions.emplace_back(0, 0, profile.back().second);
+    int top = rowStart.back();
+    for (int s = 0; s < segments; ++s) out.mesh.triangles.push_back({top + s, top + (s + 1) % segments, centre});
+  }
+  // The opening runs as the bottom triangles' edges do.
+  for (int s = segments - 1; s >= 0; --s) out.opening.push_back(s);
+  return out;
+}
+
+Revolution sphereCap(double radius, double bottomHeightFraction, int rows, int segments) {
+  // Sphere of `radius` centred above the opening so the opening is at z = 0 and the apex on top.
+  double bottomPolar = std::acos(2 * bottomHeightFraction - 1);  // polar angle of the bottom ring from the top
+  std::vector<std::pair<double, double>> profile;
+  double zBottom = radius * std::cos(bottomPolar);
+  for (int r = 0; r <= rows; ++r) {
+    double polar = bottomPolar * (1.0 - double(r) / rows);
+    profile.push_back({r == rows ? 0.0 : radius * std::sin(polar), radius * std::cos(polar) - zBottom});
+  }
+  return revolve(profile, segments);
+}
+
 }  // namespace skytest

@@ -2,6 +2,8 @@
 // icosphere with a known radius.
 #pragma once
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/mesh.h"
 
@@ -15,5 +17,16 @@ sky::Mesh parseObj(const std::string& text);
 sky::Mesh loadObj(const std::string& relative);
 // An icosphere of the given radius centred at (0, 0, radius): subdivided `levels` times, outward.
 sky::Mesh icosphere(double radius, int levels);
+
+// A surface of revolution around +Z from a profile of (radius, height) rows, bottom row first (the opening).
+// A last row of radius 0 becomes a single apex vertex; `capTop` closes the top row with a flat fan.
+struct Revolution {
+  sky::Mesh mesh;
+  std::vector<int> opening;  // the bottom row, running as the bottom triangles' edges do
+};
+Revolution revolve(const std::vector<std::pair<double, double>>& profile, int segments, bool capTop = false);
+// A sphere of `radius` cut at `bottomHeightFraction` of its height (opening at z = 0, apex on top), `rows`
+// rows of latitude and `segments` around.
+Revolution sphereCap(double radius, double bottomHeightFraction, int rows, int segments);
 
 }  // namespace skytest
