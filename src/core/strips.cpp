@@ -1859,32 +1859,34 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     // The last round measured every band of the levels kept (or carried its measures): the pieces are made
     // once without measuring again (the strips are the same: building is deterministic).
     const Attempt measured = std::move(attempt);
+    double measuredHausdorff = 0, measuredSquares = 0;
+    long measuredCount = 0;
+    for (size_t k = 0; k < measured.bandError.size(); ++k) {
+      measuredHausdorff = std::max(measuredHausdorff, measured.bandError[k]);
+      measuredSquares += measured.bandSquares[k];
+      measuredCount += measured.bandSamples[k];
+    }
+    if (measuredHausdorff > tolerance) {
+      // Lofts that splitting their band did not bring within the tolerance (a band part with a long side,
+      // such as a tongue ending at a feature line, or a curl narrower than minStripWidth) keep the surface's
+      // own triangles instead: exact, at the price of more pieces there. Every strip is measured (no pieces
+      // yet), then the pieces are made once with those parts kept.
+      Attempt full = buildOnce(inputs, field, params, false);
+      if (!full.ok) return full.error;
+      std::vector<char> keepPart(full.stripError.size(), 0);
+      for (size_t k = 0; k < keepPart.size(); ++k) keepPart[k] = full.stripError[k] > 0.95 * tolerance;
+      Attempt exact = buildOnce(inputs, field, params, true, nullptr, &keepPart);
+      if (!exact.ok) return exact.error;
+      if (exact.result.hausdorff < full.result.hausdorff) {
+        exact.result.tolerance = tolerance;
+        return exact.result;
+      }
+    }
     std::vector<char> measureNone(field.levels.size() - 1, 0);
     attempt = buildOnce(inputs, field, params, true, &measureNone);
     if (!attempt.ok) return attempt.error;
-    {
-      double squares = 0;
-      long count = 0;
-      attempt.result.hausdorff = 0;
-      for (size_t k = 0; k < measured.bandError.size(); ++k) {
-        attempt.result.hausdorff = std::max(attempt.result.hausdorff, measured.bandError[k]);
-        squares += measured.bandSquares[k];
-        count += measured.bandSamples[k];
-      }
-      attempt.result.rms = count > 0 ? std::sqrt(squares / count) : 0;
-    }
-    if (attempt.result.hausdorff > tolerance) {
-      // Lofts that splitting their band did not bring within the tolerance (a band part with a long side,
-      // such as a tongue ending at a feature line) keep the surface's own triangles instead: exact, at the
-      // price of more pieces there. Measured in full, for the error of each strip.
-      attempt = buildOnce(inputs, field, params, true);
-      if (!attempt.ok) return attempt.error;
-      std::vector<char> keepPart(attempt.stripError.size(), 0);
-      for (size_t k = 0; k < keepPart.size(); ++k) keepPart[k] = attempt.stripError[k] > 0.95 * tolerance;
-      Attempt exact = buildOnce(inputs, field, params, true, nullptr, &keepPart);
-      if (!exact.ok) return exact.error;
-      if (exact.result.hausdorff < attempt.result.hausdorff) attempt = std::move(exact);
-    }
+    attempt.result.hausdorff = measuredHausdorff;
+    attempt.result.rms = measuredCount > 0 ? std::sqrt(measuredSquares / measuredCount) : 0;
     attempt.result.tolerance = tolerance;
     return attempt.result;
   };
