@@ -221,40 +221,37 @@ TEST(Strips, HemisphereStaysWithinTolerance) {
               worstBack * 1000, result->rms * 1000);
 }
 
-TEST(Strips, GoresOnASphereCapStayWithinTolerance) {
+// Pieces of a 15 cm sphere cap (cut at 10% of its height) in one strip mode: valid, within the tolerance by
+// brute force. Returns the result for the mode's own checks.
+sky::StripsResult capPiecesWithinTolerance(sky::StripMode mode, const char* name) {
   auto lantern = sphereCap(0.15, 0.1, 40, 96);
   sky::StripParams params;
-  params.mode = sky::StripMode::Gores;
+  params.mode = mode;
   auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
-  ASSERT_TRUE(result.ok()) << result.error().message;
-  EXPECT_EQ(result->modeUsed, "gores");
+  EXPECT_TRUE(result.ok()) << result.error().message;
+  if (!result.ok()) return {};
+  EXPECT_EQ(result->modeUsed, name);
   expectValidPieces(*result, params);
   double worst = 0;
   for (const Vec3& p : denseSamples(result->developable, 2)) worst = std::max(worst, bruteDistance(p, lantern.mesh));
   EXPECT_LE(worst, params.tolerance);
-  std::printf("gores: %d pieces from %d strips, %d gores, H=%.3f mm (brute %.3f), fallback %d\n", result->pieceCount,
-              result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000, result->fallbackParts);
+  std::printf("%s: %d pieces from %d strips, %d levels, H=%.3f mm (brute %.3f), fallback %d\n", name,
+              result->pieceCount, result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000,
+              result->fallbackParts);
+  return *result;
 }
+
+TEST(Strips, GoresOnASphereCapStayWithinTolerance) { capPiecesWithinTolerance(sky::StripMode::Gores, "gores"); }
 
 // Ring-distance strips on a sphere cap: the distance from the ring is the latitude arc, so the strips are
 // the cap's latitude bands, exact on paper, within the tolerance, and a cone cap at the pole.
 TEST(Strips, GeodesicStripsOnASphereCapStayWithinTolerance) {
-  auto lantern = sphereCap(0.15, 0.1, 40, 96);
-  sky::StripParams params;
-  params.mode = sky::StripMode::Geodesic;
-  auto result = sky::developablePieces(lantern.mesh, lantern.opening, {}, params);
-  ASSERT_TRUE(result.ok()) << result.error().message;
-  EXPECT_EQ(result->modeUsed, "geodesic");
-  expectValidPieces(*result, params);
-  EXPECT_EQ(result->fallbackParts, 0);
-  double worst = 0;
-  for (const Vec3& p : denseSamples(result->developable, 2)) worst = std::max(worst, bruteDistance(p, lantern.mesh));
-  EXPECT_LE(worst, params.tolerance);
+  sky::StripsResult result = capPiecesWithinTolerance(sky::StripMode::Geodesic, "geodesic");
+  EXPECT_EQ(result.fallbackParts, 0);
   // A sphere of radius 15 cm: the sagitta bound gives strips of about √(8·0.15·0.002) = 4.9 cm along an
   // arc of about 44 cm from the ring to the pole, so about a dozen levels, not hundreds.
-  EXPECT_LE(result->levels, 24);
-  std::printf("geodesic: %d pieces from %d strips, %d levels, H=%.3f mm (brute %.3f)\n", result->pieceCount,
-              result->stripCount, result->levels, result->hausdorff * 1000, worst * 1000);
+  EXPECT_GE(result.levels, 6);
+  EXPECT_LE(result.levels, 24);
 }
 
 TEST(Strips, GoresFindTheirPoleInsideATriangle) {

@@ -7,38 +7,13 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/laplacian.h"
+
 namespace sky {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using Triplet = Eigen::Triplet<double>;
-
-// Cotangent stiffness C (positive semidefinite, C = −Δ in the weak form) and lumped vertex areas.
-void stiffnessAndMass(const Mesh& mesh, SparseMatrix& stiffness, Eigen::VectorXd& mass) {
-  const int n = mesh.vertexCount();
-  std::vector<Triplet> entries;
-  entries.reserve(mesh.triangles.size() * 12);
-  mass = Eigen::VectorXd::Zero(n);
-  for (const Triangle& t : mesh.triangles) {
-    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-    const double doubleArea = (b - a).cross(c - a).norm();
-    for (int k = 0; k < 3; ++k) mass[t[k]] += doubleArea / 6;
-    const double guard = std::max(doubleArea, 1e-300);
-    for (int k = 0; k < 3; ++k) {
-      const int i = t[(k + 1) % 3], j = t[(k + 2) % 3];
-      const Vec3 u = mesh.positions[i] - mesh.positions[t[k]], v = mesh.positions[j] - mesh.positions[t[k]];
-      const double weight = 0.5 * std::clamp(u.dot(v) / guard, -1e4, 1e4);
-      entries.emplace_back(i, j, -weight);
-      entries.emplace_back(j, i, -weight);
-      entries.emplace_back(i, i, weight);
-      entries.emplace_back(j, j, weight);
-    }
-  }
-  stiffness.resize(n, n);
-  stiffness.setFromTriplets(entries.begin(), entries.end());
-  const double smallest = mass.maxCoeff() * 1e-9 + 1e-300;
-  for (int i = 0; i < n; ++i) mass[i] = std::max(mass[i], smallest);
-}
 
 }  // namespace
 
@@ -68,7 +43,7 @@ Result<std::vector<double>> geodesicDistance(const Mesh& mesh, const std::vector
   }
   SparseMatrix stiffness;
   Eigen::VectorXd mass;
-  stiffnessAndMass(mesh, stiffness, mass);
+  cotangentMatrices(mesh, stiffness, mass);
   double edgeSum = 0;
   long edgeCount = 0;
   for (const Triangle& t : mesh.triangles)
