@@ -886,6 +886,30 @@ TEST(Layout, GlueStripsArePackedLabelledAndClear) {
   expectSeamLabelsTwice(set, *pattern);
 }
 
+TEST(Layout, SheetsFromTabsMadeBeforehandAreTheSame) {
+  // A caller keeps the tabs (they do not depend on the sheet) and re-packs for a new sheet size.
+  const PieceSet set = sphereLantern();
+  sky::LayoutParams params;
+  auto tabs = sky::glueTabs(set, sky::tabParamsOf(params));
+  ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  for (const double sheetWidth : {0.5, 0.42}) {
+    params.sheetWidth = sheetWidth;
+    auto direct = sky::layoutSheets(set, params);
+    auto reused = sky::layoutSheets(set, *tabs, params);
+    ASSERT_TRUE(direct.ok() && reused.ok());
+    ASSERT_EQ(direct->pieces.size(), reused->pieces.size());
+    EXPECT_EQ(direct->sheetCount, reused->sheetCount);
+    for (std::size_t i = 0; i < direct->pieces.size(); ++i) {
+      EXPECT_EQ(direct->pieces[i].sheet, reused->pieces[i].sheet);
+      EXPECT_EQ(direct->pieces[i].translation, reused->pieces[i].translation);
+      EXPECT_EQ(direct->pieces[i].tabs.size(), reused->pieces[i].tabs.size());
+    }
+  }
+  auto wrong = sky::layoutSheets(cylinderLantern(), *tabs, params);
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.error().message.find("make them again"), std::string::npos);
+}
+
 TEST(Layout, SphereGoresFoldMountainsAboveThreshold) {
   const PieceSet set = sphereLantern();
   sky::LayoutParams params;

@@ -367,10 +367,31 @@ Result<std::string> printModeOf(const LayoutParams& params) {
   return params.printMode;
 }
 
+TabParams tabParamsOf(const LayoutParams& params) {
+  TabParams tabParams;
+  tabParams.tabWidth = params.tabWidth;
+  tabParams.ringTabWidth = std::max(params.tabWidth * 1.8, 0.012);
+  return tabParams;
+}
+
 // Inputs: the pieces and the layout parameters. Output: the pattern's sheets, no pages yet. Method: tabs,
-// packing, labels and folds.
+// then the rest (below).
 Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params) {
   if (pieces.pieces.empty()) return invalidInput("there are no pieces to lay out");
+  auto tabs = glueTabs(pieces, tabParamsOf(params));
+  if (!tabs) return tabs.error();
+  return layoutSheets(pieces, *tabs, params);
+}
+
+// Inputs: the pieces, their tabs and the layout parameters. Output: the pattern's sheets. Method: packing
+// (pieces with their tabs, then the glue strips), labels and folds.
+Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult, const LayoutParams& params) {
+  if (pieces.pieces.empty()) return invalidInput("there are no pieces to lay out");
+  if (tabResult.tabsOfPiece.size() != pieces.pieces.size()) {
+    return invalidInput("the tabs were made for " + std::to_string(tabResult.tabsOfPiece.size()) + " pieces, not " +
+                        std::to_string(pieces.pieces.size()) + "; make them again for these pieces");
+  }
+  const TabsResult* tabs = &tabResult;
   if (!(params.sheetWidth > 2 * params.sheetMargin) || !(params.sheetHeight > 2 * params.sheetMargin + params.footerHeight)) {
     return badArgument("the sheet (" + millimetreText(params.sheetWidth) + " × " + millimetreText(params.sheetHeight) +
                        " mm) is smaller than its margins; use a larger sheet or smaller margins");
@@ -378,12 +399,6 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params)
   auto mode = printModeOf(params);
   if (!mode) return mode.error();
   const bool direct = *mode == "direct";
-
-  TabParams tabParams;
-  tabParams.tabWidth = params.tabWidth;
-  tabParams.ringTabWidth = std::max(params.tabWidth * 1.8, 0.012);
-  auto tabs = glueTabs(pieces, tabParams);
-  if (!tabs) return tabs.error();
 
   // Pack in the mirrored frame (x, -y): what the packer rotates is what the sheet shows.
   std::vector<PackItem> items;

@@ -151,6 +151,12 @@ Result<Pattern> layoutPattern(const PieceSet& pieces, const LayoutParams& params
 // layoutSheets: tabs, packing, labels and folds; the pattern's sheets, `pages` empty. It depends on the page
 // only through the print mode (a direct sheet keeps room for the page's legend), see printModeOf.
 Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params = {});
+// The same from tabs made beforehand (glueTabs(pieces, tabParamsOf(params))): tabs depend only on the pieces
+// and the tab width, so a caller that keeps them re-packs a new sheet size without making them again (they are
+// about 40% of layoutSheets). Error: tabs made for a different number of pieces.
+Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabs, const LayoutParams& params);
+// The tab sizes layoutSheets uses: the seam tab width, and ring tabs 1.8 times as wide (at least 12 mm).
+TabParams tabParamsOf(const LayoutParams& params);
 // paginatePattern: the pages for sheets laid out with the same print mode (an error otherwise).
 Result<Pattern> paginatePattern(Pattern sheets, const LayoutParams& params = {});
 // "direct" or "tiled": auto is direct when the sheet fits the page (either way round).
