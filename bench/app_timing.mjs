@@ -1,8 +1,10 @@
-// The app's start-up in headless Chromium (issue 8's last figure): serves build/web like the browser tests,
-// opens the page, and prints as JSON the time from navigation to the sample lantern on screen
-// (firstLanternMs), to the page's designed sample (sampleDesignedMs), to the worker's own design of it in the
-// background (workerDesignedMs), and the longest frame while it designed. Run by scripts/bench; needs
-// scripts/build web, Debian's chromium and playwright-core (npm ci).
+// The app's start-up and a parameter change in headless Chromium (issue 8's last figure): serves build/web
+// like the browser tests, opens the page, and prints as JSON the time from navigation to the sample lantern
+// decoded (firstLanternMs) and drawn (lanternDrawnMs), to the page being ready with its files
+// (sampleDesignedMs), to the worker's own design of it in the background (workerDesignedMs), the longest
+// frame while it designed, and then a cut change: from setParams to the updated 3D view (changeToViewMs) and
+// to its files (changeToFilesMs). Run by scripts/bench; needs scripts/build web, Debian's chromium and
+// playwright-core (npm ci).
 import { startApp } from '../tests/browser/harness.mjs';
 
 const app = await startApp();
@@ -12,16 +14,27 @@ try {
   await page.goto(app.baseUrl);
   await page.waitForFunction(() => window.skylantern && window.skylantern.timings &&
     window.skylantern.timings.firstLanternMs > 0, null, { timeout: 120000 });
+  await page.evaluate(() => window.skylantern.ready);
   // The worker designs the sample again in the background; wait for it (or give up after two minutes).
   await page.waitForFunction(() => window.skylantern.timings.workerDesignedMs > 0, null, { timeout: 120000 })
     .catch(() => {});
   const timings = await page.evaluate(() => ({ ...window.skylantern.timings }));
+  await page.waitForFunction(() => !window.skylantern.busy(), null, { timeout: 120000 });
+  const change = await page.evaluate(async () => {
+    window.skylantern.resetLongestFrame();
+    await window.skylantern.setParams({ cut: 0.3 });
+    return { ...window.skylantern.timings };
+  });
   const round = (value) => (typeof value === 'number' ? Math.round(value) : null);
   console.log(JSON.stringify({
     firstLanternMs: round(timings.firstLanternMs),
+    lanternDrawnMs: round(timings.lanternDrawnMs),
     sampleDesignedMs: round(timings.sampleDesignedMs),
     workerDesignedMs: round(timings.workerDesignedMs),
     longestFrameWhileDesigningMs: round(timings.longestFrameWhileDesigningMs),
+    changeToViewMs: round(change.lastViewMs),
+    changeToFilesMs: round(change.lastFilesMs),
+    longestFrameWhileChangingMs: round(change.longestFrameWhileDesigningMs),
   }));
 } finally {
   await app.close();

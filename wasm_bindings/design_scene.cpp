@@ -176,6 +176,19 @@ DesignScene sceneOfDesign(const Design& design) {
 
   const Pattern& pattern = design.pattern;
   for (const PatternPiece& placed : pattern.pieces) {
+    const std::int32_t first = static_cast<std::int32_t>(scene.paper.vertexCount());
+    scene.paperPieceStart.push_back(first);
+    for (size_t vertex = 0; vertex < placed.positions3d.size() && vertex < placed.positions2d.size(); ++vertex) {
+      for (int axis = 0; axis < 3; ++axis) scene.paper.positions.push_back(static_cast<float>(placed.positions3d[vertex][axis] / scale));
+      scene.paperSheetMm.push_back(static_cast<float>(placed.positions2d[vertex].x() * 1000));
+      scene.paperSheetMm.push_back(static_cast<float>(placed.positions2d[vertex].y() * 1000));
+      scene.paperSheet.push_back(placed.sheet);
+    }
+    const int count = static_cast<int>(std::min(placed.positions3d.size(), placed.positions2d.size()));
+    for (const Triangle& triangle : placed.triangles) {
+      if (std::max({triangle[0], triangle[1], triangle[2]}) >= count) continue;
+      for (int corner : triangle) scene.paper.triangles.push_back(first + corner);
+    }
     if (placed.piece >= 0 && placed.piece < static_cast<int>(scene.pieces.size())) scene.pieces[placed.piece].sheet = placed.sheet;
     for (const Polygon2& cut : placed.cut) addPolyline(scene.patternSegments, placed.sheet, SegmentKind::Cut, cut, true);
     for (const FoldLine& fold : placed.folds)
@@ -183,8 +196,10 @@ DesignScene sceneOfDesign(const Design& design) {
     for (const Polygon2& mark : placed.marks) addPolyline(scene.patternSegments, placed.sheet, SegmentKind::Mark, mark, false);
     for (const Label& label : placed.labels)
       scene.labels.push_back({label.text, placed.sheet, static_cast<float>(label.position.x() * 1000),
-                              static_cast<float>(label.position.y() * 1000), static_cast<float>(label.height * 1000)});
+                              static_cast<float>(label.position.y() * 1000), static_cast<float>(label.height * 1000),
+                              static_cast<float>(label.direction.x()), static_cast<float>(label.direction.y())});
   }
+  scene.paperPieceStart.push_back(static_cast<std::int32_t>(scene.paper.vertexCount()));
   json pages = json::array();
   for (const Page& page : pattern.pages) {
     const Vec2 low = page.sheetOrigin;
@@ -202,7 +217,7 @@ DesignScene sceneOfDesign(const Design& design) {
   header["cut"] = {{"normal", vec3(design.cut.planeNormal)}, {"offset", design.cut.planeOffset},
                    {"height_fraction", design.cut.heightFraction}, {"automatic", design.cut.automatic},
                    {"lantern_radius", design.cut.lanternRadius}};
-  header["ring"] = {{"centre", vec3(design.ring.centre)}, {"radius", design.ring.radius}};
+  header["ring"] = {{"centre", vec3(design.ring.centre)}, {"normal", vec3(design.ring.normal)}, {"radius", design.ring.radius}};
   header["distance_max_mm"] = largest;
   header["flight"] = flightJson(design);
   header["pattern"] = {{"sheet_mm", {pattern.sheetWidth * 1000, pattern.sheetHeight * 1000}},
@@ -224,7 +239,8 @@ std::vector<std::uint8_t> encodeScene(const DesignScene& scene) {
                       {"sheet", piece.sheet}});
   header["pieces"] = pieces;
   json labels = json::array();
-  for (const SceneLabel& label : scene.labels) labels.push_back({label.text, label.sheet, label.x, label.y, label.height});
+  for (const SceneLabel& label : scene.labels)
+    labels.push_back({label.text, label.sheet, label.x, label.y, label.height, label.directionX, label.directionY});
   header["labels"] = labels;
   header["flat_mm"] = {scene.flatWidthMm, scene.flatHeightMm};
 
@@ -239,6 +255,11 @@ std::vector<std::uint8_t> encodeScene(const DesignScene& scene) {
       {"developable.positions", "f32", scene.developable.positions.data(), scene.developable.positions.size()},
       {"developable.triangles", "i32", scene.developable.triangles.data(), scene.developable.triangles.size()},
       {"pieceOfTriangle", "i32", scene.pieceOfTriangle.data(), scene.pieceOfTriangle.size()},
+      {"paper.positions", "f32", scene.paper.positions.data(), scene.paper.positions.size()},
+      {"paper.triangles", "i32", scene.paper.triangles.data(), scene.paper.triangles.size()},
+      {"paperSheetMm", "f32", scene.paperSheetMm.data(), scene.paperSheetMm.size()},
+      {"paperSheet", "i32", scene.paperSheet.data(), scene.paperSheet.size()},
+      {"paperPieceStart", "i32", scene.paperPieceStart.data(), scene.paperPieceStart.size()},
       {"flatTriangles", "f32", scene.flatTriangles.data(), scene.flatTriangles.size()},
       {"flatPiece", "i32", scene.flatPiece.data(), scene.flatPiece.size()},
       {"patternSegments", "f32", scene.patternSegments.data(), scene.patternSegments.size()},
@@ -284,6 +305,11 @@ Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
                   readArray(table, bytes, base, "developable.positions", scene.developable.positions) &&
                   readArray(table, bytes, base, "developable.triangles", scene.developable.triangles) &&
                   readArray(table, bytes, base, "pieceOfTriangle", scene.pieceOfTriangle) &&
+                  readArray(table, bytes, base, "paper.positions", scene.paper.positions) &&
+                  readArray(table, bytes, base, "paper.triangles", scene.paper.triangles) &&
+                  readArray(table, bytes, base, "paperSheetMm", scene.paperSheetMm) &&
+                  readArray(table, bytes, base, "paperSheet", scene.paperSheet) &&
+                  readArray(table, bytes, base, "paperPieceStart", scene.paperPieceStart) &&
                   readArray(table, bytes, base, "flatTriangles", scene.flatTriangles) &&
                   readArray(table, bytes, base, "flatPiece", scene.flatPiece) &&
                   readArray(table, bytes, base, "patternSegments", scene.patternSegments);
@@ -297,9 +323,15 @@ Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
     info.sheet = piece.value("sheet", -1);
     scene.pieces.push_back(info);
   }
-  for (const json& label : scene.header.value("labels", json::array()))
-    scene.labels.push_back({label[0].get<std::string>(), label[1].get<int>(), label[2].get<float>(), label[3].get<float>(),
-                            label[4].get<float>()});
+  for (const json& label : scene.header.value("labels", json::array())) {
+    SceneLabel read{label[0].get<std::string>(), label[1].get<int>(), label[2].get<float>(), label[3].get<float>(),
+                    label[4].get<float>()};
+    if (label.size() >= 7) {
+      read.directionX = label[5].get<float>();
+      read.directionY = label[6].get<float>();
+    }
+    scene.labels.push_back(read);
+  }
   if (scene.header.contains("flat_mm")) {
     scene.flatWidthMm = scene.header["flat_mm"][0].get<float>();
     scene.flatHeightMm = scene.header["flat_mm"][1].get<float>();

@@ -40,6 +40,7 @@ struct SceneLabel {
   std::string text;
   int sheet = 0;
   float x = 0, y = 0, height = 4;  // mm on the sheet
+  float directionX = 1, directionY = 0;  // the baseline's direction on the sheet (y down)
 };
 
 struct DesignScene {
@@ -50,6 +51,12 @@ struct DesignScene {
   std::vector<float> distanceMm;  // per optimized vertex: how far it moved, mm at the final size
   SceneMesh developable;   // the paper pieces, divided by the scale so they sit on the other meshes
   std::vector<std::int32_t> pieceOfTriangle;
+  // The laid-out pieces as built: each vertex on the lantern (divided by the scale, like `developable`) and
+  // where it is printed on its sheet (mm, y down), so the printed pattern can be drawn onto the lantern.
+  SceneMesh paper;
+  std::vector<float> paperSheetMm;       // x y per paper vertex
+  std::vector<std::int32_t> paperSheet;  // 0-based sheet per paper vertex
+  std::vector<std::int32_t> paperPieceStart;  // the first paper vertex of each laid-out piece, then the count
   std::vector<ScenePiece> pieces;
   // The flattened pieces packed in rows: per triangle 6 floats (x y of its corners, mm) and its piece.
   std::vector<float> flatTriangles;

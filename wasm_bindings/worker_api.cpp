@@ -1,8 +1,10 @@
 // embind registrations of the design worker's module (skylantern_core.js, no GL): web/worker.js loads it in a
 // Web Worker and calls DesignSession.design() for each job, so the pipeline never blocks the page.
 // In: a model (file name, bytes and companion files, or a sample's name), the parameters as JSON, a progress
-// function. Out: {ok, report, scene, files} — the report as JSON text, the scene to draw (design_scene.h) and
-// every output file — or {ok: false, error, kind, stage, modelKept}.
+// function. Out: {ok, report, scene, fileNames} — the report as JSON text, the scene to draw (design_scene.h)
+// and the names of the output files — or {ok: false, error, kind, stage, modelKept}. The files themselves are
+// made afterwards, one per call of file(name), from the last design: the page shows a design at once and the
+// PDF follows.
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
@@ -133,18 +135,23 @@ class DesignSession {
     answer.set("ok", true);
     answer.set("file", fileName);
     answer.set("report", pageReport(design, fileName).dump(-1, ' ', false, json::error_handler_t::replace));
-    if (!progressFunction.isUndefined()) progressFunction(std::string("export"), 1.0);
     answer.set("scene", bytesToJs(encodeScene(sceneOfDesign(design))));
-    Result<std::vector<OutputFile>> files = designFiles(design);
-    if (!files) return failure(files.error(), "export", true);
-    val list = val::array();
-    for (const OutputFile& file : *files) {
-      val entry = val::object();
-      entry.set("name", file.name);
-      entry.set("bytes", bytesToJs(file.bytes));
-      list.call<void>("push", entry);
-    }
-    answer.set("files", list);
+    val names = val::array();
+    for (const std::string& name : designFileNames(design)) names.call<void>("push", name);
+    answer.set("fileNames", names);
+    last_ = *result;
+    return answer;
+  }
+
+  // One output file of the last design, made now: {ok, name, bytes} or {ok: false, error}.
+  val file(const std::string& name) const {
+    if (!last_) return failure(invalidInput("there is no design to export yet"), "export", true);
+    Result<OutputFile> made = designFile(*last_, name);
+    if (!made) return failure(made.error(), "export", true);
+    val answer = val::object();
+    answer.set("ok", true);
+    answer.set("name", made->name);
+    answer.set("bytes", bytesToJs(made->bytes));
     return answer;
   }
 
@@ -160,6 +167,7 @@ class DesignSession {
   }
 
   Pipeline current_;
+  std::shared_ptr<const Design> last_;  // the last design made, whose files file() makes
   std::string currentFile_;
   bool hasModel_ = false;
 };
@@ -170,5 +178,6 @@ class DesignSession {
 EMSCRIPTEN_BINDINGS(skylantern_worker) {
   emscripten::class_<sky::web::DesignSession>("DesignSession")
       .constructor<>()
-      .function("design", &sky::web::DesignSession::design);
+      .function("design", &sky::web::DesignSession::design)
+      .function("file", &sky::web::DesignSession::file);
 }

@@ -34,7 +34,7 @@ if(SKY_NODE AND EXISTS ${SKY_FFLATE})
   set(SKY_SAMPLE_NAMES classic)
   set(SKY_SAMPLE_DESIGNS)
   foreach(name ${SKY_SAMPLE_NAMES})
-    list(APPEND SKY_SAMPLE_DESIGNS ${CMAKE_BINARY_DIR}/samples/${name}.design)
+    list(APPEND SKY_SAMPLE_DESIGNS ${CMAKE_BINARY_DIR}/samples/${name}.design ${CMAKE_BINARY_DIR}/samples/${name}.files)
   endforeach()
   add_custom_command(OUTPUT ${SKY_SAMPLE_DESIGNS}
     COMMAND ${SKY_NODE} --no-experimental-fetch ${CMAKE_CURRENT_SOURCE_DIR}/make_sample_designs.mjs

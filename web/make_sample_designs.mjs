@@ -1,8 +1,9 @@
 // Build step: designs the generated samples with the default parameters, using the design worker's own
 // module (skylantern_core.js) under node, and writes OUTDIR/NAME.design for the page to show at once on a
 // first visit (the worker then makes the same design again in the background for its caches).
-// A .design is a stored zip: scene.bin (design_scene.h), report.json (what the page's report() returns),
-// files/* (every output file, what the exports give).
+// NAME.design is a stored zip of what the view needs: scene.bin (design_scene.h) and report.json (what the
+// page's report() returns); NAME.files, a zip of every output file (what the exports give), which the page
+// fetches once the lantern is on screen.
 // Usage: node --no-experimental-fetch make_sample_designs.mjs BUILD_DIR OUTDIR NAME...
 import fs from 'node:fs';
 import path from 'node:path';
@@ -28,9 +29,21 @@ for (const name of names) {
     process.exit(1);
   }
   const entries = { 'scene.bin': answer.scene, 'report.json': new TextEncoder().encode(answer.report) };
-  for (const file of answer.files) entries['files/' + file.name] = file.bytes;
   const bytes = zipSync(entries, { level: 0 });  // stored: the page unpacks it in a few milliseconds
   fs.writeFileSync(path.join(outDir, name + '.design'), bytes);
+  const files = {};
+  for (const fileName of answer.fileNames) {
+    const file = session.file(fileName);
+    if (!file.ok) {
+      console.error(`error: the sample ${name}'s ${fileName} was not made: ${file.error}`);
+      process.exit(1);
+    }
+    files[file.name] = file.bytes;
+  }
+  // Deflated: the PDF and SVGs shrink several times, and they are unpacked after the lantern is shown.
+  const filesBytes = zipSync(files, { level: 6 });
+  fs.writeFileSync(path.join(outDir, name + '.files'), filesBytes);
   session.delete();
-  console.log(`${name}.design: ${(bytes.length / 1024).toFixed(0)} KB in ${Date.now() - started} ms`);
+  console.log(`${name}.design: ${(bytes.length / 1024).toFixed(0)} KB, ${name}.files: ` +
+    `${(filesBytes.length / 1024).toFixed(0)} KB in ${Date.now() - started} ms`);
 }

@@ -28,7 +28,8 @@
   ready.catch(() => {});  // a failed start is shown on the page; it is not an unhandled rejection
   let resolveStarted;
   const started = new Promise((resolve) => { resolveStarted = resolve; });  // the app runs; parameters are set
-  const timings = { longestFrameMs: 0, longestFrameWhileDesigningMs: 0, longestFrameStage: null };
+  const timings = { longestFrameMs: 0, longestFrameWhileDesigningMs: 0, longestFrameStage: null, longestMessageMs: 0,
+    longestMessageType: null };
   let appStarted = false;
 
   function showFatal(text) {
@@ -79,6 +80,10 @@
   const job = { file: null, stage: 'idle', progress: 0, error: null };
   let shownReport = null;  // the report of the design on screen
   let shownFiles = new Map();  // its output files by name
+  // The job whose design is on screen while the worker still makes its files (they follow the design, so
+  // that a change shows at once); its promise resolves when they arrive, and so does every filesReady().
+  let filesPending = null;
+  let filesWaiters = [];
 
   const paramHistory = new keeping.ParamHistory();
   let defaultParams = null;  // the app's parameters at start-up, before the address or a session changed them
@@ -101,7 +106,15 @@
   function startWorker() {
     worker = new Worker('worker.js');
     workerHasModel = false;
-    worker.onmessage = (event) => onWorkerMessage(event.data);
+    worker.onmessage = (event) => {
+      const started = performance.now();
+      onWorkerMessage(event.data);
+      const spent = performance.now() - started;
+      if (spent > timings.longestMessageMs) {
+        timings.longestMessageMs = spent;
+        timings.longestMessageType = event.data.type;
+      }
+    };
     // The worker dies when its wasm memory runs out (or on any abort): the page starts a new one, keeps the
     // design on screen and says what happened. The new worker gets the last accepted model with its next job.
     worker.onerror = (event) => {
@@ -109,8 +122,15 @@
       const request = current;
       worker.terminate();
       startWorker();
-      if (!request) return;
       const what = event.message || 'unknown error';
+      if (!request && filesPending) {
+        const text = 'The design is shown, but its files could not be made (' + what + '). Change a setting to ' +
+          'try again, or try a smaller model.';
+        showNotice(text);
+        endFiles(new Error(text));
+        return;
+      }
+      if (!request) return;
       const memory = /memory|abort|RangeError|allocat/i.test(what);
       const size = request.sentModel && request.sentModel.bytes ? ' (' + megabytes(request.sentModel.bytes.byteLength) + ')' : '';
       const text = memory
@@ -132,8 +152,9 @@
   }
 
   function send(request) {
+    if (!worker) startWorker();
     current = request;
-    const message = { id: request.id, params: request.params };
+    const message = { id: request.id, params: request.params, files: request.withFiles };
     const model = request.model || (workerHasModel ? null : acceptedModel);
     if (model) Object.assign(message, model);
     request.sentModel = model;
@@ -189,6 +210,19 @@
       rejectReady(new Error(data.error));
       return;
     }
+    if (data.type === 'files' || data.type === 'files-failed') {
+      if (!filesPending || data.id !== filesPending.id) return;  // the files of a design no longer shown
+      if (data.type === 'files') {
+        shownFiles = new Map(data.files.map((file) => [file.name, file.bytes]));
+        timings.lastFilesMs = performance.now() - filesPending.createdMs;
+        timings.lastFilesArrivedMs = performance.now();
+        endFiles(null);
+      } else {
+        console.warn('skylantern: the files of this design could not be made: ' + data.error);
+        endFiles(new Error(data.error));
+      }
+      return;
+    }
     const request = current;
     if (!request || data.id !== request.id) return;  // from a job cancelled before this worker restarted
     if (data.type === 'progress') {
@@ -231,13 +265,42 @@
       return;
     }
     shownReport = JSON.parse(data.report);
-    shownFiles = new Map(data.files.map((file) => [file.name, file.bytes]));
+    request.report = shownReport;
+    timings.lastViewMs = performance.now() - request.createdMs;
+    timings.lastDesignShownMs = performance.now();
+    if (!timings.firstLanternMs) timings.firstLanternMs = timings.lastDesignShownMs;
+    endFiles(null);  // an earlier design's files, still being made, are no longer wanted
+    if (request.withFiles) {
+      shownFiles = new Map();
+      filesPending = request;
+    } else {
+      // The background design of the precomputed sample, made visible: its files are the precomputed ones.
+      request.deferred.resolve(shownReport);
+    }
     job.stage = 'done';
     job.progress = 1;
     job.error = null;
     publishState(false);
-    request.deferred.resolve(shownReport);
     finishJob();
+  }
+
+  // The files of the design on screen arrived (error null) or will not: its promise and every waiter end.
+  function endFiles(error) {
+    const request = filesPending;
+    filesPending = null;
+    const waiters = filesWaiters;
+    filesWaiters = [];
+    if (request) {
+      if (error) request.deferred.reject(error);
+      else request.deferred.resolve(request.report);
+    }
+    for (const waiter of waiters) waiter(error);
+  }
+
+  // A promise that resolves when the design on screen has its output files (at once when it has them).
+  function filesReady() {
+    if (!filesPending) return Promise.resolve();
+    return new Promise((resolve, reject) => filesWaiters.push((error) => (error ? reject(error) : resolve())));
   }
 
   // Ends the job in progress (and any queued one) by ending the worker; the design on screen stays.
@@ -262,7 +325,8 @@
   }
 
   function newRequest(file, model) {
-    return { id: nextId++, file, model, params: paramsText(), deferred: deferred() };
+    return { id: nextId++, file, model, params: paramsText(), deferred: deferred(), createdMs: performance.now(),
+      withFiles: true };
   }
 
   // A new model replaces whatever the worker is doing. `silent`: a design already shown, made again only
@@ -271,6 +335,7 @@
     if (current) cancel();
     const request = newRequest(file, model);
     request.silent = silent;
+    request.withFiles = !silent;
     submit(request);
     return request.deferred.promise;
   }
@@ -430,6 +495,10 @@
   // exportFile(format) → {fileName, mimeType, bytes} of the design on screen.
   function exportedFile(format) {
     if (format === 'project') return projectFileOf();
+    if (shownFiles.size === 0 && filesPending) {
+      throw new Error('the files of this design are still being made; try again in a moment (run() and load() ' +
+        'resolve once they are ready, and so does skylantern.filesReady())');
+    }
     if (shownFiles.size === 0) throw new Error('there is no design to export yet; wait for the design to finish');
     const base = (shownReport && shownReport.file ? shownReport.file : 'lantern').replace(/\.[^.]*$/, '');
     if (format === 'zip') {
@@ -457,7 +526,9 @@
     return exportedFile(format).bytes.slice();
   }
 
-  function download(format) {
+  // download(format): saves the file now, or as soon as the design's files are made (a promise either way).
+  async function download(format) {
+    if (format !== 'project') await filesReady();
     const file = exportedFile(format);
     saveBytes(file.fileName, file.mimeType, file.bytes);
   }
@@ -485,11 +556,7 @@
       } else if (event === 'cancel') {
         cancel();
       } else if (event.startsWith('download:')) {
-        try {
-          download(event.slice(9));
-        } catch (error) {
-          console.warn(error.message);
-        }
+        download(event.slice(9)).catch((error) => console.warn(error.message));
       } else if (event.startsWith('error:')) {
         showFatal(event.slice(6));
         rejectReady(new Error(event.slice(6)));
@@ -507,27 +574,50 @@
 
   // A precomputed design of a sample with the default parameters (made at build time by
   // web/make_sample_designs.mjs with the worker's own module), shown at once; null when there is none.
+  // NAME.design holds what the view needs (scene.bin, report.json); NAME.files, fetched after the lantern is
+  // on screen, the output files.
   async function precomputedDesign(name) {
     try {
       const response = await fetch('samples/' + name + '.design');
       if (!response.ok) return null;
       const entries = fflate.unzipSync(new Uint8Array(await response.arrayBuffer()));
-      const files = [];
-      for (const [path, bytes] of Object.entries(entries)) {
-        if (path.startsWith('files/')) files.push([path.slice(6), bytes]);
-      }
-      return { scene: entries['scene.bin'], report: new TextDecoder().decode(entries['report.json']), files };
+      return { scene: entries['scene.bin'], report: new TextDecoder().decode(entries['report.json']) };
     } catch (error) {
       console.warn('skylantern: no precomputed design of ' + name + ': ' + error.message);
       return null;
     }
   }
 
-  function showPrecomputed(name, design) {
+  async function precomputedFiles(name) {
+    try {
+      const response = await fetch('samples/' + name + '.files');
+      if (!response.ok) return null;
+      return new Map(Object.entries(fflate.unzipSync(new Uint8Array(await response.arrayBuffer()))));
+    } catch (error) {
+      console.warn('skylantern: no precomputed files of ' + name + ': ' + error.message);
+      return null;
+    }
+  }
+
+  // Shows a precomputed design; its files come with `files` (a promise of a Map, or of null when there are
+  // none: the worker then makes them after its own design of the sample). True when it is on screen.
+  function showPrecomputed(name, design, files) {
     const answer = JSON.parse(Module.skyShowDesign(design.scene, design.report));
     if (!answer.ok) return false;
     shownReport = JSON.parse(design.report);
-    shownFiles = new Map(design.files);
+    shownFiles = new Map();
+    const request = { id: 'precomputed', report: shownReport, deferred: deferred(), createdMs: performance.now() };
+    endFiles(null);
+    filesPending = request;
+    files.then((map) => {
+      if (filesPending !== request) return;  // a newer design is on screen
+      if (map) {
+        shownFiles = map;
+        endFiles(null);
+      } else {
+        endFiles(new Error('the sample\'s files were not built with the page; change a setting to make them'));
+      }
+    });
     job.file = name;
     job.stage = 'done';
     job.progress = 1;
@@ -536,11 +626,13 @@
     return true;
   }
 
-  function announceReady() {
-    // One frame with the lantern drawn, then the page is ready.
+  // One frame with the lantern drawn and its files at hand, then the page is ready.
+  function announceReady(files = filesReady()) {
     requestAnimationFrame(() => requestAnimationFrame(() => {
-      timings.sampleDesignedMs = performance.now();
-      resolveReady();
+      files.catch(() => {}).then(() => {
+        timings.sampleDesignedMs = performance.now();
+        resolveReady();
+      });
     }));
   }
 
@@ -589,12 +681,18 @@
     const name = model.sample || model.name;
     if (model.sample && JSON.stringify(params()) === JSON.stringify(defaultParams)) {
       const design = await (model.sample === sampleName && prefetched ? prefetched : precomputedDesign(model.sample));
-      if (design && !current && showPrecomputed(model.sample, design)) {
+      const afterTwoFrames = () => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve)));
+      const files = afterTwoFrames().then(() => precomputedFiles(model.sample));
+      if (design && !current && showPrecomputed(model.sample, design, files)) {
         timings.firstLanternMs = performance.now();
+        afterTwoFrames().then(() => { timings.lanternDrawnMs = performance.now(); });
         acceptModel(model);
-        announceReady();
-        // The worker designs it again in the background, so that a change re-runs only what it invalidates.
-        designModel(name, model, true).catch(() => {});
+        announceReady(filesReady());
+        // The worker designs it again in the background, so that a change re-runs only what it invalidates;
+        // from the lantern's first frames on, so that they do not share the processor with its start.
+        afterTwoFrames().then(() => {
+          if (!current && !queued && acceptedModel === model) designModel(name, model, true).catch(() => {});
+        });
         return;
       }
     }
@@ -606,7 +704,7 @@
       // The restored model no longer designs: the sample instead, the message in the error box.
       await designModel(sampleName, { sample: sampleName }).catch(() => {});
     }
-    timings.firstLanternMs = performance.now();
+    if (!timings.firstLanternMs) timings.firstLanternMs = performance.now();
     announceReady();
   }
 
@@ -677,16 +775,19 @@
   function resetLongestFrame() {
     timings.longestFrameMs = 0;
     timings.longestFrameWhileDesigningMs = 0;
+    timings.longestMessageMs = 0;
     lastFrame = 0;
   }
 
   window.skylantern = { ready, load, params, setParams, run, cancel, state, report, panels, exportFile, download,
+    filesReady,
     undo, redo, busy: () => Boolean(current || queued), canUndo: () => paramHistory.canUndo(), canRedo: () => paramHistory.canRedo(), timings,
     resetLongestFrame };
 
-  // A plain address is most likely a first visit: fetch the sample's design while the app loads.
+  // A plain address is most likely a first visit: fetch the sample's design while the app loads, and leave
+  // the worker (a second module to fetch and compile) until the lantern is on screen; otherwise start it now.
   const prefetched = location.search ? null : precomputedDesign(sampleName);
-  startWorker();
+  if (location.search) startWorker();
   const script = document.createElement('script');
   script.src = 'skylantern_app.js';
   script.onerror = () => {

@@ -1,14 +1,19 @@
 // The design worker: runs the whole pipeline (skylantern_core.js, the C++ core compiled to WebAssembly) off
 // the page's thread, so the 3D view and the panels never freeze. Messages in: {id, params, name, bytes,
 // sidecars} (a new model), {id, params, sample} (a generated sample) or {id, params} (the current model
-// again). Messages out: {id, type: 'progress', stage, fraction}, then {id, type: 'done', report, scene, files}
-// or {id, type: 'failed', error, kind, stage, modelKept}. The page cancels a job by ending this worker.
+// again), each with `files: false` when the page needs no output files of it. Messages out: {id, type:
+// 'progress', stage, fraction}, then {id, type: 'done', report, scene, fileNames} or {id, type: 'failed',
+// error, kind, stage, modelKept}; after 'done', {id, type: 'files', files: [{name, bytes}]} once every output
+// file is made (or {id, type: 'files-failed', error}). The files are made one per task after the design is
+// sent, so the page shows the design at once, and a newer job that arrives meanwhile goes first (the files
+// of a design that is no longer the last are never finished). The page cancels a job by ending this worker.
 'use strict';
 
 importScripts('skylantern_core.js');
 
 let session = null;
 const waiting = [];
+let lastDesignId = null;  // the job whose design the session holds (the one file() exports)
 
 createSkylanternCore({
   print: (text) => console.log(text),
@@ -35,9 +40,27 @@ function handle(job) {
       modelKept: answer.modelKept, milliseconds });
     return;
   }
-  const transfer = [answer.scene.buffer, ...answer.files.map((file) => file.bytes.buffer)];
+  lastDesignId = job.id;
   postMessage({ id: job.id, type: 'done', file: answer.file, report: answer.report, scene: answer.scene,
-    files: answer.files, milliseconds }, transfer);
+    fileNames: answer.fileNames, milliseconds }, [answer.scene.buffer]);
+  if (job.files !== false) setTimeout(() => makeFiles(job.id, answer.fileNames, [], performance.now()), 0);
+}
+
+// The next file of design `id`, then the rest in later tasks; abandoned when a newer design was made.
+function makeFiles(id, names, made, started) {
+  if (id !== lastDesignId) return;
+  if (made.length === names.length) {
+    postMessage({ id, type: 'files', files: made, milliseconds: performance.now() - started },
+      made.map((file) => file.bytes.buffer));
+    return;
+  }
+  const answer = session.file(names[made.length]);
+  if (!answer.ok) {
+    postMessage({ id, type: 'files-failed', error: answer.error });
+    return;
+  }
+  made.push({ name: answer.name, bytes: answer.bytes });
+  setTimeout(() => makeFiles(id, names, made, started), 0);
 }
 
 onmessage = (event) => {

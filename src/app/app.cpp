@@ -195,6 +195,13 @@ void mouseRay(const AppState& state, float x, float y, Eigen::Vector3f& origin, 
 
 bool showsPieces(PanelId panel) { return panel == PanelId::Pieces; }
 
+// The later panels show the lantern as built: the printed pieces around their bamboo ring.
+bool showsAssembled(const AppState& state) {
+  const PanelId panel = state.activePanel;
+  return (panel == PanelId::Flight || panel == PanelId::Pattern || panel == PanelId::Export) && state.design &&
+         state.lantern.hasPaper();
+}
+
 // Hovering a piece in the Pieces view names it; a click (not a drag) keeps it highlighted.
 void pickPieces(AppState& state) {
   const ImGuiIO& io = ImGui::GetIO();
@@ -233,6 +240,11 @@ void addLine(std::vector<float>& ends, const Eigen::Vector3f& a, const Eigen::Ve
 // (Shape), the pieces each in its colour (Pieces) or the lantern in paper colour (later panels), with seams.
 void updateScene(AppState& state) {
   if (!state.design) return;
+  if (!state.lanternUploaded) {
+    state.lantern.upload(state.design->scene);
+    state.lanternUploaded = true;
+  }
+  if (showsAssembled(state)) return;
   const ShownDesign& design = *state.design;
   const web::DesignScene& scene = design.scene;
   const PanelId panel = state.activePanel;
@@ -319,6 +331,14 @@ void frame(void* userData) {
   if (matchCanvasToPage(state)) wake(state);
   if (state.framesToDraw <= 0 && emscripten_get_now() > state.drawUntilMs) return;  // nothing happened: rest
   --state.framesToDraw;
+  const double frameStart = emscripten_get_now();
+  double partStart = frameStart;
+  double parts[4] = {};  // panels, scene, atlas, draw
+  auto endPart = [&](int part) {
+    const double now = emscripten_get_now();
+    parts[part] += now - partStart;
+    partStart = now;
+  };
   matchFontToPixelRatio(state.surface);
 
   ImGui_ImplOpenGL3_NewFrame();
@@ -329,9 +349,14 @@ void frame(void* userData) {
   PanelRequests requests;
   PanelTrace trace;
   drawPanels(state, requests, trace);
-  drawFlatViews(state, trace);
   drawErrorBox(state, trace);
+  drawFlatViews(state, trace);
   drawStatusLine(state, requests, trace);
+  const FrameCost& cost = state.frameCost;
+  trace.panels["Frame"] = {{"rows", {{"last ms", cost.lastMs}, {"longest ms", cost.longestMs},
+                                     {"longest part", cost.longestPart}, {"longest part ms", cost.longestPartMs},
+                                     {"show design ms", cost.showDesignMs},
+                                     {"longest show design ms", cost.longestShowDesignMs}, {"drawn", cost.drawn}}}};
   state.lastFrame = std::move(trace);
   handleMouse(state);
   pickPieces(state);
@@ -343,21 +368,45 @@ void frame(void* userData) {
     fitToView(state.camera, box, state.surface.cssWidth / state.surface.cssHeight);
     state.fitPending = false;
   }
+  endPart(0);
   updateScene(state);
+  endPart(1);
+  // The printed sheets go into the lantern's texture one per frame; the frames go on until all are in.
+  if (state.design && state.lantern.sheetsPending()) {
+    state.lantern.drawNextSheet(state.design->scene);
+    wake(state);
+  }
+  endPart(2);
   ImGui::Render();
 
   const Surface& surface = state.surface;
   glViewport(0, 0, surface.framebufferWidth, surface.framebufferHeight);
-  const Eigen::Vector3f& background = state.style.backgroundColour;
+  const bool assembled = showsAssembled(state);
+  // A lit lantern is seen at night.
+  const Eigen::Vector3f background = assembled && state.lit ? Eigen::Vector3f(state.style.backgroundColour * 0.35f)
+                                                            : state.style.backgroundColour;
   glClearColor(background.x(), background.y(), background.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (state.design) {
+  if (state.design && assembled) {
+    state.lantern.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style, state.lit);
+  } else if (state.design) {
     state.renderer.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style);
     state.lines.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight);
   }
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   // A slider held or a number being typed goes on drawing (ImGui reads the held mouse every frame).
   if (ImGui::IsAnyItemActive() || ImGui::GetIO().WantTextInput) wake(state);
+  endPart(3);
+  FrameCost& frameCost = state.frameCost;
+  frameCost.lastMs = emscripten_get_now() - frameStart;
+  ++frameCost.drawn;
+  if (frameCost.lastMs > frameCost.longestMs) {
+    static const char* names[] = {"panels", "scene", "atlas", "draw"};
+    frameCost.longestMs = frameCost.lastMs;
+    const int costliest = static_cast<int>(std::max_element(parts, parts + 4) - parts);
+    frameCost.longestPart = names[costliest];
+    frameCost.longestPartMs = parts[costliest];
+  }
 
   if (!state.readyAnnounced) {
     state.readyAnnounced = true;
@@ -406,7 +455,7 @@ int main() {
   ImGui_ImplOpenGL3_Init("#version 300 es");
 
   std::string message;
-  if (!state->renderer.create(message) || !state->lines.create(message)) {
+  if (!state->renderer.create(message) || !state->lines.create(message) || !state->lantern.create(message)) {
     sky::web::notifyPage("error:" + message);
     return 1;
   }

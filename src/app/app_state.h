@@ -4,10 +4,12 @@
 #pragma once
 #include <emscripten.h>
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <optional>
 #include <string>
 
 #include "app/design_view.h"
+#include "app/lantern_view.h"
 #include "app/viewer.h"
 #include "core/params.h"
 
@@ -76,6 +78,18 @@ struct FlatView {
   bool fit = true;
 };
 
+// Where the page's thread spends a drawn frame, to find what makes a frame long (the browser tests read it
+// from the trace: panels().Frame). Milliseconds of emscripten_get_now.
+struct FrameCost {
+  double lastMs = 0;
+  double longestMs = 0;
+  std::string longestPart;  // the costliest part of the longest frame: "panels", "scene", "atlas", "draw"
+  double longestPartMs = 0;
+  double showDesignMs = 0;  // the last design's decoding (AppPageHost::showDesign)
+  double longestShowDesignMs = 0;
+  int drawn = 0;
+};
+
 struct AppState {
   GLFWwindow* window = nullptr;
   DesignParams params;
@@ -93,6 +107,9 @@ struct AppState {
   ViewStyle style;
   MeshRenderer renderer;         // the surface the active panel shows
   LineRenderer lines;            // seams, ring, cut plane
+  LanternRenderer lantern;       // the assembled lantern with its printed pattern (Flight, Pattern, Export)
+  bool lit = false;              // the assembled lantern glows, lit by its flame
+  bool lanternUploaded = false;  // the lantern renderer holds the design shown
   std::string uploaded;          // which surface the renderer holds ("input", "cut", ...), to upload on change
   Surface surface;
   PanelTrace lastFrame;
@@ -101,6 +118,9 @@ struct AppState {
   bool fitPending = false;       // frame the design on the next frame, once the canvas size is known
   bool readyAnnounced = false;   // "ui-ready" goes to the page after the first frame
   bool runRequested = false;     // a panel changed a parameter: the page starts a design
+  FrameCost frameCost;
+  float statusHeight = 30.0f;    // the status line's height in the last frame (it wraps on narrow screens)
+  float errorBoxBottom = 0.0f;   // the error box's bottom edge in this frame, 0 when there is none
   int framesToDraw = 0;          // the app draws while either is left (see wake)
   double drawUntilMs = 0;
 };
@@ -114,5 +134,9 @@ inline void wake(AppState& state) {
   state.framesToDraw = 3;
   state.drawUntilMs = emscripten_get_now() + 500.0;
 }
+
+// News that changes only what is drawn, not what is under the mouse (a job's progress): one frame. Every
+// frame drawn while the worker designs takes the CPU the worker and the compositor need.
+inline void wakeOnce(AppState& state) { state.framesToDraw = std::max(state.framesToDraw, 1); }
 
 }  // namespace sky::app

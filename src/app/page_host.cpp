@@ -1,6 +1,8 @@
 // The app's answers to the page API (see page_host.h).
 #include "app/page_host.h"
 
+#include <algorithm>
+
 namespace sky::app {
 
 using nlohmann::json;
@@ -16,8 +18,10 @@ std::string answer(const std::optional<Error>& error) {
 void AppPageHost::setJob(const std::string& jobJson) {
   const json job = json::parse(jobJson, nullptr, false);
   if (!job.is_object()) return;
-  wake(state_);
   JobStatus& status = state_.status;
+  // Progress needs one frame; the start and the end of a job may move buttons under the mouse.
+  if (job.value("running", false) && status.running) wakeOnce(state_);
+  else wake(state_);
   status.file = job.value("file", json()).is_string() ? job["file"].get<std::string>() : "";
   status.stage = job.value("stage", std::string("idle"));
   status.progress = job.value("progress", 0.0);
@@ -37,12 +41,14 @@ void AppPageHost::setJob(const std::string& jobJson) {
 }
 
 std::string AppPageHost::showDesign(web::Bytes scene, const std::string& reportJson) {
+  const double started = emscripten_get_now();
   Result<ShownDesign> shown = shownDesign(std::move(scene), reportJson);
   if (!shown) return answer(shown.error());
   wake(state_);
   const bool newModel = !state_.design || state_.design->fileName != shown->fileName;
   state_.design = std::move(*shown);
   state_.uploaded.clear();
+  state_.lanternUploaded = false;
   state_.sheetView.fit = true;
   state_.piecesView.fit = true;
   state_.hoveredPiece = state_.selectedPiece = -1;
@@ -54,6 +60,8 @@ std::string AppPageHost::showDesign(web::Bytes scene, const std::string& reportJ
     state_.fitPending = true;
     state_.patternSheet = 0;
   }
+  state_.frameCost.showDesignMs = emscripten_get_now() - started;
+  state_.frameCost.longestShowDesignMs = std::max(state_.frameCost.longestShowDesignMs, state_.frameCost.showDesignMs);
   return answer(std::nullopt);
 }
 

@@ -143,7 +143,18 @@ struct ColumnPanels {
   // neither a single click nor a tap on their title, a header does.
   bool begin(PanelId id, const char* name, PanelTrace& trace) {
     ImGui::SetNextWindowPos(ImVec2(column.left, column.nextTop), ImGuiCond_Always);
-    ImGui::SetNextWindowSizeConstraints(ImVec2(column.width, 0.0f), ImVec2(column.width, FLT_MAX));
+    // The open panel takes what the screen has left above the status line, after room for the collapsed
+    // panels below it; longer content scrolls inside it (a laptop's 768 pixels, a projector's 1024 × 768).
+    float tallest = FLT_MAX;
+    if (state.activePanel == id) {
+      const ImGuiStyle& style = ImGui::GetStyle();
+      const float collapsed = ImGui::GetFrameHeight() + 2.0f * style.WindowPadding.y + 6.0f;
+      const int below = kPanelCount - 1 - static_cast<int>(id);
+      const ImGuiViewport* viewport = ImGui::GetMainViewport();
+      const float bottom = viewport->WorkPos.y + viewport->WorkSize.y - state.statusHeight - 6.0f;
+      tallest = std::max(bottom - column.nextTop - below * collapsed, 120.0f);
+    }
+    ImGui::SetNextWindowSizeConstraints(ImVec2(column.width, 0.0f), ImVec2(column.width, tallest));
     ImGui::Begin(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
                                     ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoCollapse);
     ImGui::SetNextItemOpen(state.activePanel == id, ImGuiCond_Always);
@@ -595,6 +606,19 @@ bool viewPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, P
     changed |= ImGui::ColorEdit3("Paper", state.style.paperColour.data(), ImGuiColorEditFlags_NoInputs);
     ImGui::SameLine();
     if (traced(trace, "View", "Fit to view", ImGui::Button("Fit to view"))) requests.fitView = true;
+    const bool assembledPanel = state.activePanel == PanelId::Flight || state.activePanel == PanelId::Pattern ||
+                                state.activePanel == PanelId::Export;
+    if (traced(trace, "View", "Lit", ImGui::Checkbox("Lit", &state.lit))) {
+      changed = true;
+      // The glow is the assembled lantern's: show it when asked for elsewhere.
+      if (state.lit && !assembledPanel) state.activePanel = PanelId::Export;
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Lights the flame: the assembled lantern glows from inside, brightest near the flame");
+    ImGui::SameLine();
+    hint(assembledPanel ? "the assembled lantern, printed" : "Flight, Pattern, Export: the assembled lantern");
+    rows["lit"] = yesNo(state.lit);
+    rows["assembled"] = yesNo(assembledPanel && state.lantern.hasPaper());
+    rows["printed sheets"] = std::to_string(state.lantern.sheetsDrawn());
     hint("drag: orbit, right- or shift-drag: pan, wheel: zoom; touch: one finger orbits, two pinch");
     rows["edges"] = state.style.showEdges ? "yes" : "no";
   }
@@ -665,14 +689,15 @@ void drawFlatViews(AppState& state, PanelTrace& trace) {
   const float left = 330.0f;
   const float width = pieces ? std::max(240.0f, 0.36f * (viewport->WorkSize.x - left)) : viewport->WorkSize.x - left - 10.0f;
   const float x = viewport->WorkPos.x + viewport->WorkSize.x - width - 10.0f;
-  const float height = viewport->WorkSize.y - 50.0f;
-  float top = 110.0f;  // below the View panel
+  float top = 110.0f;  // below the View panel and the error box
   if (trace.panels.contains("View")) {
     const json& rect = trace.panels["View"]["rect"];
     top = std::max(top, rect[1].get<float>() + rect[3].get<float>() + 6.0f - viewport->WorkPos.y);
   }
+  if (state.errorBoxBottom > 0.0f) top = std::max(top, state.errorBoxBottom + 6.0f - viewport->WorkPos.y);
+  const float bottom = viewport->WorkSize.y - state.statusHeight - 6.0f;  // above the status line
   ImGui::SetNextWindowPos(ImVec2(x, viewport->WorkPos.y + top), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(width, height - top + 10.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(width, std::max(bottom - top, 100.0f)), ImGuiCond_Always);
   const char* name = pieces ? "Flattened pieces" : "Sheets";
   if (!ImGui::Begin(name, nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                         ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) {
@@ -747,13 +772,17 @@ void drawFlatViews(AppState& state, PanelTrace& trace) {
   ImGui::End();
 }
 
-void drawStatusLine(const AppState& state, PanelRequests& requests, PanelTrace& trace) {
+void drawStatusLine(AppState& state, PanelRequests& requests, PanelTrace& trace) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  const float height = ImGui::GetFrameHeightWithSpacing() + 4.0f;
-  ImGui::SetNextWindowPos(ImVec2(viewport->WorkPos.x, viewport->WorkPos.y + viewport->WorkSize.y - height));
-  ImGui::SetNextWindowSize(ImVec2(viewport->WorkSize.x, height));
+  // Along the bottom, leaving the page's "Open model..." button its corner (web/style.css); as tall as its
+  // text, which wraps on a narrow screen.
+  constexpr float kPageButtonRoom = 140.0f;
+  const float width = std::max(viewport->WorkSize.x - kPageButtonRoom, 200.0f);
+  ImGui::SetNextWindowPos(ImVec2(viewport->WorkPos.x, viewport->WorkPos.y + viewport->WorkSize.y), ImGuiCond_Always,
+                          ImVec2(0.0f, 1.0f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(width, 0.0f), ImVec2(width, FLT_MAX));
   ImGui::SetNextWindowBgAlpha(0.7f);
-  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoBringToFrontOnFocus;
   if (ImGui::Begin("##status", nullptr, flags)) {
@@ -774,8 +803,9 @@ void drawStatusLine(const AppState& state, PanelRequests& requests, PanelTrace& 
              (shown.empty() ? "" : " (the view shows the previous design until it is done)");
       rows["stage"] = status.stage;
     } else if (status.stage == "error") {
+      const bool ended = !status.error.empty() && std::string(".!?").find(status.error.back()) != std::string::npos;
       line = "Could not design " + status.file + ": " + status.error +
-             (shown.empty() ? "" : " Still showing " + shown + ".");
+             (shown.empty() ? "" : std::string(ended ? "" : ".") + " Still showing " + shown + ".");
     } else if (state.design) {
       const json& physics = state.design->report.value("physics", json::object());
       const json& pattern = state.design->report.value("pattern", json::object());
@@ -787,21 +817,27 @@ void drawStatusLine(const AppState& state, PanelRequests& requests, PanelTrace& 
       line = "Starting ...";
     }
     if (status.stage == "error" && !status.running) {
-      ImGui::TextColored(kErrorColour, "%s", line.c_str());
+      wrappedColoured(kErrorColour, line);
     } else {
-      ImGui::TextUnformatted(line.c_str());
+      ImGui::TextWrapped("%s", line.c_str());
     }
     rows["line"] = line;
+    state.statusHeight = ImGui::GetWindowSize().y;
   }
   ImGui::End();
 }
 
 void drawErrorBox(AppState& state, PanelTrace& trace) {
   const JobStatus& status = state.status;
+  state.errorBoxBottom = 0.0f;
   if (!state.errorBoxOpen || status.error.empty() || status.running) return;
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  const float width = std::min(440.0f, viewport->WorkSize.x - 20.0f);
-  ImGui::SetNextWindowPos(ImVec2(viewport->WorkPos.x + 0.5f * viewport->WorkSize.x + 150.0f, viewport->WorkPos.y + 10.0f),
+  // Between the column of panels (left) and the View panel (right), so that it covers neither.
+  const PanelColumn column;
+  const float left = column.left + column.width + 10.0f;
+  const float right = viewport->WorkSize.x - column.width - 20.0f;
+  const float width = std::clamp(right - left, 200.0f, 440.0f);
+  ImGui::SetNextWindowPos(ImVec2(viewport->WorkPos.x + 0.5f * (left + right), viewport->WorkPos.y + 10.0f),
                           ImGuiCond_Always, ImVec2(0.5f, 0.0f));
   ImGui::SetNextWindowSize(ImVec2(width, 0));
   ImGui::PushStyleColor(ImGuiCol_Border, kErrorColour);
@@ -818,6 +854,7 @@ void drawErrorBox(AppState& state, PanelTrace& trace) {
     if (traced(trace, "Error", "Dismiss", ImGui::Button("Dismiss"))) state.errorBoxOpen = false;
     rows["file"] = status.file;
     rows["message"] = status.error;
+    state.errorBoxBottom = ImGui::GetWindowPos().y + ImGui::GetWindowSize().y;
   }
   ImGui::End();
   ImGui::PopStyleVar();

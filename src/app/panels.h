@@ -31,8 +31,9 @@ bool drawPanels(AppState& state, PanelRequests& requests, PanelTrace& trace);
 void drawFlatViews(AppState& state, PanelTrace& trace);
 // The status line along the bottom: what the job is doing (a progress bar and Cancel while it runs), what
 // to do next, or what is wrong.
-void drawStatusLine(const AppState& state, PanelRequests& requests, PanelTrace& trace);
-// The last job's error in words, until dismissed; the previous design stays on screen behind it.
+void drawStatusLine(AppState& state, PanelRequests& requests, PanelTrace& trace);
+// The last job's error in words, until dismissed; the previous design stays on screen behind it. Drawn
+// between the column and the View panel, before the 2D views, which start below it.
 void drawErrorBox(AppState& state, PanelTrace& trace);
 
 }  // namespace sky::app

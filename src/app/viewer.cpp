@@ -77,7 +77,8 @@ GLuint compileShader(GLenum kind, const char* source, std::string& message) {
   return 0;
 }
 
-// Compiles and links a program from its two shaders; 0 (with the log in `message`) when the context refuses.
+}  // namespace
+
 GLuint linkProgram(const char* vertexSource, const char* fragmentSource, const char* what, std::string& message) {
   const GLuint vertexShader = compileShader(GL_VERTEX_SHADER, vertexSource, message);
   if (!vertexShader) return 0;
@@ -101,6 +102,8 @@ GLuint linkProgram(const char* vertexSource, const char* fragmentSource, const c
   glDeleteProgram(program);
   return 0;
 }
+
+namespace {
 
 // A vertex array over one interleaved buffer of `attributes` vec3 attributes (locations 0, 1, ...).
 void interleavedVertexArray(GLuint& vertexArray, GLuint& vertexBuffer, GLuint attributes) {

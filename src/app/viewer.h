@@ -44,6 +44,9 @@ struct ViewStyle {
   bool showEdges = true;
 };
 
+// Compiles and links a program from its two shaders; 0 (with the log in `message`) when the context refuses.
+GLuint linkProgram(const char* vertexSource, const char* fragmentSource, const char* what, std::string& message);
+
 // GPU copy of one mesh and the program that draws it. Needs a current WebGL2 context.
 class MeshRenderer {
  public:
