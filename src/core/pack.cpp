@@ -48,6 +48,33 @@ struct Raster {
 // Per row band [y0, y1] a polygon covers at most its cross-sections at y0 and y1 plus the x extent of its
 // edges inside the band (a point inside either sees the polygon to the band's top or bottom, or the boundary
 // on its way): the union of those is a conservative cover, found from each edge's own rows only.
+// A raster's spans read off a bitmap of its cells (rows of 64-bit words, bit x of a row is cell x).
+void spansFromBits(const std::vector<std::uint64_t>& bits, Raster& raster) {
+  using Bits = std::uint64_t;
+  const int width = raster.width, height = raster.height, words = (width + 63) / 64;
+  raster.spans.clear();
+  raster.rowStart.assign(height + 1, 0);
+  for (int row = 0; row < height; ++row) {
+    const Bits* line = &bits[std::size_t(row) * words];
+    int cell = 0;
+    while (cell < width) {
+      // The next set bit from `cell`, then the next clear one.
+      int word = cell >> 6;
+      Bits value = line[word] & (~Bits(0) << (cell & 63));
+      while (!value && ++word < words) value = line[word];
+      if (!value) break;
+      const int first = word * 64 + __builtin_ctzll(value);
+      word = first >> 6;
+      Bits clear = ~line[word] & (~Bits(0) << (first & 63));
+      while (!clear && ++word < words) clear = ~line[word];
+      const int past = clear ? std::min(width, word * 64 + __builtin_ctzll(clear)) : width;
+      raster.spans.emplace_back(first, past - 1);
+      cell = past;
+    }
+    raster.rowStart[row + 1] = static_cast<int>(raster.spans.size());
+  }
+}
+
 void finishRaster(Raster& raster);
 
 Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int halo, double cellSize) {
@@ -181,26 +208,7 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
       for (int word = 0; word < words; ++word) out[word] |= line[word];
     }
   }
-  raster.rowStart.assign(height + 1, 0);
-  for (int row = 0; row < height; ++row) {
-    const Bits* line = &dilated[std::size_t(row) * words];
-    int cell = 0;
-    while (cell < width) {
-      // The next set bit from `cell`, then the next clear one.
-      int word = cell >> 6;
-      Bits value = line[word] & (~Bits(0) << (cell & 63));
-      while (!value && ++word < words) value = line[word];
-      if (!value) break;
-      const int first = word * 64 + __builtin_ctzll(value);
-      word = first >> 6;
-      Bits clear = ~line[word] & (~Bits(0) << (first & 63));
-      while (!clear && ++word < words) clear = ~line[word];
-      const int past = clear ? std::min(width, word * 64 + __builtin_ctzll(clear)) : width;
-      raster.spans.emplace_back(first, past - 1);
-      cell = past;
-    }
-    raster.rowStart[row + 1] = static_cast<int>(raster.spans.size());
-  }
+  spansFromBits(dilated, raster);
   finishRaster(raster);
   return raster;
 }
@@ -254,27 +262,17 @@ Raster quarterTurned(const Raster& raster, double cellSize) {
   turned.width = raster.height;
   turned.height = raster.width;
   turned.origin = Vec2(-(raster.origin.y() + raster.height * cellSize), raster.origin.x());
-  // Column runs of the original are the new rows: per original column i (new row i), the rows j it covers
-  // map to new columns H − 1 − j, walked from the bottom row up so the spans come out ascending.
-  std::vector<std::vector<Span>> rows(turned.height);
-  for (int j = raster.height - 1; j >= 0; --j) {
+  // Cell (i, j) of the original sets bit H − 1 − j of new row i, in a bitmap read off like rasterize's.
+  const int words = (turned.width + 63) / 64;
+  std::vector<std::uint64_t> bits(std::size_t(turned.height) * words, 0);
+  for (int j = 0; j < raster.height; ++j) {
     const int column = raster.height - 1 - j;
+    const std::uint64_t bit = std::uint64_t(1) << (column & 63);
     for (const auto& [first, last] : raster.row(j)) {
-      for (int i = first; i <= last; ++i) {
-        std::vector<Span>& row = rows[i];
-        if (!row.empty() && row.back().second == column - 1) {
-          row.back().second = column;
-        } else {
-          row.emplace_back(column, column);
-        }
-      }
+      for (int i = first; i <= last; ++i) bits[std::size_t(i) * words + (column >> 6)] |= bit;
     }
   }
-  turned.rowStart.assign(turned.height + 1, 0);
-  for (int row = 0; row < turned.height; ++row) {
-    turned.spans.insert(turned.spans.end(), rows[row].begin(), rows[row].end());
-    turned.rowStart[row + 1] = static_cast<int>(turned.spans.size());
-  }
+  spansFromBits(bits, turned);
   finishRaster(turned);
   return turned;
 }
