@@ -247,3 +247,22 @@ TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
               set.pieces.size(), pattern.seamCount, pattern.seamsWithTabs, pattern.seamsWithGlueStripsOnly,
               pattern.seamTabCount, pattern.glueStrips.size(), pattern.sheetCount);
 }
+
+TEST(PatternFiles, GlueStripPrintedDirectOnA4) {
+  sky::LayoutParams params;
+  params.modelName = "slit cone";
+  params.sheetWidth = params.pageWidth = 0.210;
+  params.sheetHeight = params.pageHeight = 0.297;
+  const PieceSet set = slitCone(0.07, 0.003);
+  const Written written = writeAll(set, params, "slit-cone-a4");
+  expectFilesAgree(written, set);
+  EXPECT_EQ(written.json["print"]["mode"], "direct");
+  int strips = 0;
+  for (const auto& tab : written.json["pieces"][0]["tabs"]) strips += tab.value("glue_strip", false) ? 1 : 0;
+  EXPECT_EQ(strips, 1);
+  if (std::system("command -v pdftotext >/dev/null 2>&1") == 0) {
+    std::system(("pdftotext " + written.directory + "/pattern.pdf " + written.directory + "/pattern.txt").c_str());
+    EXPECT_NE(fileText(written.directory + "/pattern.txt").find("glue strip"), std::string::npos);
+  }
+  removeUnlessKept(written);
+}
