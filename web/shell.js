@@ -541,6 +541,7 @@
     onSkylanternEvent(event) {
       if (event === 'ui-ready') {
         appStarted = true;
+        timings.uiReadyMs = performance.now();
         start().catch((error) => {
           if (error.message !== 'cancelled') rejectReady(error);
         });
@@ -581,6 +582,7 @@
       const response = await fetch('samples/' + name + '.design');
       if (!response.ok) return null;
       const entries = fflate.unzipSync(new Uint8Array(await response.arrayBuffer()));
+      timings.designFetchedMs = performance.now();
       return { scene: entries['scene.bin'], report: new TextDecoder().decode(entries['report.json']) };
     } catch (error) {
       console.warn('skylantern: no precomputed design of ' + name + ': ' + error.message);
@@ -790,6 +792,7 @@
   if (location.search) startWorker();
   const script = document.createElement('script');
   script.src = 'skylantern_app.js';
+  script.onload = () => { timings.appScriptMs = performance.now(); };
   script.onerror = () => {
     const text = 'skylantern_app.js did not load; build the web app (scripts/build web) and serve build/web.';
     showFatal(text);

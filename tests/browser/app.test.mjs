@@ -307,6 +307,9 @@ describe('skylantern web app', () => {
     image = await screenshot(page, 'view-shape-input.png');
     assert.ok(paperFraction(image, 640, 400, 10) > 0.9, 'the cut input is not shown in paper colour');
     await page.mouse.click(...centreOf(panels.Shape.widgets['Show the cut input']));
+    // The legend comes back and the panels below move down a frame later (ImGui fits a window to the
+    // content of the frame before): wait for them before pointing at the Pieces header.
+    await settle(page);
     await settle(page);
 
     // Pieces: each piece its colour, seams drawn, the flattened pieces beside; pointing names a piece.
@@ -359,6 +362,71 @@ describe('skylantern web app', () => {
     panels = await openPanel('Export');
     assert.ok(panels.Export.widgets['PDF'] && panels.Export.widgets['SVG 1'], 'no export buttons');
     await screenshot(page, 'view-export.png');
+  });
+
+  test('the assembled lantern: its printed pattern on the pieces, the bamboo ring, and lit it glows', { timeout: 60000 }, async (t) => {
+    let panels = await openPanel('Export');
+    const report = await api(() => window.skylantern.report());
+    await page.waitForFunction((sheets) => Number(window.skylantern.panels().View.rows['printed sheets']) === sheets,
+      report.pattern.sheets, { timeout: 30000 });
+    for (let frame = 0; frame < 4; ++frame) await settle(page);
+    panels = await api(() => window.skylantern.panels());
+    assert.equal(panels.View.rows.assembled, 'yes');
+    const image = await screenshot(page, 'view-assembled.png');
+    // The lantern's box: where the paper colour is, right of the column and left of the View panel.
+    const region = [330, 0, panels.View.rect[0] - 340, viewport.height - 40];
+    const paper = countPixels(image, region, isPaper);
+    // Ink: the printed lines and labels, dark and grey on the paper (the background is night blue).
+    const ink = countPixels(image, region, ([red, green, blue]) => red < 110 && red >= blue && Math.abs(red - green) < 60 &&
+      red > 25);
+    // Bamboo: a pale tan, less saturated than the orange paper.
+    const bamboo = countPixels(image, region, ([red, green, blue]) => red > 90 && green / red > 0.68 && green / red < 0.9 &&
+      blue / red > 0.3 && blue / red < 0.62);
+    t.diagnostic(`assembled view: ${paper} paper, ${ink} ink, ${bamboo} bamboo pixels (sampled every other pixel)`);
+    assert.ok(paper > 20000, `only ${paper} lantern pixels`);
+    assert.ok(ink > 150, `only ${ink} printed pixels on the lantern: the pattern is not drawn on it`);
+    assert.ok(bamboo > 100, `only ${bamboo} ring pixels`);
+
+    // Lit: the flame at the ring's centre lights the paper from inside, the lower part (near it) brightest.
+    const brightness = (picture, [left, top, width, height]) => {
+      let sum = 0;
+      let count = 0;
+      for (let y = Math.round(top); y < top + height; y += 3) {
+        for (let x = Math.round(left); x < left + width; x += 3) {
+          const [red, green, blue] = picture.pixel(x, y);
+          if (red > 60 && red > blue + 20) {
+            sum += red + green + blue;
+            count += 1;
+          }
+        }
+      }
+      return count ? sum / count : 0;
+    };
+    const lantern = await api(() => {
+      const rows = window.skylantern.panels().View;
+      return rows;
+    });
+    assert.equal(lantern.rows.lit, 'no');
+    await page.mouse.click(...centreOf(lantern.widgets.Lit));
+    await settle(page);
+    await settle(page);
+    assert.equal((await api(() => window.skylantern.panels())).View.rows.lit, 'yes');
+    const lit = await screenshot(page, 'view-assembled-lit.png');
+    const [left, , width] = region;
+    const top = [left, viewport.height * 0.18, width, viewport.height * 0.2];
+    const bottom = [left, viewport.height * 0.62, width, viewport.height * 0.2];
+    const litTop = brightness(lit, top), litBottom = brightness(lit, bottom);
+    const dayTop = brightness(image, top), dayBottom = brightness(image, bottom);
+    t.diagnostic(`brightness top/bottom: day ${dayTop.toFixed(0)}/${dayBottom.toFixed(0)}, lit ${litTop.toFixed(0)}/${litBottom.toFixed(0)}`);
+    assert.ok(litBottom > 1.15 * litTop, `lit, the part near the flame is not brighter (${litBottom} vs ${litTop})`);
+    assert.ok(litBottom / litTop > dayBottom / dayTop + 0.1, 'the glow does not follow the flame');
+    // The night around a lit lantern is darker than the day's background.
+    const [bgRed, bgGreen, bgBlue] = lit.pixel(viewport.width - 30, viewport.height / 2);
+    const [dayRed, dayGreen, dayBlue] = image.pixel(viewport.width - 30, viewport.height / 2);
+    assert.ok(bgRed + bgGreen + bgBlue < dayRed + dayGreen + dayBlue, 'the background did not darken');
+    await page.mouse.click(...centreOf(lantern.widgets.Lit));
+    await settle(page);
+    assert.equal((await api(() => window.skylantern.panels())).View.rows.lit, 'no');
   });
 
   test('exports: PDF, SVG, DXF, OBJ, JSON and a zip of everything', async () => {

@@ -1,0 +1,148 @@
+// The page's figures, measured in headless Chromium (SwiftShader): time to the sample lantern, a parameter
+// change to the updated 3D view (the design is shown before its files are made, and the files follow), the
+// gaps between animation frames while the worker designs (requestAnimationFrame deltas), and a design of
+// spot.obj chosen through #file-input. The figures go to test-output/timing.json and the test's diagnostics;
+// nothing here asserts a time (speed belongs in bench/), only that each step really happened.
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { noTestdata, outputDir, screenshot, settle, startApp, testdata, waitForIdle, waitForStage } from './harness.mjs';
+
+const viewport = { width: 1366, height: 768 };
+
+// Records every gap between two animation frames while `action` runs, with the stage the job was at.
+async function framesDuring(page, action, argument) {
+  return page.evaluate(async ([actionSource, actionArgument]) => {
+    const gaps = [];
+    let last = 0;
+    let recording = true;
+    const watch = (now) => {
+      if (last) gaps.push({ ms: now - last, stage: window.skylantern.state().stage, busy: window.skylantern.busy() });
+      last = now;
+      if (recording) requestAnimationFrame(watch);
+    };
+    requestAnimationFrame(watch);
+    const started = performance.now();
+    const outcome = await (0, eval)('(' + actionSource + ')')(actionArgument);
+    const ended = performance.now();
+    await new Promise((resolve) => setTimeout(resolve, 500));  // the frames that show the result
+    recording = false;
+    const whileDesigning = gaps.filter((gap) => gap.busy).map((gap) => gap.ms).sort((a, b) => a - b);
+    const longest = gaps.reduce((best, gap) => (gap.ms > best.ms ? gap : best), { ms: 0 });
+    return {
+      outcome,
+      ms: ended - started,
+      frames: gaps.length,
+      longestMs: longest.ms,
+      longestStage: longest.stage,
+      longestWhileDesigningMs: whileDesigning.length ? whileDesigning[whileDesigning.length - 1] : 0,
+      medianWhileDesigningMs: whileDesigning.length ? whileDesigning[Math.floor(whileDesigning.length / 2)] : 0,
+      over100MsWhileDesigning: whileDesigning.filter((ms) => ms > 100).length,
+      frameCost: window.skylantern.panels().Frame?.rows,
+      timings: { ...window.skylantern.timings },
+    };
+  }, [action.toString(), argument]);
+}
+
+describe('the page\'s figures', () => {
+  let app;
+  let page;
+  const figures = {};
+
+  before(async () => {
+    app = await startApp();
+    page = await (await app.browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true })).newPage();
+  });
+
+  after(async () => {
+    await app?.close();
+    fs.writeFileSync(path.join(outputDir, 'timing.json'), JSON.stringify(figures, null, 2) + '\n');
+  });
+
+  test('the sample lantern at start-up', { timeout: 180000 }, async (t) => {
+    await page.goto(app.baseUrl);
+    await page.evaluate(() => window.skylantern.ready);
+    const timings = await page.evaluate(() => ({ ...window.skylantern.timings }));
+    assert.ok(timings.firstLanternMs > 0 && timings.lanternDrawnMs >= timings.firstLanternMs);
+    assert.equal((await page.evaluate(() => window.skylantern.state())).stage, 'done');
+    // ready waits for the files too: exportFile answers at once.
+    const pdf = await page.evaluate(() => new TextDecoder().decode(window.skylantern.exportFile('pdf').slice(0, 5)));
+    assert.equal(pdf, '%PDF-');
+    figures.startup = { firstLanternMs: timings.firstLanternMs, lanternDrawnMs: timings.lanternDrawnMs,
+      readyMs: timings.sampleDesignedMs };
+    t.diagnostic(`sample lantern decoded ${Math.round(timings.firstLanternMs)} ms, drawn ${Math.round(timings.lanternDrawnMs)} ms, ` +
+      `ready with its files ${Math.round(timings.sampleDesignedMs)} ms after navigation`);
+    await waitForIdle(page, 170000);
+    await screenshot(page, 'timing-start.png');
+  });
+
+  test('a parameter change: the view first, the files after; frames while the worker designs', { timeout: 240000 }, async (t) => {
+    for (const [name, change] of [['cut', { cut: 0.3 }], ['tabMm', { tabMm: 10 }], ['page', { page: 'letter' }]]) {
+      const result = await framesDuring(page, async function (argument) { await window.skylantern.setParams(argument); return window.skylantern.report(); }, change);
+      const key = Object.keys(change)[0];
+      assert.equal(result.outcome.parameters[key], change[key], `the ${name} change was not designed`);
+      const { timings } = result;
+      // The worker sends the design, then makes its files: the view is updated before they arrive.
+      assert.ok(timings.lastDesignShownMs <= timings.lastFilesArrivedMs, 'the files arrived before the design was shown');
+      const pdf = await page.evaluate(() => new TextDecoder().decode(window.skylantern.exportFile('pdf').slice(0, 5)));
+      assert.equal(pdf, '%PDF-');
+      figures[name] = { changeToViewMs: timings.lastViewMs, changeToFilesMs: timings.lastFilesMs,
+        workerMs: timings.lastDesignMs, longestFrameWhileDesigningMs: result.longestWhileDesigningMs,
+        medianFrameWhileDesigningMs: result.medianWhileDesigningMs, framesOver100Ms: result.over100MsWhileDesigning,
+        longestFrameMs: result.longestMs, longestFrameStage: result.longestStage, appFrameCost: result.frameCost };
+      t.diagnostic(`${name}: view ${Math.round(timings.lastViewMs)} ms, files ${Math.round(timings.lastFilesMs)} ms after ` +
+        `the change; frames while designing: longest ${Math.round(result.longestWhileDesigningMs)} ms, median ` +
+        `${Math.round(result.medianWhileDesigningMs)} ms, ${result.over100MsWhileDesigning} over 100 ms; longest overall ` +
+        `${Math.round(result.longestMs)} ms (${result.longestStage})`);
+    }
+    await screenshot(page, 'timing-changed.png');
+  });
+
+  test('spot.obj chosen through #file-input, then printed and lit', { skip: noTestdata, timeout: 400000 }, async (t) => {
+    const spot = path.join(testdata, 'good/odedstein-meshes/spot.obj');
+    // Watching starts first; the file is chosen while it watches, as a visitor would.
+    const watching = framesDuring(page, async function () {
+      return new Promise((resolve) => {
+        const check = () => {
+          const state = window.skylantern.state();
+          if (state.file === 'spot.obj' && (state.stage === 'done' || state.stage === 'error')) {
+            window.skylantern.filesReady().then(() => resolve(state), () => resolve(state));
+          } else {
+            setTimeout(check, 100);
+          }
+        };
+        check();
+      });
+    }, null);
+    await page.setInputFiles('#file-input', spot);
+    const result = await watching;
+    assert.equal(result.outcome.stage, 'done', result.outcome.error);
+    const report = await page.evaluate(() => window.skylantern.report());
+    assert.equal(report.file, 'spot.obj');
+    assert.ok(report.approximation.pieces > 20, `spot has ${report.approximation.pieces} pieces`);
+    const { timings } = result;
+    figures.spot = { designShownMs: timings.lastViewMs, filesMs: timings.lastFilesMs, workerMs: timings.lastDesignMs,
+      pieces: report.approximation.pieces, sheets: report.pattern.sheets,
+      longestFrameWhileDesigningMs: result.longestWhileDesigningMs, medianFrameWhileDesigningMs: result.medianWhileDesigningMs,
+      framesOver100Ms: result.over100MsWhileDesigning, longestFrameMs: result.longestMs, longestFrameStage: result.longestStage,
+      appFrameCost: result.frameCost };
+    t.diagnostic(`spot.obj: shown ${Math.round(timings.lastViewMs)} ms, files ${Math.round(timings.lastFilesMs)} ms after ` +
+      `it was chosen (${report.approximation.pieces} pieces on ${report.pattern.sheets} sheets); frames while designing: ` +
+      `longest ${Math.round(result.longestWhileDesigningMs)} ms, median ${Math.round(result.medianWhileDesigningMs)} ms, ` +
+      `${result.over100MsWhileDesigning} over 100 ms`);
+    await waitForIdle(page);
+    // The assembled lantern, printed (Export is the panel open after start-up), then lit.
+    await page.waitForFunction(() => {
+      const view = window.skylantern.panels().View;
+      return view && view.rows.assembled === 'yes';
+    }, null, { timeout: 60000 });
+    for (let frame = 0; frame < 20; ++frame) await settle(page);
+    await screenshot(page, 'spot-assembled.png');
+    const lit = (await page.evaluate(() => window.skylantern.panels())).View.widgets.Lit;
+    await page.mouse.click(lit[0] + lit[2] / 2, lit[1] + lit[3] / 2);
+    await settle(page);
+    assert.equal((await page.evaluate(() => window.skylantern.panels())).View.rows.lit, 'yes');
+    await screenshot(page, 'spot-lit.png');
+  });
+});
