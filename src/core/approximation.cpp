@@ -42,6 +42,14 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
     nodes_.reserve(2 * triangles_.size() / 2 + 4);
     build(0, static_cast<int>(triangles_.size()));
   }
+  // Each triangle's own box, in leaf order: a leaf's triangles are skipped by their box when they can.
+  triangleBoxes_.resize(order_.size());
+  for (size_t i = 0; i < order_.size(); ++i) {
+    const Triangle& tri = triangles_[order_[i]];
+    triangleBoxes_[i] = Eigen::AlignedBox3d(positions_[tri[0]]);
+    triangleBoxes_[i].extend(positions_[tri[1]]);
+    triangleBoxes_[i].extend(positions_[tri[2]]);
+  }
 }
 
 int TriangleTree::build(int first, int count) {
@@ -80,14 +88,21 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint)
     best = (closestPointOnTriangle(point, positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]) - point).squaredNorm();
     bestTriangle = hint;
   }
-  int stack[128];
+  // Each entry carries its box's distance, computed once when its parent was opened.
+  struct Entry {
+    int node;
+    double boxDistance;
+  };
+  Entry stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, nodes_[0].box.squaredExteriorDistance(point)};
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (node.box.squaredExteriorDistance(point) >= best) continue;
+    const Entry entry = stack[--top];
+    if (entry.boxDistance >= best) continue;
+    const Node& node = nodes_[entry.node];
     if (node.left < 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
+        if (triangleBoxes_[i].squaredExteriorDistance(point) >= best) continue;
         const Triangle& tri = triangles_[order_[i]];
         Vec3 q = closestPointOnTriangle(point, positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]);
         double d = (q - point).squaredNorm();
@@ -103,11 +118,11 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint)
     double dr = nodes_[node.right].box.squaredExteriorDistance(point);
     if (top + 2 > 128) continue;  // cannot happen for balanced trees of < 2^60 triangles
     if (dl < dr) {
-      stack[top++] = node.right;
-      stack[top++] = node.left;
+      if (dr < best) stack[top++] = {node.right, dr};
+      if (dl < best) stack[top++] = {node.left, dl};
     } else {
-      stack[top++] = node.left;
-      stack[top++] = node.right;
+      if (dl < best) stack[top++] = {node.left, dl};
+      if (dr < best) stack[top++] = {node.right, dr};
     }
   }
   if (nearestTriangle) *nearestTriangle = bestTriangle;

@@ -34,6 +34,7 @@ class TriangleTree {
   std::vector<int> order_;
   std::vector<Vec3> centroids_;
   std::vector<Node> nodes_;
+  std::vector<Eigen::AlignedBox3d> triangleBoxes_;  // per position in order_
 };
 
 // The closest point to p on triangle (a, b, c), exactly (barycentric region test).
