@@ -187,6 +187,19 @@ TEST_P(Design, MeetsTheOutputContract) {
   EXPECT_EQ(pattern["units"], "mm");
   double width = pattern["sheet"]["width"], height = pattern["sheet"]["height"], margin = pattern["sheet"]["margin"];
   ASSERT_GT(pattern["pieces"].size(), 0u);
+  // Every seam gets glue (a tab or a loose glue strip), and the report counts the strips pattern.json lists.
+  {
+    size_t glueStrips = 0;
+    for (const auto& piece : pattern["pieces"])
+      for (const auto& tab : piece["tabs"]) glueStrips += tab.value("glue_strip", false) ? 1 : 0;
+    EXPECT_EQ(report["pattern"]["unglued_seams"].get<int>(), 0);
+    EXPECT_EQ(report["pattern"]["glue_strips"].get<size_t>(), glueStrips);
+    EXPECT_EQ(report["pattern"]["seams_with_tabs"].get<int>() + report["pattern"]["seams_with_glue_strips_only"].get<int>(),
+              report["pattern"]["seams"].get<int>());
+    std::printf("%s: %d seams, %d with tabs, %d glued by strips only, %zu glue strips\n", GetParam().path,
+                report["pattern"]["seams"].get<int>(), report["pattern"]["seams_with_tabs"].get<int>(),
+                report["pattern"]["seams_with_glue_strips_only"].get<int>(), glueStrips);
+  }
   // 3D points of all pieces, welded by position, to count how often each edge is used.
   std::map<std::array<long long, 3>, int> pointIndex;
   std::vector<sky::Vec3> weldedPoints;
