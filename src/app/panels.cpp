@@ -615,7 +615,7 @@ bool viewPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, P
     }
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Lights the flame: the assembled lantern glows from inside, brightest near the flame");
     ImGui::SameLine();
-    hint(assembledPanel ? "the assembled lantern, printed" : "Flight, Pattern, Export: the assembled lantern");
+    hint(assembledPanel ? "the assembled lantern, printed" : "shown from Flight to Export");
     rows["lit"] = yesNo(state.lit);
     rows["assembled"] = yesNo(assembledPanel && state.lantern.hasPaper());
     rows["printed sheets"] = std::to_string(state.lantern.sheetsDrawn());
@@ -714,7 +714,7 @@ void drawFlatViews(AppState& state, PanelTrace& trace) {
   const float sheetWidth = pattern["sheet_mm"][0].get<float>(), sheetHeight = pattern["sheet_mm"][1].get<float>();
   if (view.fit) {
     if (pieces) fitFlat(view, regionMin, regionSize, scene.flatWidthMm, scene.flatHeightMm);
-    else fitFlat(view, regionMin, regionSize, sheetWidth, sheetHeight);
+    else fitFlat(view, regionMin, ImVec2(regionSize.x, regionSize.y - 22.0f), sheetWidth, sheetHeight);  // above the legend
   }
   navigateFlat(view);
   auto at = [&](float xMm, float yMm) { return ImVec2(view.originX + view.zoom * xMm, view.originY + view.zoom * yMm); };
