@@ -140,7 +140,7 @@ std::vector<Entry> makeEntries() {
                            SKY_FIELD(p.toleranceMm)));
   entries.push_back(integer({"pieces", "pieces", "N", "Piece budget: at most this many pieces, trading accuracy for fewer pieces (0 = no budget)."},
                             0, 1000, [](DesignParams& p) -> int& { return p.pieces; }));
-  entries.push_back({{"strips", "strips", "MODE", "How pieces run: auto, bands (horizontal), gores (vertical) or geodesic (from the borders)."},
+  entries.push_back({{"strips", "strips", "MODE", "How pieces run: auto (bands or gores, whichever makes fewer pieces), bands (horizontal), gores (vertical) or geodesic (strips at equal distances along the surface from the ring)."},
                      [](DesignParams& p, const std::string& text) -> std::optional<Error> {
                        std::string mode = lower(text);
                        if (mode != "auto" && mode != "bands" && mode != "gores" && mode != "geodesic")
