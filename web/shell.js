@@ -646,7 +646,7 @@
   async function start() {
     defaultParams = params();
     const address = keeping.parseQuery(location.search);
-    const session = await keeping.loadSession();
+    const session = await sessionLoading;
     let model = { sample: sampleName };
     const notes = [];
     if (!address.empty) {
@@ -789,6 +789,8 @@
   // A plain address is most likely a first visit: fetch the sample's design while the app loads, and leave
   // the worker (a second module to fetch and compile) until the lantern is on screen; otherwise start it now.
   const prefetched = location.search ? null : precomputedDesign(sampleName);
+  // The last session, read from IndexedDB while the app's module loads (start() needs it at once).
+  const sessionLoading = keeping.loadSession();
   if (location.search) startWorker();
   const script = document.createElement('script');
   script.src = 'skylantern_app.js';

@@ -160,7 +160,36 @@ bool LanternRenderer::create(std::string& message) {
   glBindVertexArray(0);
   glGenTextures(1, &texture_);
   glGenFramebuffers(1, &framebuffer_);
+  warmUp();
   return true;
+}
+
+// A software renderer (SwiftShader) compiles a program's code at its first draw, which would otherwise fall
+// in the frame that first shows a lantern. One pixel drawn now, with the atlas's sampler state, lets the GPU
+// process compile while the page fetches and decodes the design.
+void LanternRenderer::warmUp() {
+  const std::uint8_t white[4] = {255, 255, 255, 255};
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  std::vector<float> vertices;
+  const Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
+  for (const Eigen::Vector3f& corner : {Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(3, -1, 0), Eigen::Vector3f(-1, 3, 0)})
+    addVertex(vertices, corner, normal, 0.5f, 0.5f, 0.0f);
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
+  vertexCount_ = 3;
+  OrbitCamera camera;
+  camera.target = Eigen::Vector3f::Zero();
+  camera.distance = 2.0f;
+  camera.pitch = 1.5f;
+  glViewport(0, 0, 1, 1);
+  draw(camera, 1, 1, ViewStyle{}, false);
+  draw(camera, 1, 1, ViewStyle{}, true);
+  vertexCount_ = 0;
+  glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 void LanternRenderer::upload(const web::DesignScene& scene) {

@@ -43,6 +43,8 @@ class LanternRenderer {
             bool lit) const;
 
  private:
+  void warmUp();
+
   GLuint program_ = 0;
   GLuint vertexArray_ = 0;
   GLuint vertexBuffer_ = 0;
