@@ -40,8 +40,9 @@ for (const name of names) {
     }
     files[file.name] = file.bytes;
   }
-  // Deflated: the PDF and SVGs shrink several times, and they are unpacked after the lantern is shown.
-  const filesBytes = zipSync(files, { level: 6 });
+  // Stored, like the design: deflating saved little (the PDF is compressed already) and inflating it took the
+  // page's thread while the first lantern frames were drawn.
+  const filesBytes = zipSync(files, { level: 0 });
   fs.writeFileSync(path.join(outDir, name + '.files'), filesBytes);
   session.delete();
   console.log(`${name}.design: ${(bytes.length / 1024).toFixed(0)} KB, ${name}.files: ` +
