@@ -1966,6 +1966,23 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     if (a.pieceCount != b.pieceCount) return a.pieceCount < b.pieceCount;
     return a.hausdorff < b.hausdorff;
   };
+  // Gores follow the angle around the ring's axis, which is a good field only where the surface faces away
+  // from the axis: where it turns back (a head beside the body, a leg, a box's inward-bent corner) the angle
+  // field folds over itself, its saddles keep the model's triangles, and bands have won on every such mesh
+  // of the testdata. Auto builds gores only when at least 95% of the area faces outward (capsule and Duck
+  // 97–100%: gores win there; spot, penguin, koala, fandisk and the boxes 82–92%: bands win).
+  bool goresMayServe = true;
+  {
+    double outward = 0, total = 0;
+    for (const Triangle& tri : surface.triangles) {
+      const Vec3 &a = surface.positions[tri[0]], &b = surface.positions[tri[1]], &c = surface.positions[tri[2]];
+      const Vec3 normal = (b - a).cross(c - a);  // twice the area
+      const Vec3 radial = (a + b + c) / 3 - axis;
+      total += normal.norm();
+      if (normal.x() * radial.x() + normal.y() * radial.y() > 0) outward += normal.norm();
+    }
+    goresMayServe = total > 0 && outward >= 0.95 * total;
+  }
   StripsResult best;
   bool haveBest = false;
   double tolerance = params.tolerance;
@@ -1977,7 +1994,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       if (!result.ok()) return result.error();
       candidates.push_back(std::move(*result));
     }
-    if (automatic || params.mode == StripMode::Gores) {
+    if ((automatic && goresMayServe) || params.mode == StripMode::Gores) {
       auto result = gores(tolerance);
       if (!result.ok()) return result.error();
       candidates.push_back(std::move(*result));

@@ -12,7 +12,8 @@
 //     gores; the axis pierces the top at a pole vertex, inserted when no vertex lies there, where every gore
 //     border meets). The surface is cut exactly along the field's level sets (new vertices on mesh edges), so
 //     strip borders are polylines on the surface shared by both neighbours: seams are conforming by
-//     construction. Auto builds both and keeps the one with fewer pieces (then the smaller distance).
+//     construction. Auto builds both and keeps the one with fewer pieces (then the smaller distance); gores
+//     only when 95% of the surface faces away from the axis (elsewhere the angle field folds over itself).
 //     A third field, `geodesic`, is the distance along the surface from the ring (heat method, geodesic.h):
 //     its levels are evenly spaced on the paper also where the surface runs nearly level; asked for only
 //     (on the testdata it gave more pieces than bands on koala and penguin).
