@@ -200,6 +200,15 @@ DesignScene sceneOfDesign(const Design& design) {
                               static_cast<float>(label.direction.x()), static_cast<float>(label.direction.y())});
   }
   scene.paperPieceStart.push_back(static_cast<std::int32_t>(scene.paper.vertexCount()));
+  // Loose glue strips (for slits and seams with no room for a tab): cut outline, centre line, labels.
+  for (const PatternGlueStrip& strip : pattern.glueStrips) {
+    addPolyline(scene.patternSegments, strip.sheet, SegmentKind::Cut, strip.polygon, true);
+    addPolyline(scene.patternSegments, strip.sheet, SegmentKind::TabFold, strip.centre, false);
+    for (const Label& label : strip.labels)
+      scene.labels.push_back({label.text, strip.sheet, static_cast<float>(label.position.x() * 1000),
+                              static_cast<float>(label.position.y() * 1000), static_cast<float>(label.height * 1000),
+                              static_cast<float>(label.direction.x()), static_cast<float>(label.direction.y())});
+  }
   json pages = json::array();
   for (const Page& page : pattern.pages) {
     const Vec2 low = page.sheetOrigin;

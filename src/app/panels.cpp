@@ -358,7 +358,7 @@ void piecesPanel(AppState& state, ColumnPanels& panels, PanelTrace& trace) {
   bool changed = false;
   changed |= slider(trace, "Pieces", "Tolerance", "tolerance", state.params.toleranceMm, 0.1, 100, "%.1f mm", true);
   changed |= sliderInt(trace, "Pieces", "Piece budget", "pieces", state.params.pieces, 0, 1000, true);
-  changed |= combo(trace, "Pieces", "Strips", "strips", state.params.strips, {"auto", "bands", "gores"});
+  changed |= combo(trace, "Pieces", "Strips", "strips", state.params.strips, {"auto", "bands", "gores", "geodesic"});
   if (ImGui::BeginTable("pieces", 2, ImGuiTableFlags_SizingStretchProp)) {
     row(rows, true, "pieces", rows["pieces"].get<std::string>());
     row(rows, true, "mode", approximation.value("mode", "-"));
