@@ -149,6 +149,19 @@ bool isKept(const Triangle& t, const std::vector<signed char>& side) {
   return side[t[0]] > 0 || side[t[1]] > 0 || side[t[2]] > 0;
 }
 
+// In: per boundary loop of the part above the plane, whether it rises above the plane and its top (height
+// fraction). Out: `count` gains an opening per loop that stays on the plane and a hole above per other loop.
+void tallyLoops(const std::vector<char>& loopAbove, const std::vector<double>& loopTop, CutCount& count) {
+  for (size_t loop = 0; loop < loopAbove.size(); ++loop) {
+    if (loopAbove[loop]) {
+      ++count.holesAbove;
+      count.holeTop = std::max(count.holeTop, loopTop[loop]);
+    } else {
+      ++count.openings;
+    }
+  }
+}
+
 // The boundary loops alone (openings, holes above, pinches; components and genus left at 0): the search's
 // first look at a height, since the loops alone rule out most heights. The same segments as countWith's
 // boundary graph, gathered only from the triangles that reach the plane and from the input's hole edges.
@@ -231,14 +244,7 @@ CutCount countBoundary(const CutContext& context, double fraction) {
       loopTop[loop] = std::max(loopTop[loop], context.heightFractionOf(mesh.positions[node]));
     }
   }
-  for (size_t loop = 0; loop < loopAbove.size(); ++loop) {
-    if (loopAbove[loop]) {
-      ++count.holesAbove;
-      count.holeTop = std::max(count.holeTop, loopTop[loop]);
-    } else {
-      ++count.openings;
-    }
-  }
+  tallyLoops(loopAbove, loopTop, count);
   return count;
 }
 
@@ -335,14 +341,7 @@ CutCount countWith(const CutContext& context, double fraction) {
       loopTop[loop] = std::max(loopTop[loop], context.heightFractionOf(mesh.positions[node]));
     }
   }
-  for (size_t loop = 0; loop < loopAbove.size(); ++loop) {
-    if (loopAbove[loop]) {
-      ++count.holesAbove;
-      count.holeTop = std::max(count.holeTop, loopTop[loop]);
-    } else {
-      ++count.openings;
-    }
-  }
+  tallyLoops(loopAbove, loopTop, count);
   std::vector<char> partSeen(triangleCount, 0);
   for (int t = 0; t < triangleCount; ++t)
     if (kept[t]) {
