@@ -330,7 +330,9 @@ void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tabs, cons
     auto round = [](const Vec3& p) {
       return std::array<long long, 3>{std::llround(p.x() * 1e7), std::llround(p.y() * 1e7), std::llround(p.z() * 1e7)};
     };
-    return std::minmax(round(a), round(b));
+    // By value: std::minmax of two temporaries returns references to them, dangling after this line.
+    const auto first = round(a), second = round(b);
+    return second < first ? std::make_pair(second, first) : std::make_pair(first, second);
   };
   auto edgeKey = [&](int piece, int edge) {
     const Piece& p = set.pieces[piece];
