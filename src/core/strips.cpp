@@ -1043,20 +1043,25 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
   TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{});
   int sampleHint = -1;  // the nearest triangle of the previous sample: consecutive samples lie close together
-  for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
-    double v = in.sampleValue[i];
-    if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
-    int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
-    band = std::max(0, std::min(bandCount - 1, band));
-    if (measureBand && !(*measureBand)[band]) continue;
+  // The distance from a point of the surface (in `band`) to the developable triangles, kept per band and
+  // per strip (the strip of the nearest triangle).
+  auto measureSurfacePoint = [&](const Vec3& p, int band) {
     int nearest = -1;
-    double d = developableTree.distance(in.surfaceSamples[i], &nearest, sampleHint);
+    double d = developableTree.distance(p, &nearest, sampleHint);
     sampleHint = nearest;
     if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
     attempt.bandError[band] = std::max(attempt.bandError[band], d);
     result.hausdorff = std::max(result.hausdorff, d);
     attempt.bandSquares[band] += d * d;
     ++attempt.bandSamples[band];
+  };
+  for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
+    double v = in.sampleValue[i];
+    if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
+    int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
+    band = std::max(0, std::min(bandCount - 1, band));
+    if (measureBand && !(*measureBand)[band]) continue;
+    measureSurfacePoint(in.surfaceSamples[i], band);
   }
   // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
   // points along their edges. The input's own vertices and centroids alone miss the farthest points where an
@@ -1068,16 +1073,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       if (measureBand && !(*measureBand)[band]) continue;
       const Triangle& tri = refined.triangles[t];
       const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-      auto measure = [&](const Vec3& p) {
-        int nearest = -1;
-        double d = developableTree.distance(p, &nearest, sampleHint);
-        sampleHint = nearest;
-        if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
-        attempt.bandError[band] = std::max(attempt.bandError[band], d);
-        result.hausdorff = std::max(result.hausdorff, d);
-        attempt.bandSquares[band] += d * d;
-        ++attempt.bandSamples[band];
-      };
+      auto measure = [&](const Vec3& p) { measureSurfacePoint(p, band); };
       measure((a + b + c) / 3);
       for (int k = 0; k < 3; ++k) {
         // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
