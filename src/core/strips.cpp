@@ -1284,16 +1284,14 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         {
           const int firstEnd = farthestFrom(centre);
           const int secondEnd = farthestFrom(middleOf(firstEnd));
-          const int middle = *std::min_element(links.begin(), links.end(), [&](int a, int b) {
-            return (middleOf(a) - centre).squaredNorm() < (middleOf(b) - centre).squaredNorm();
-          });
-          // And the quarter points between the ends (where the border's curvature difference changes sign).
-          const Vec3 endA = middleOf(firstEnd), endB = middleOf(secondEnd);
           auto nearestTo = [&](const Vec3& point) {
             return *std::min_element(links.begin(), links.end(), [&](int a, int b) {
               return (middleOf(a) - point).squaredNorm() < (middleOf(b) - point).squaredNorm();
             });
           };
+          const int middle = nearestTo(centre);
+          // And the quarter points between the ends (where the border's curvature difference changes sign).
+          const Vec3 endA = middleOf(firstEnd), endB = middleOf(secondEnd);
           const int quarter = nearestTo(0.75 * endA + 0.25 * endB), threeQuarters = nearestTo(0.25 * endA + 0.75 * endB);
           for (int l : {middle, firstEnd, secondEnd, quarter, threeQuarters})
             if (std::find(candidates.begin(), candidates.end(), l) == candidates.end()) candidates.push_back(l);
