@@ -686,12 +686,23 @@ struct Graph {
   std::vector<std::vector<int>> linksOfTriangle;
 };
 
+// The outline of a flattened work that is a simple disc: its boundary loop, counter-clockwise, with what
+// lies on each edge. The merge joins two works by splicing their rims instead of re-assembling the union.
+struct Rim {
+  std::vector<Vec2> point;    // the loop's corners, in the work's frame
+  std::vector<int> vertex;    // the developable vertex at each corner
+  std::vector<int> link;      // per edge point[i] → point[i+1]: its link (−1: none, or one never joined)
+  std::vector<int> triangle;  // per edge: the developable triangle on this side
+  size_t size() const { return point.size(); }
+};
+
 struct Work {
   std::vector<int> triangles;                 // developable triangle ids
   std::vector<std::array<Vec2, 3>> corners;   // parallel to triangles
   std::vector<int> tree;                      // link ids joining the triangles as a tree
   long identity = 0;                          // changes whenever the work changes (for the merge memo)
   std::vector<Vec2> hull;                     // convex hull of the corners (empty: not computed yet)
+  Rim rim;                                    // empty until the work was accepted as a simple disc
 };
 
 struct Sheet {
@@ -898,6 +909,7 @@ struct PieceBuilder {
   const Graph& graph;
   Sheet sheet;
   std::vector<int> localOf;  // scratch, sized to the triangle count, kept at -1 between calls
+  std::vector<int> rimSlot;  // per link side (2 × link + 0 for its triangle a, 1 for b): its edge on its work's rim
 
   bool acceptable(const Work& work, Assembled* assembledOut = nullptr) {
     for (size_t i = 0; i < work.triangles.size(); ++i) localOf[work.triangles[i]] = static_cast<int>(i);
@@ -906,6 +918,153 @@ struct PieceBuilder {
     bool good = !overlapsOrLeaks(assembled) && fitOnSheet(assembled.positions2d, sheet, nullptr);
     if (assembledOut) *assembledOut = std::move(assembled);
     return good;
+  }
+
+  // The rim of an accepted work from its assembly (the assembly's one boundary loop, each edge with the
+  // triangle it bounds and that edge's link); empty when the assembly is not one simple loop.
+  Rim rimOf(const Work& work, const Assembled& assembled) const {
+    Rim rim;
+    if (assembled.boundary.size() != 1) return rim;
+    const long long vertexCount = static_cast<long long>(assembled.positions2d.size());
+    std::unordered_map<long long, int> triangleOfEdge;  // directed piece edge → local triangle
+    triangleOfEdge.reserve(3 * assembled.triangles.size());
+    for (size_t local = 0; local < assembled.triangles.size(); ++local)
+      for (int k = 0; k < 3; ++k)
+        triangleOfEdge[assembled.triangles[local][k] * vertexCount + assembled.triangles[local][(k + 1) % 3]] =
+            static_cast<int>(local);
+    const auto& loop = assembled.boundary[0];
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const int x = loop[i], y = loop[(i + 1) % loop.size()];
+      auto found = triangleOfEdge.find(x * vertexCount + y);
+      if (found == triangleOfEdge.end()) return Rim();
+      const int t = work.triangles[found->second];
+      const int u = assembled.developableVertex[x], v = assembled.developableVertex[y];
+      int linkId = -1;
+      for (int l : graph.linksOfTriangle[t]) {
+        const Graph::Link& link = graph.links[l];
+        if (link.kind != 2 && ((link.u == u && link.v == v) || (link.u == v && link.v == u))) linkId = l;
+      }
+      rim.point.push_back(assembled.positions2d[x]);
+      rim.vertex.push_back(u);
+      rim.link.push_back(linkId);
+      rim.triangle.push_back(t);
+    }
+    return rim;
+  }
+
+  // Records where each link side lies on `rim` (for finding the partner edge of a join in constant time).
+  void registerRim(const Rim& rim) {
+    for (size_t i = 0; i < rim.size(); ++i) {
+      const int l = rim.link[i];
+      if (l < 0) continue;
+      rimSlot[2 * l + (rim.triangle[i] == graph.links[l].a ? 0 : 1)] = static_cast<int>(i);
+    }
+  }
+
+  // Whether works A and B, B moved into A's frame by p ↦ offset + rotation (p − origin) with the hinge's two
+  // corners landed on A's (`hingeU`, `hingeV`: the hinge link's u and v in A's frame), join into one simple
+  // disc — the same decision as assembling the union and checking it (acceptable()), in time proportional to
+  // the two rims: A and B are simple discs already, so the union is one exactly when the edges that join (those
+  // between A and B whose ends landed on each other, as in assemble()) form one run along each rim, and it
+  // overlaps itself exactly when an edge of A's rest crosses one of B's, which can only happen where their
+  // boxes meet. The union's sheet fit is the caller's hull test. Returns 0 (no), 1 (yes, `joinedRim` set) or
+  // −1 (an unusual configuration: the caller assembles the union instead).
+  int spliceRims(const Work& A, const Work& B, int hinge, const Vec2& origin, const Vec2& offset,
+                 const Eigen::Rotation2Dd& rotation, const Vec2& hingeU, const Vec2& hingeV,
+                 const std::vector<int>& workOf, int wa, Rim* joinedRim) const {
+    const Rim& a = A.rim;
+    const Rim& b = B.rim;
+    const int nA = static_cast<int>(a.size()), nB = static_cast<int>(b.size());
+    if (nA < 3 || nB < 3) return -1;
+    const Graph::Link& hingeLink = graph.links[hinge];
+    std::vector<Vec2> moved(nB);
+    Eigen::AlignedBox2d boxA, boxB;
+    for (const Vec2& p : a.point) boxA.extend(p);
+    for (int i = 0; i < nB; ++i) moved[i] = offset + rotation * (b.point[i] - origin);
+    for (int i = 0; i < nB; ++i) {
+      const int l = b.link[i];
+      if (l != hinge) continue;
+      for (int end : {i, (i + 1) % nB}) {
+        if (b.vertex[end] == hingeLink.u) moved[end] = hingeU;
+        if (b.vertex[end] == hingeLink.v) moved[end] = hingeV;
+      }
+    }
+    for (const Vec2& p : moved) boxB.extend(p);
+    const double extent = boxA.merged(boxB).sizes().maxCoeff();
+    const double tolerance = 1e-10 * std::max(extent, 1e-9);
+    // The edges that join: B's edge i onto A's edge partner[i].
+    std::vector<int> partnerOfA(nA, -1);
+    int joined = 0;
+    for (int i = 0; i < nB; ++i) {
+      const int l = b.link[i];
+      if (l < 0) continue;
+      const Graph::Link& link = graph.links[l];
+      const int other = link.a == b.triangle[i] ? link.b : link.a;
+      if (workOf[other] != wa) continue;
+      const int j = rimSlot[2 * l + (other == link.a ? 0 : 1)];
+      if (j < 0 || j >= nA || a.link[j] != l || a.triangle[j] != other) return -1;
+      const int i1 = (i + 1) % nB, j1 = (j + 1) % nA;
+      if (a.vertex[j] != b.vertex[i1] || a.vertex[j1] != b.vertex[i]) return -1;  // not opposite: unusual
+      double shortest = std::numeric_limits<double>::infinity();
+      for (int tri : {b.triangle[i], other})
+        for (int k = 0; k < 3; ++k)
+          shortest = std::min(shortest, (positions[triangles[tri][k]] - positions[triangles[tri][(k + 1) % 3]]).norm());
+      const double limit = std::min(tolerance, 1e-11 * shortest);
+      if ((a.point[j] - moved[i1]).norm() > limit || (a.point[j1] - moved[i]).norm() > limit) continue;
+      partnerOfA[j] = i;
+      ++joined;
+    }
+    if (joined == 0) return -1;
+    if (joined >= nA || joined >= nB) return -1;
+    // One run along A: exactly one joined edge follows an edge that does not join.
+    int start = -1, runs = 0;
+    for (int j = 0; j < nA; ++j)
+      if (partnerOfA[j] >= 0 && partnerOfA[(j + nA - 1) % nA] < 0) {
+        start = j;
+        ++runs;
+      }
+    if (runs != 1) return 0;  // a hole between the runs (or a pinch where they meet): not a simple disc
+    // And one run along B, the same edges backwards.
+    const int last = partnerOfA[(start + joined - 1) % nA];  // B's first run edge
+    for (int k = 0; k < joined; ++k)
+      if (partnerOfA[(start + k) % nA] != (last + joined - 1 - k) % nB) return 0;
+    // The union's loop: A from the run's end round to its start, then B's rest.
+    Rim& out = *joinedRim;
+    out = Rim();
+    out.point.reserve(nA + nB - 2 * joined);
+    for (int k = 0; k <= nA - joined; ++k) {
+      const int j = (start + joined + k) % nA;
+      out.point.push_back(a.point[j]);
+      out.vertex.push_back(a.vertex[j]);
+      if (k < nA - joined) {
+        out.link.push_back(a.link[j]);
+        out.triangle.push_back(a.triangle[j]);
+      }
+    }
+    // A's run start corner is B's corner (last + joined); B's rest runs from there to B's `last` corner.
+    const int fromB = (last + joined) % nB;
+    for (int k = 0; k < nB - joined; ++k) {
+      const int i = (fromB + k) % nB;
+      if (k > 0) {
+        out.point.push_back(moved[i]);
+        out.vertex.push_back(b.vertex[i]);
+      }
+      out.link.push_back(b.link[i]);
+      out.triangle.push_back(b.triangle[i]);
+    }
+    // Crossings between A's rest and B's rest lie in both boxes.
+    Eigen::AlignedBox2d meet = boxA.intersection(boxB);
+    const double pad = 1e-9 * std::max(extent, 1e-9) + kOverlapDepth;
+    meet.min() -= Vec2(pad, pad);
+    meet.max() += Vec2(pad, pad);
+    std::vector<std::array<int, 2>> segments;
+    const int n = static_cast<int>(out.size());
+    for (int i = 0; i < n; ++i) {
+      const Vec2 &p = out.point[i], &q = out.point[(i + 1) % n];
+      Eigen::AlignedBox2d box(p.cwiseMin(q), p.cwiseMax(q));
+      if (box.intersects(meet)) segments.push_back({i, (i + 1) % n});
+    }
+    return segmentsCross(out.point, segments, kOverlapDepth) ? 0 : 1;
   }
 
   // Splits a work in two along the tree link that balances the triangle counts best.
@@ -1171,7 +1330,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     attempt.error = badArgument("the sheet is smaller than its margins and tabs; use a larger sheet or a smaller tab width");
     return attempt;
   }
-  PieceBuilder builder{positions, triangles, graph, sheet, std::vector<int>(triangles.size(), -1)};
+  PieceBuilder builder{positions, triangles, graph, sheet, std::vector<int>(triangles.size(), -1),
+                       std::vector<int>(2 * graph.links.size(), -1)};
   // Each strip's spanning tree (Kruskal over its inner links, cheapest first: cuts land at the back).
   std::vector<Work> works;
   {
@@ -1206,14 +1366,16 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     while (!pending.empty()) {
       Work work = std::move(pending.back());
       pending.pop_back();
-      if (builder.acceptable(work) || work.triangles.size() <= 1) {
-        Assembled single;
-        if (work.triangles.size() == 1 && !builder.acceptable(work, &single)) {
-          std::string why = overlapsOrLeaks(single) ? " (it is degenerate)" : "";
+      Assembled assembled;
+      const bool good = builder.acceptable(work, &assembled);
+      if (good || work.triangles.size() <= 1) {
+        if (!good) {
+          std::string why = overlapsOrLeaks(assembled) ? " (it is degenerate)" : "";
           attempt.error = cannotBuild("a single paper triangle does not fit the sheet" + why + "; use a larger sheet or a "
                                       "finer working resolution");
           return attempt;
         }
+        work.rim = builder.rimOf(work, assembled);
         works.push_back(std::move(work));
         continue;
       }
@@ -1234,6 +1396,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         for (int t : works[w].triangles) workOf[t] = static_cast<int>(w);
     };
     reindex();
+    for (const Work& w : works) builder.registerRim(w.rim);
     long nextIdentity = 1;
     for (Work& w : works) w.identity = nextIdentity++;
     std::set<std::pair<long, long>> failed;  // pairs of works already tried without success
@@ -1316,20 +1479,38 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
                   if (triangles[triangle][k] == vertex) return w.corners[i][k];
             return Vec2(0, 0);
           };
-          Vec2 au = cornerAt(A, ta, link.u), av = cornerAt(A, ta, link.v);
-          Vec2 bu = cornerAt(B, tb, link.u), bv = cornerAt(B, tb, link.v);
+          // The hinge's corners: from the rims (the hinge lies on both), else from the triangles.
+          auto rimCorners = [&](const Work& w, int triangle, Vec2* u, Vec2* v) {
+            const int slot = builder.rimSlot[2 * hinge + (triangle == link.a ? 0 : 1)];
+            const int n = static_cast<int>(w.rim.size());
+            if (slot < 0 || slot >= n || w.rim.link[slot] != hinge || w.rim.triangle[slot] != triangle) {
+              *u = cornerAt(w, triangle, link.u);
+              *v = cornerAt(w, triangle, link.v);
+              return;
+            }
+            const bool forward = w.rim.vertex[slot] == link.u;
+            *u = w.rim.point[forward ? slot : (slot + 1) % n];
+            *v = w.rim.point[forward ? (slot + 1) % n : slot];
+          };
+          Vec2 au, av, bu, bv;
+          rimCorners(A, ta, &au, &av);
+          rimCorners(B, tb, &bu, &bv);
           double angle = std::atan2((av - au).y(), (av - au).x()) - std::atan2((bv - bu).y(), (bv - bu).x());
           Eigen::Rotation2Dd rotation(angle);
           // Cheap test first: the union's convex hull must fit the sheet.
+          std::vector<Vec2> both;
           {
             if (A.hull.empty()) A.hull = cornerHull(A);
             if (B.hull.empty()) B.hull = cornerHull(B);
-            std::vector<Vec2> both = A.hull;
+            both = A.hull;
             for (const Vec2& p : B.hull) both.push_back(au + rotation * (p - bu));
             if (!fitOnSheet(both, sheet, nullptr)) continue;
           }
+          Rim joinedRim;
+          const int spliced = builder.spliceRims(A, B, hinge, bu, au, rotation, au, av, workOf, wa, &joinedRim);
+          if (spliced == 0) continue;
           Work joined = A;
-          joined.hull.clear();
+          joined.hull = convexHull(both);
           for (size_t i = 0; i < B.triangles.size(); ++i) {
             joined.triangles.push_back(B.triangles[i]);
             std::array<Vec2, 3> c;
@@ -1345,9 +1526,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
               }
           joined.tree.insert(joined.tree.end(), B.tree.begin(), B.tree.end());
           joined.tree.push_back(hinge);
-          if (!builder.acceptable(joined)) {
-            continue;
+          if (spliced < 0) {
+            Assembled assembled;
+            if (!builder.acceptable(joined, &assembled)) continue;
+            joinedRim = builder.rimOf(joined, assembled);
           }
+          joined.rim = std::move(joinedRim);
+          builder.registerRim(joined.rim);
           joined.identity = nextIdentity++;
           joinedThem = true;
           works[wa] = std::move(joined);
