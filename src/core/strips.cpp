@@ -229,6 +229,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
 struct Strip {
   std::vector<Triangle> triangles;
   int region = 0, band = 0;
+  int firstTriangle = 0;  // the part's lowest refined triangle: names the part whatever else is built
   bool kept = false;      // the part's own (refined input) triangles
   bool fallback = false;  // kept although not flat (a saddle part): flattened as a tree of triangles
   std::vector<std::array<int, 2>> forcedCuts;  // vertex pairs that must stay cut (a closed band's ruling)
@@ -486,7 +487,7 @@ struct PartBuild {
 };
 
 // Turns every part (connected triangles of one band and region) into a strip.
-// `keepPart` (may be null) flags parts, in the order their strips are made, that keep their own triangles.
+// `keepPart` (may be null) flags the parts that keep their own triangles, by their lowest refined triangle.
 // `onlyBands` (may be null: all) limits the work to the parts of the bands flagged (a refinement round measures
 // only those).
 PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
@@ -495,9 +496,10 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   PartBuild build;
   Mesh mesh;
   mesh.positions = refined.positions;
-  std::vector<int> bandOf, regionOf;  // per triangle of `mesh`
+  std::vector<int> bandOf, regionOf, originalOf;  // per triangle of `mesh`
   for (size_t t = 0; t < refined.triangles.size(); ++t) {
     if (onlyBands && !(*onlyBands)[refined.band[t]]) continue;
+    originalOf.push_back(static_cast<int>(t));
     mesh.triangles.push_back(refined.triangles[t]);
     bandOf.push_back(refined.band[t]);
     regionOf.push_back(refined.region[t]);
@@ -519,6 +521,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   for (auto& [root, list] : members) {
     Strip strip;
     strip.region = regionOf[list[0]];
+    strip.firstTriangle = originalOf[list[0]];  // `list` ascends, and so does originalOf
     strip.band = bandOf[list[0]];
     std::vector<Triangle> own;
     own.reserve(list.size());
@@ -563,8 +566,8 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       }
       build.strips.push_back(strip);
     };
-    size_t partIndex = build.strips.size();
-    if (keepPart && partIndex < keepPart->size() && (*keepPart)[partIndex] && !interior.empty() && !flat) {
+    const size_t partName = static_cast<size_t>(strip.firstTriangle);
+    if (keepPart && partName < keepPart->size() && (*keepPart)[partName] && !interior.empty() && !flat) {
       keep(true);
       continue;
     }
@@ -1151,6 +1154,8 @@ struct Attempt {
   std::vector<long> bandSamples;   // per band: how many distances were measured
   std::vector<char> bandFallback; // per band: a part kept the input's triangles (a saddle of the field)
   std::vector<double> stripError; // per strip, measured (only where measured)
+  std::vector<int> stripBand;     // per strip: its band
+  std::vector<int> stripPart;     // per strip: its part's name (Strip::firstTriangle)
   bool ok = false;
   Error error;
 };
@@ -1170,16 +1175,23 @@ struct Inputs {
 };
 
 // Builds strips and pieces for one set of levels and measures them.
-// `measureBand` (may be null: all) limits the distance measurement to the bands flagged; `keepPart` (may be
-// null) is passed to buildStrips.
+// `measureBand` (may be null: all) limits the distance measurement to the bands flagged, and without pieces
+// also the strips built, unless `buildAll`; `keepPart` (may be null) is passed to buildStrips. A band flagged
+// in `splitIfAbove` (may be null) is measured only until its error passes the split threshold: it will be
+// split, and its exact error is not needed (its measures are not kept).
 Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces,
-                  const std::vector<char>* measureBand = nullptr, const std::vector<char>* keepPart = nullptr) {
+                  const std::vector<char>* measureBand = nullptr, const std::vector<char>* keepPart = nullptr,
+                  bool buildAll = false, const std::vector<char>* splitIfAbove = nullptr) {
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
   PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, keepPart,
-                                withPieces ? nullptr : measureBand);
+                                withPieces || buildAll ? nullptr : measureBand);
   attempt.stripError.assign(parts.strips.size(), 0);
+  for (const Strip& strip : parts.strips) {
+    attempt.stripBand.push_back(strip.band);
+    attempt.stripPart.push_back(strip.firstTriangle);
+  }
   result.fallbackParts = parts.fallbackParts;
   attempt.bandFallback.assign(std::max(static_cast<int>(field.levels.size()) - 1, 1), 0);
   for (const Strip& strip : parts.strips)
@@ -1204,7 +1216,11 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   int sampleHint = -1;  // the nearest triangle of the previous sample: consecutive samples lie close together
   // The distance from a point of the surface (in `band`) to the developable triangles, kept per band and
   // per strip (the strip of the nearest triangle).
+  auto settled = [&](int band) {
+    return splitIfAbove && (*splitIfAbove)[band] && attempt.bandError[band] > in.splitAbove;
+  };
   auto measureSurfacePoint = [&](const Vec3& p, int band) {
+    if (settled(band)) return;
     int nearest = -1;
     double d = developableTree.distance(p, &nearest, sampleHint);
     sampleHint = nearest;
@@ -1258,6 +1274,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     if (measureBand && !(*measureBand)[band]) continue;
     if (strip.kept) continue;
     const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+    if (settled(band)) continue;
     auto measure = [&](const Vec3& p) {
       double d = in.surfaceTree.distance(p, &surfaceHint, surfaceHint);
       attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
@@ -1509,37 +1526,44 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           Rim joinedRim;
           const int spliced = builder.spliceRims(A, B, hinge, bu, au, rotation, au, av, workOf, wa, &joinedRim);
           if (spliced == 0) continue;
-          Work joined = A;
-          joined.hull = convexHull(both);
-          for (size_t i = 0; i < B.triangles.size(); ++i) {
-            joined.triangles.push_back(B.triangles[i]);
-            std::array<Vec2, 3> c;
-            for (int k = 0; k < 3; ++k) c[k] = au + rotation * (B.corners[i][k] - bu);
-            joined.corners.push_back(c);
-          }
-          // Land the hinge corners exactly on A's so the agreement test joins them.
-          for (size_t i = A.triangles.size(); i < joined.triangles.size(); ++i)
-            if (joined.triangles[i] == tb)
-              for (int k = 0; k < 3; ++k) {
-                if (triangles[tb][k] == link.u) joined.corners[i][k] = au;
-                if (triangles[tb][k] == link.v) joined.corners[i][k] = av;
-              }
-          joined.tree.insert(joined.tree.end(), B.tree.begin(), B.tree.end());
-          joined.tree.push_back(hinge);
+          // B moved into A's frame, its hinge corners landed exactly on A's so the agreement test joins them.
+          auto appendMovedB = [&](Work& into) {
+            const size_t first = into.triangles.size();
+            into.triangles.insert(into.triangles.end(), B.triangles.begin(), B.triangles.end());
+            for (size_t i = 0; i < B.triangles.size(); ++i) {
+              std::array<Vec2, 3> c;
+              for (int k = 0; k < 3; ++k) c[k] = au + rotation * (B.corners[i][k] - bu);
+              into.corners.push_back(c);
+            }
+            for (size_t i = first; i < into.triangles.size(); ++i)
+              if (into.triangles[i] == tb)
+                for (int k = 0; k < 3; ++k) {
+                  if (triangles[tb][k] == link.u) into.corners[i][k] = au;
+                  if (triangles[tb][k] == link.v) into.corners[i][k] = av;
+                }
+            into.tree.insert(into.tree.end(), B.tree.begin(), B.tree.end());
+            into.tree.push_back(hinge);
+            into.hull = convexHull(both);
+          };
           if (spliced < 0) {
+            // The rims could not decide: assemble the union and check it whole.
+            Work joined = A;
+            appendMovedB(joined);
             Assembled assembled;
             if (!builder.acceptable(joined, &assembled)) continue;
             joinedRim = builder.rimOf(joined, assembled);
+            A = std::move(joined);
+          } else {
+            appendMovedB(A);  // in place: the work grows without copying what it had
           }
-          joined.rim = std::move(joinedRim);
-          builder.registerRim(joined.rim);
-          joined.identity = nextIdentity++;
+          A.rim = std::move(joinedRim);
+          builder.registerRim(A.rim);
+          A.identity = nextIdentity++;
           joinedThem = true;
-          works[wa] = std::move(joined);
-          works[wb] = Work();
+          for (int t : B.triangles) workOf[t] = wa;
+          B = Work();
           alive[wb] = 0;
           redirect[wb] = wa;
-          for (int t : works[wa].triangles) workOf[t] = wa;
           merged = true;
           break;
         }
@@ -1984,8 +2008,18 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     std::vector<double> knownError, knownSquares;
     std::vector<long> knownSamples;
     std::vector<char> measure(field.levels.size() - 1, 1);
+    // No strip narrower than a person can cut and glue: where halving would go below that, the parts still
+    // above the tolerance keep the surface's own triangles instead (below).
+    const double narrowest = field.period > 0 ? 0 : params.minStripWidth;
+    auto splittable = [&](size_t k) {
+      return field.levels[k + 1] - field.levels[k] > std::max(1e-6 * span, 2 * narrowest);
+    };
     for (int round = 0; round <= params.maxRefinements; ++round) {
-      attempt = buildOnce(inputs, field, params, false, &measure);
+      // Before the last round, a band that can still be split needs measuring only until it must be.
+      std::vector<char> splitIfAbove(measure.size(), 0);
+      if (round < params.maxRefinements)
+        for (size_t k = 0; k < measure.size(); ++k) splitIfAbove[k] = splittable(k);
+      attempt = buildOnce(inputs, field, params, false, &measure, nullptr, false, &splitIfAbove);
       if (!attempt.ok) return attempt.error;
       if (knownError.size() == measure.size())
         for (size_t k = 0; k < measure.size(); ++k)
@@ -2004,11 +2038,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         // Also narrow the bands that hold a saddle: its part keeps the input's triangles (exact, but cut into
         // many small pieces), so the thinner it is the fewer pieces it costs.
         double gap = field.levels[k + 1] - field.levels[k];
-        // No strip narrower than a person can cut and glue: where halving would go below that, the parts
-        // still above the tolerance keep the surface's own triangles instead (below).
-        const double narrowest = field.period > 0 ? 0 : params.minStripWidth;
         bool saddle = attempt.bandFallback[k] && gap > span / 256;
-        if ((attempt.bandError[k] > 0.9 * tolerance && gap > std::max(1e-6 * span, 2 * narrowest)) || saddle) {
+        if ((attempt.bandError[k] > 0.9 * tolerance && splittable(k)) || saddle) {
           next.push_back(0.5 * (field.levels[k] + field.levels[k + 1]));
           nextError.insert(nextError.end(), {0.0, 0.0});
           nextSquares.insert(nextSquares.end(), {0.0, 0.0});
@@ -2056,15 +2087,52 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     if (measuredHausdorff > tolerance) {
       // Lofts that splitting their band did not bring within the tolerance (a band part with a long side,
       // such as a tongue ending at a feature line, or a curl narrower than minStripWidth) keep the surface's
-      // own triangles instead: exact, at the price of more pieces there. Every strip is measured (no pieces
-      // yet), then the pieces are made once with those parts kept.
-      Attempt full = buildOnce(inputs, field, params, false);
+      // own triangles instead: exact, at the price of more pieces there. The strips' errors come first (no
+      // pieces yet), then the pieces are made once with those parts kept.
+      // A strip's error is the largest distance of a sample nearest to it, and that sample's band has at least
+      // that error: measuring only the bands above the keep threshold finds every strip above it.
+      const int bandCount = static_cast<int>(measured.bandError.size());
+      auto withNeighbours = [&](const std::vector<char>& bands) {
+        std::vector<char> widened(bandCount, 0);
+        for (int k = 0; k < bandCount; ++k) {
+          if (!bands[k]) continue;
+          for (int near : {k - 1, k, k + 1}) {
+            const int wrapped = field.period > 0 ? (near + bandCount) % bandCount : near;
+            if (wrapped >= 0 && wrapped < bandCount) widened[wrapped] = 1;
+          }
+        }
+        return widened;
+      };
+      std::vector<char> badBand(bandCount, 0);
+      for (int k = 0; k < bandCount; ++k) badBand[k] = measured.bandError[k] > 0.95 * tolerance;
+      // Every strip is built, so each sample finds its nearest strip wherever it lies.
+      Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true);
       if (!full.ok) return full.error;
-      std::vector<char> keepPart(full.stripError.size(), 0);
-      for (size_t k = 0; k < keepPart.size(); ++k) keepPart[k] = full.stripError[k] > 0.95 * tolerance;
-      Attempt exact = buildOnce(inputs, field, params, true, nullptr, &keepPart);
+      std::vector<char> keepPart;
+      std::vector<char> changedBand(bandCount, 0);
+      for (size_t k = 0; k < full.stripError.size(); ++k)
+        if (full.stripError[k] > 0.95 * tolerance) {
+          const size_t part = static_cast<size_t>(full.stripPart[k]);
+          if (keepPart.size() <= part) keepPart.resize(part + 1, 0);
+          keepPart[part] = 1;
+          changedBand[full.stripBand[k]] = 1;
+        }
+      // Only the bands holding kept parts change, so only they and their neighbours (whose samples may have
+      // been nearest to the lofts replaced) are measured again; the other bands keep their measures.
+      changedBand = withNeighbours(changedBand);
+      Attempt exact = buildOnce(inputs, field, params, true, &changedBand, &keepPart);
       if (!exact.ok) return exact.error;
-      if (exact.result.hausdorff < full.result.hausdorff) {
+      double exactHausdorff = 0, exactSquares = 0;
+      long exactCount = 0;
+      for (int k = 0; k < bandCount; ++k) {
+        const bool remeasured = changedBand[k];
+        exactHausdorff = std::max(exactHausdorff, remeasured ? exact.bandError[k] : measured.bandError[k]);
+        exactSquares += remeasured ? exact.bandSquares[k] : measured.bandSquares[k];
+        exactCount += remeasured ? exact.bandSamples[k] : measured.bandSamples[k];
+      }
+      if (exactHausdorff < measuredHausdorff) {
+        exact.result.hausdorff = exactHausdorff;
+        exact.result.rms = exactCount > 0 ? std::sqrt(exactSquares / exactCount) : 0;
         exact.result.tolerance = tolerance;
         return exact.result;
       }
