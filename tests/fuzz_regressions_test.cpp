@@ -1,7 +1,7 @@
 // Every input the fuzzers (tests/fuzz, scripts/fuzz) found crashing, leaking or hanging, kept as a regression
 // test: tests/fuzz/regressions/TARGET-WHAT.EXT, where TARGET is the fuzz target that found it (obj, stl, ply,
-// off, gltf: a reader then intake; pipeline: the whole design, first byte = the parameter choice, as in
-// tests/fuzz/pipeline_fuzz.cpp). Each must now give a result or an Error with a message — the sanitizer run
+// off, gltf: a reader then intake; pipeline: the whole design, first byte = the parameter choice of
+// tests/fuzz/pipeline_params.h). Each must now give a result or an Error with a message — the sanitizer run
 // of scripts/test is what proves no memory error is left. The expected outcome of each file is listed below,
 // so a change of behaviour is seen too.
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 #include "core/io/read.h"
 #include "core/io/readers.h"
 #include "core/pipeline.h"
+#include "fuzz/pipeline_params.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -31,13 +32,7 @@ std::string replay(const fs::path& file) {
   const char* end = text + bytes->size();
   if (target == "pipeline") {
     if (bytes->size() < 2) return "too short";
-    sky::DesignParams params;
-    params.prepare.targetTriangles = 300;
-    static const char* axes[] = {"auto", "+z", "+y", "-x"};
-    const std::uint8_t choice = (*bytes)[0];
-    params.prepare.up = axes[choice & 3];
-    if (const int cut = (choice >> 2) & 7) params.cut.heightFraction = 0.05 * cut;
-    params.toleranceMm = (choice & 0x20) ? 20 : 8;
+    const sky::DesignParams params = skyfuzz::pipelineParams((*bytes)[0]);
     sky::Pipeline pipeline;
     pipeline.setModel("fuzz.obj", std::vector<std::uint8_t>(bytes->begin() + 1, bytes->end()));
     auto design = pipeline.run(params);
@@ -59,6 +54,15 @@ std::string replay(const fs::path& file) {
   return "";
 }
 
+// What each file gives today: a piece of its error message, or "" for a finished design (pipeline) or a
+// model that intake accepts (readers). A file in the folder but not here fails the test: say what it gives.
+const std::map<std::string, std::string>& expectedOutcomes() {
+  static const std::map<std::string, std::string> outcomes = {
+      {"ply-huge-list-count-in-message.ply", "face 4 has a list of 4.66667e+61 entries that runs past the end"},
+  };
+  return outcomes;
+}
+
 TEST(FuzzRegressions, EveryFoundInputGivesAResultOrAClearError) {
   ASSERT_TRUE(fs::is_directory(regressionsDir())) << regressionsDir();
   int replayed = 0;
@@ -69,9 +73,17 @@ TEST(FuzzRegressions, EveryFoundInputGivesAResultOrAClearError) {
     EXPECT_NE(outcome, "(empty message)");
     EXPECT_NE(outcome, "index out of range from the reader");
     EXPECT_EQ(outcome.find("unknown target"), std::string::npos) << outcome;
+    const auto expected = expectedOutcomes().find(entry.path().filename().string());
+    if (expected == expectedOutcomes().end()) {
+      ADD_FAILURE() << "no expected outcome listed for this file; it gives: " << (outcome.empty() ? "a result" : outcome);
+    } else if (expected->second.empty()) {
+      EXPECT_EQ(outcome, "");
+    } else {
+      EXPECT_NE(outcome.find(expected->second), std::string::npos) << outcome;
+    }
     ++replayed;
   }
-  EXPECT_GT(replayed, 0);
+  EXPECT_EQ(replayed, static_cast<int>(expectedOutcomes().size()));
 }
 
 }  // namespace

@@ -14,5 +14,9 @@ foreach(format obj stl ply off gltf)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_executable(fuzz_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_fuzz.cpp)
+target_include_directories(fuzz_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # "fuzz/pipeline_params.h"
 target_link_libraries(fuzz_pipeline PRIVATE skycore)
 target_link_options(fuzz_pipeline PRIVATE -fsanitize=fuzzer)
+# Not a fuzz target: scripts/fuzz runs it to make the pipeline's small seeds from ../shared/testdata.
+add_executable(fuzz_seed_mesh ${CMAKE_CURRENT_SOURCE_DIR}/seed_mesh.cpp)
+target_link_libraries(fuzz_seed_mesh PRIVATE skycore)
