@@ -186,10 +186,23 @@ TEST(Degenerate, AllFacesZeroAreaIsAClearError) {
   expectClearError(design("line.obj", objBytes(line)), sky::Error::Kind::InvalidInput, "degenerate");
 }
 
-// DISABLED for time, not for a failure: it passes in the Release build but takes about a minute there (21 s of
-// CPU, the pieces stage on the needles: strips.cpp developablePieces → buildOnce → unfoldAcrossHinges), and
-// over 13 minutes under ASan. Run it with --gtest_also_run_disabled_tests; enable once the pieces stage is fast.
-TEST(Degenerate, DISABLED_NeedleTrianglesGiveAValidDesign) {
+TEST(Degenerate, NeedleTrianglesGiveAValidDesign) {
+  // 120 segments on a cylinder of radius 0.3, height 1: side triangles ~64:1, caps are fans of 3° slivers.
+  // 480 triangles, kept as they are at a working resolution of 500 (1.5 s of CPU in the Release build, nearly
+  // all of it the pieces stage).
+  sky::DesignParams params = smallParams();
+  params.prepare.targetTriangles = 500;
+  auto result = design("needles.obj", objBytes(needleCylinder(0.3, 1, 120)), params);
+  expectValidDesign(result);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result.value()->prepared.method, "kept");  // the needles reach the pieces stage
+}
+
+// DISABLED for time, not for a failure: it passes in the Release build but takes about a minute there (22 s of
+// CPU on 1600 triangles, the pieces stage on the needles: strips.cpp developablePieces → buildOnce →
+// PieceBuilder::acceptable), and over 13 minutes under ASan. Run it with --gtest_also_run_disabled_tests;
+// enable once the pieces stage is fast on needles (the 120-segment case above takes 1.5 s).
+TEST(Degenerate, DISABLED_ManyNeedleTrianglesGiveAValidDesign) {
   // 400 segments on a cylinder of radius 0.3, height 1: side triangles ~200:1, caps are fans of needles.
   expectValidDesign(design("needles.obj", objBytes(needleCylinder(0.3, 1, 400))));
 }
