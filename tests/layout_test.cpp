@@ -350,6 +350,25 @@ void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tabs, cons
   for (const auto& strip : tabs.glueStrips) {
     for (int edge : strip.edges) glued.insert(edgeKey(strip.piece, edge));
   }
+  // A slit left uncut next to its closed end is held by the paper itself: its sides must really touch there.
+  for (const auto& stretch : tabs.wholeStretches) {
+    const Piece& p = set.pieces[stretch.piece];
+    const int count = static_cast<int>(p.outline.size());
+    for (int edge : stretch.edges) {
+      glued.insert(edgeKey(stretch.piece, edge));
+      EXPECT_EQ(p.outlineSeam[edge], stretch.seam);
+      for (int end : {edge, (edge + 1) % count}) {
+        double nearest = 1e300;
+        for (int other = 0; other < count; ++other) {
+          if (other != end && (p.positions3d[p.outline[other]] - p.positions3d[p.outline[end]]).norm() < 1e-12) {
+            nearest = std::min(nearest, (p.positions2d[p.outline[other]] - p.positions2d[p.outline[end]]).norm());
+          }
+        }
+        // The closed end itself has no second copy.
+        if (nearest < 1e300) EXPECT_LE(nearest, params.wholeSlitOpening + 1e-12) << p.name << " seam " << stretch.seam;
+      }
+    }
+  }
   for (std::size_t k = 0; k < tabs.seamIds.size(); ++k) {
     EXPECT_TRUE(tabs.tabPieceOfSeam[k] >= 0 || tabs.glueStripsOfSeam[k] > 0) << "seam " << tabs.seamIds[k] << " has no glue";
   }
@@ -514,12 +533,56 @@ double distanceToPolyline(const sky::Polygon2& line, const Vec2& point) {
 }
 }  // namespace
 
-TEST(Tabs, ASlitGetsAGlueStripInsteadOfATab) {
-  // A flat disk cut along a radius: the cut's two sides lie on each other, no tab fits on either. A cone 4 mm
-  // high leaves a wedge 0.8 mm wide at the rim: still no room for a tab.
+TEST(Tabs, ASlitWhoseSidesTouchIsLeftWhole) {
+  // A flat disk cut along a radius: the cut's two sides lie on each other. A cone 4 mm high leaves a wedge
+  // 0.5 mm wide at the rim. Neither is worth cutting: the slit is left whole, with nothing to glue.
   for (const double height : {0.0, 0.004}) {
     const PieceSet set = slitCone(0.1, height);
     sky::TabParams params;
+    auto tabs = sky::glueTabs(set, params);
+    ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+    expectTabsClear(set, *tabs);
+    expectEverySeamGlued(set, *tabs, params);
+    EXPECT_TRUE(tabs->seamIds.empty()) << "height " << height;
+    EXPECT_TRUE(tabs->glueStrips.empty());
+    EXPECT_EQ(tabs->wholeSeamCount, 1);
+    EXPECT_EQ(tabs->ungluedSeamCount, 0);
+    ASSERT_EQ(tabs->wholeStretches.size(), 1u);
+    const sky::WholeStretch& stretch = tabs->wholeStretches.front();
+    EXPECT_EQ(stretch.seam, 1);
+    ASSERT_EQ(stretch.edges.size(), 2u);  // both sides of the cut
+    EXPECT_NEAR(stretch.length, std::hypot(0.1, height), 1e-12);
+    EXPECT_NEAR(tabs->wholeLength, stretch.length, 1e-12);
+    // The sliver between the sides: the triangle of the wedge left in, 0.5 mm wide at the rim (none for the disk).
+    const double slant = std::hypot(0.1, height);
+    // The angle the unrolled 24-sided cone lacks of a whole disk: 24 apex angles of its triangles.
+    const double missing = 2 * kPi - 24 * 2 * std::asin(0.1 * std::sin(kPi / 24) / slant);
+    EXPECT_NEAR(std::abs(sky::signedArea(stretch.sliver)), slant * slant * std::sin(missing) / 2, 1e-9 * slant * slant);
+    // Only the ring is tabbed.
+    EXPECT_EQ(tabs->seamTabCount, 0);
+    EXPECT_GT(tabs->ringTabCount, 0);
+  }
+  // A wider wedge is cut: the cone 8 mm high opens 2 mm at the rim.
+  sky::TabParams params;
+  auto tabs = sky::glueTabs(slitCone(0.1, 0.008), params);
+  ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  EXPECT_TRUE(tabs->wholeStretches.empty());
+  EXPECT_EQ(tabs->seamIds, std::vector<int>{1});
+  // And nothing is left whole when asked so.
+  params.wholeSlitOpening = 0;
+  tabs = sky::glueTabs(slitCone(0.1, 0.0), params);
+  ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  EXPECT_TRUE(tabs->wholeStretches.empty());
+  EXPECT_EQ(tabs->glueStrips.size(), 1u);
+}
+
+TEST(Tabs, ASlitGetsAGlueStripInsteadOfATab) {
+  // A cone 8 mm high cut along a ruling leaves a wedge 2 mm wide at the rim: no room for a tab, and too wide
+  // to leave the paper whole, so the cut gets a glue strip. So does a flat disk when nothing is left whole.
+  for (const double height : {0.0, 0.008}) {
+    const PieceSet set = slitCone(0.1, height);
+    sky::TabParams params;
+    if (height == 0) params.wholeSlitOpening = 0;
     auto tabs = sky::glueTabs(set, params);
     ASSERT_TRUE(tabs.ok()) << tabs.error().message;
     expectTabsClear(set, *tabs);
@@ -847,7 +910,7 @@ TEST(Layout, CylinderLanternOnOneSheet) {
 }
 
 TEST(Layout, GlueStripsArePackedLabelledAndClear) {
-  const PieceSet set = slitCone(0.1, 0.004);
+  const PieceSet set = slitCone(0.1, 0.008);
   sky::LayoutParams params;
   params.modelName = "slit cone";
   auto pattern = sky::layoutPattern(set, params);
@@ -873,7 +936,7 @@ TEST(Layout, GlueStripsArePackedLabelledAndClear) {
   // On the sheet it keeps its shape: the centre as long as the seam in 3D, the strip the tab width either side.
   double centreLength = 0;
   for (std::size_t i = 1; i < strip.centre.size(); ++i) centreLength += (strip.centre[i] - strip.centre[i - 1]).norm();
-  EXPECT_NEAR(centreLength, std::hypot(0.1, 0.004), 1e-9);
+  EXPECT_NEAR(centreLength, std::hypot(0.1, 0.008), 1e-9);
   EXPECT_NEAR(std::abs(sky::signedArea(strip.polygon)), 2 * params.tabWidth * centreLength, 1e-8);
   // Labelled with its seam number and what it is, both on the strip.
   ASSERT_EQ(strip.labels.size(), 2u);
@@ -886,6 +949,27 @@ TEST(Layout, GlueStripsArePackedLabelledAndClear) {
   }
   // The seam's number is still printed on both sides of the cut on the piece.
   expectSeamLabelsTwice(set, *pattern);
+}
+
+TEST(Layout, ASlitLeftWholeIsNotCut) {
+  // The slit cone 4 mm high: its slit is left whole, so the piece's cut line is one loop round the sector and
+  // the sliver, the apex lies inside it, and the slit gets no seam number.
+  const PieceSet set = slitCone(0.1, 0.004);
+  auto pattern = sky::layoutPattern(set, sky::LayoutParams{});
+  ASSERT_TRUE(pattern.ok()) << pattern.error().message;
+  expectPatternSound(*pattern);
+  EXPECT_EQ(pattern->seamCount, 0);
+  EXPECT_EQ(pattern->seamsLeftWhole, 1);
+  EXPECT_NEAR(pattern->wholeSlitLength, std::hypot(0.1, 0.004), 1e-12);
+  EXPECT_TRUE(pattern->glueStrips.empty());
+  const sky::PatternPiece& piece = pattern->pieces.front();
+  ASSERT_EQ(piece.cut.size(), 1u);
+  const Vec2 apex = piece.positions2d[set.pieces[0].positions3d.size() - 1];
+  double nearestCut = 1e300;
+  for (std::size_t i = 0; i < piece.cut[0].size(); ++i) nearestCut = std::min(nearestCut, (piece.cut[0][i] - apex).norm());
+  EXPECT_GT(nearestCut, 0.05) << "the cut should not reach the apex";
+  EXPECT_TRUE(insideOutline(piece.cut[0], apex + Vec2(1e-4, 1e-4)));
+  for (const auto& label : piece.labels) EXPECT_NE(label.kind, sky::LabelKind::Seam) << label.text;
 }
 
 TEST(Layout, SheetsFromTabsMadeBeforehandAreTheSame) {

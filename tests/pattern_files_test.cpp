@@ -169,7 +169,7 @@ std::string fileText(const std::string& path) {
 TEST(PatternFiles, GlueStripOfASlitInEveryFile) {
   sky::LayoutParams params;
   params.modelName = "slit cone";
-  const PieceSet set = slitCone(0.1, 0.004);
+  const PieceSet set = slitCone(0.1, 0.008);  // a wedge 2 mm wide at the rim: cut, and too narrow for a tab
   const Written written = writeAll(set, params, "slit-cone");
   expectFilesAgree(written, set);
   // pattern.json: a tab of A1 flagged as a glue strip, with its own sheet and centre line, 16 mm wide.
@@ -187,7 +187,7 @@ TEST(PatternFiles, GlueStripOfASlitInEveryFile) {
     const auto& a = tab["centre"][0];
     const auto& b = tab["centre"][1];
     const double length = std::hypot(a[0].get<double>() - b[0].get<double>(), a[1].get<double>() - b[1].get<double>());
-    EXPECT_NEAR(length, std::hypot(100.0, 4.0), 0.01);
+    EXPECT_NEAR(length, std::hypot(100.0, 8.0), 0.01);
     EXPECT_NEAR(std::abs(sky::signedArea(polygon)), 16 * length, 0.5);  // mm²
   }
   EXPECT_EQ(strips, 1);
@@ -226,9 +226,17 @@ TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
     for (const auto& tab : piece.tabs) glued.insert(tab.seam);
   }
   for (const auto& strip : pattern.glueStrips) glued.insert(strip.seam);
+  // Or left whole (a slit not cut, so nothing to glue): the seam is then no seam of the pattern's count.
+  auto tabs = sky::glueTabs(set, sky::tabParamsOf(sky::LayoutParams{}));
+  ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  std::set<int> whole;
+  for (const auto& stretch : tabs->wholeStretches) whole.insert(stretch.seam);
+  std::set<int> cut(tabs->seamIds.begin(), tabs->seamIds.end());
+  EXPECT_EQ(static_cast<int>(cut.size()), pattern.seamCount);
   for (const auto& piece : set.pieces) {
     for (int seam : piece.outlineSeam) {
-      if (seam >= 0) EXPECT_TRUE(glued.count(seam)) << "seam " << seam << " of " << piece.name << " has no glue";
+      if (seam < 0) continue;
+      EXPECT_TRUE(glued.count(seam) || (whole.count(seam) && !cut.count(seam))) << "seam " << seam << " of " << piece.name << " has no glue";
     }
   }
   // The strips are packed clear of the pieces and each other, inside the margins.
@@ -243,9 +251,10 @@ TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
     EXPECT_LT(sky::intersectionArea({strip.polygon}, onSheet[strip.sheet]), 1e-12) << "strip of seam " << strip.seam;
     onSheet[strip.sheet].push_back(strip.polygon);
   }
-  std::printf("penguin: %zu pieces, %d seams (%d with tabs, %d with glue strips only), %d seam tabs, %zu glue strips, %d sheets\n",
+  std::printf("penguin: %zu pieces, %d seams (%d with tabs, %d with glue strips only), %d seam tabs, %zu glue strips, %d sheets; "
+              "%d slits left whole, %.1f m uncut\n",
               set.pieces.size(), pattern.seamCount, pattern.seamsWithTabs, pattern.seamsWithGlueStripsOnly,
-              pattern.seamTabCount, pattern.glueStrips.size(), pattern.sheetCount);
+              pattern.seamTabCount, pattern.glueStrips.size(), pattern.sheetCount, pattern.seamsLeftWhole, pattern.wholeSlitLength);
 }
 
 TEST(PatternFiles, GlueStripPrintedDirectOnA4) {
@@ -253,7 +262,7 @@ TEST(PatternFiles, GlueStripPrintedDirectOnA4) {
   params.modelName = "slit cone";
   params.sheetWidth = params.pageWidth = 0.210;
   params.sheetHeight = params.pageHeight = 0.297;
-  const PieceSet set = slitCone(0.07, 0.003);
+  const PieceSet set = slitCone(0.07, 0.007);  // 2.2 mm wide at the rim
   const Written written = writeAll(set, params, "slit-cone-a4");
   expectFilesAgree(written, set);
   EXPECT_EQ(written.json["print"]["mode"], "direct");

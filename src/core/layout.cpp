@@ -119,10 +119,13 @@ bool labelsCollide(const Label& first, const Label& second);
 // that stays clear of the labels already on the piece (on a narrow strip the numbers of its two long sides
 // and its id otherwise print over each other). A place is worked out (shrunk to fit a narrow piece) only
 // when the ones before it collide: most chains take the first. `toSheet` maps a piece-frame label.
+// A chain left whole all along (a slit not cut) gets no number: there is nothing to match.
 template <class ToSheet>
-void addSeamLabels(const Piece& piece, const Polygon2& outline, const ToSheet& toSheet, std::vector<Label>& labels) {
+void addSeamLabels(const Piece& piece, const Polygon2& outline, const std::set<int>& wholeEdges, const ToSheet& toSheet,
+                   std::vector<Label>& labels) {
   const int count = static_cast<int>(outline.size());
   for (const OutlineChain& chain : seamChains(piece)) {
+    if (std::all_of(chain.edges.begin(), chain.edges.end(), [&](int edge) { return wholeEdges.count(edge) > 0; })) continue;
     double total = 0;
     for (int edge : chain.edges) total += (outline[(edge + 1) % count] - outline[edge]).norm();
     auto pointAt = [&](double position, Vec2& along) {
@@ -441,6 +444,8 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
   pattern.seamCount = static_cast<int>(tabs->seamIds.size());
   pattern.seamsWithGlueStripsOnly = tabs->glueStripSeamCount;
   pattern.ungluedSeams = tabs->ungluedSeamCount;
+  pattern.seamsLeftWhole = tabs->wholeSeamCount;
+  pattern.wholeSlitLength = tabs->wholeLength;
   pattern.seamsWithTabs = pattern.seamCount - pattern.seamsWithGlueStripsOnly - pattern.ungluedSeams;
   pattern.buildOrder = buildOrder(pieces);
 
@@ -480,8 +485,15 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
       pattern.paperArea += std::abs(signedArea(tab.polygon));
     }
     {
+      // The slits left whole close up: the cut goes round the piece, its tabs and those slivers.
       std::vector<Polygon2> parts = {placed.outlinePolygon()};
       for (const PlacedTab& tab : placed.tabs) parts.push_back(tab.polygon);
+      for (const WholeStretch& stretch : tabs->wholeStretches) {
+        if (stretch.piece != static_cast<int>(index)) continue;
+        Polygon2 sliver;
+        for (const Vec2& point : stretch.sliver) sliver.push_back(placed.toSheet(point));
+        parts.push_back(std::move(sliver));
+      }
       placed.cut = polygonUnion(parts);
     }
     for (FoldLine fold : pieceFolds(piece, params.foldThresholdDegrees)) {
@@ -509,7 +521,11 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
     if (!hasUp) idLabel.direction = Vec2(1, 0);
     placed.labels.push_back(idLabel);
     // Seam numbers, each at the first of its places that stays clear of the labels before it.
-    addSeamLabels(piece, outline, [&](Label label) {
+    std::set<int> wholeEdges;
+    for (const WholeStretch& stretch : tabs->wholeStretches) {
+      if (stretch.piece == static_cast<int>(index)) wholeEdges.insert(stretch.edges.begin(), stretch.edges.end());
+    }
+    addSeamLabels(piece, outline, wholeEdges, [&](Label label) {
       label.position = placed.toSheet(label.position);
       label.direction = readable(directionToSheet(label.direction, placed.rotation));
       return label;

@@ -138,7 +138,9 @@ struct Pattern {
   int seamTabCount = 0, ringTabCount = 0, foldCount = 0;
   int droppedTabEdges = 0;  // seam edges where no tab fits on the chosen side
   int glueStripEdges = 0;   // of those, the edges under a glue strip
-  int seamCount = 0, seamsWithTabs = 0, seamsWithGlueStripsOnly = 0, ungluedSeams = 0;
+  int seamCount = 0, seamsWithTabs = 0, seamsWithGlueStripsOnly = 0, ungluedSeams = 0;  // seams cut in the paper
+  int seamsLeftWhole = 0;      // slits whose sides nearly touch all along: not cut, so not in seamCount
+  double wholeSlitLength = 0;  // metres of slit left uncut next to their closed ends (see WholeStretch)
   double paperArea = 0;     // m², pieces and tabs
   std::vector<double> sheetFill;
 };

@@ -294,6 +294,8 @@ nlohmann::json reportJson(const Design& design) {
                        {"seams_with_tabs", pattern.seamsWithTabs},
                        {"seams_with_glue_strips_only", pattern.seamsWithGlueStripsOnly},
                        {"unglued_seams", pattern.ungluedSeams},
+                       {"seams_left_whole", pattern.seamsLeftWhole},
+                       {"slit_left_whole_mm", pattern.wholeSlitLength * 1000},
                        {"glue_strips", pattern.glueStrips.size()},
                        {"folds", pattern.foldCount},
                        {"paper_area_m2", pattern.paperArea},

@@ -330,17 +330,42 @@ Polygon2 fromPath(const ClipperLib::Path& path) {
   return polygon;
 }
 
-// The tab minus its piece and the piece's other tabs: the largest part left, or empty.
+// The tab minus its piece grown by the clearance and minus the piece's other tabs, with every part narrower
+// than the minimum width taken off (shrunk by half of it and grown back): the largest part left, or empty.
+// In a wedge this is a tapered tab: its outer side follows the far side of the gap, `clearance` short of it,
+// so the cut between the two stays a line of its own; it ends where the gap leaves less than the minimum.
 Polygon2 clippedTab(const ClipperLib::Path& tabPath, const Box& box, const PieceGeometry& piece,
-                    const std::vector<PlacedShape>& placed) {
+                    const std::vector<PlacedShape>& placed, double clearance, double minimumWidth) {
+  ClipperLib::Paths keepOff = pieceNear(piece, grown(box, clearance));
+  if (clearance > 0 && !keepOff.empty()) {
+    ClipperLib::ClipperOffset grow(3.0);
+    grow.AddPaths(keepOff, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    grow.Execute(keepOff, clearance * kClipperScale);
+  }
   ClipperLib::Clipper clipper;
   clipper.AddPath(tabPath, ClipperLib::ptSubject, true);
-  clipper.AddPaths(pieceNear(piece, box), ClipperLib::ptClip, true);
+  clipper.AddPaths(keepOff, ClipperLib::ptClip, true);
   for (const PlacedShape& other : placed) {
     if (other.box.overlaps(box)) clipper.AddPath(other.path, ClipperLib::ptClip, true);
   }
   ClipperLib::Paths result;
   clipper.Execute(ClipperLib::ctDifference, result, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  if (minimumWidth > 0 && !result.empty()) {
+    // Mitred, so the slanted ends and the corners on the fold come back where they were.
+    ClipperLib::Paths shrunk, opened;
+    ClipperLib::ClipperOffset shrink(4.0);
+    shrink.AddPaths(result, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    shrink.Execute(shrunk, -0.5 * minimumWidth * kClipperScale);
+    ClipperLib::ClipperOffset growBack(4.0);
+    growBack.AddPaths(shrunk, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    growBack.Execute(opened, 0.5 * minimumWidth * kClipperScale);
+    // Growing back may reach past the first cut where two parts were close: cut again.
+    ClipperLib::Clipper again;
+    again.AddPaths(opened, ClipperLib::ptSubject, true);
+    again.AddPaths(result, ClipperLib::ptClip, true);
+    again.Execute(ClipperLib::ctIntersection, opened, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    result.swap(opened);
+  }
   const ClipperLib::Path* largest = nullptr;
   double largestArea = 0;
   for (const auto& path : result) {
@@ -366,7 +391,7 @@ struct Candidate {
 
 // Fits a tab on one run: natural insets, then steeper ends, at full width and then narrower; failing all,
 // the full-width tab clipped by what it overlaps (kept when at least half of it is left); false when nothing fits.
-bool fitTab(const Run& run, double width, double minimumWidth, const PieceGeometry& piece,
+bool fitTab(const Run& run, double width, double minimumWidth, double clearance, const PieceGeometry& piece,
             const std::vector<PlacedShape>& placed, Candidate& out) {
   const double widthFactors[] = {1.0, 0.75, 0.5, 0.375};
   const double insetFactors[] = {1.0, 1.6, 2.5};
@@ -403,8 +428,9 @@ bool fitTab(const Run& run, double width, double minimumWidth, const PieceGeomet
   }
   for (const Polygon2& shape : natural) {
     const ClipperLib::Path path = toPath(shape);
-    Polygon2 clipped = clippedTab(path, boxOf(shape), piece, placed);
-    if (!clipped.empty() && signedArea(clipped) >= 0.5 * signedArea(shape)) {
+    Polygon2 clipped = clippedTab(path, boxOf(shape), piece, placed, clearance, minimumWidth);
+    // Worth gluing: a quarter of the tab it was cut from, and at least a minimum-width square.
+    if (!clipped.empty() && signedArea(clipped) >= std::max(0.25 * signedArea(shape), minimumWidth * minimumWidth)) {
       // What Clipper left may still touch its piece or a tab along a rounded edge: measure it.
       const ClipperLib::Path clippedPath = toPath(clipped);
       out.overlap = overlapWith(clippedPath, pieceNear(piece, boxOf(clipped)));
@@ -520,6 +546,42 @@ std::vector<Run> chainRuns(const Polygon2& outline, const Chain& chain, const Ta
   return runs;
 }
 
+// The part of a run's fold that a (clipped) tab still lies along: from the first to the last point of the fold
+// within a micrometre of the tab's boundary, as arc positions, with the edges under it.
+Run touchedPart(const Run& run, const Polygon2& tab) {
+  const int count = static_cast<int>(run.points.size());
+  std::vector<double> arc(count, 0);
+  for (int i = 1; i < count; ++i) arc[i] = arc[i - 1] + (run.points[i] - run.points[i - 1]).norm();
+  double from = 1e300, to = -1e300;
+  for (const Vec2& point : tab) {
+    for (int i = 0; i + 1 < count; ++i) {
+      const Vec2 along = run.points[i + 1] - run.points[i];
+      const double length = along.norm();
+      if (length <= 0) continue;
+      const double t = std::clamp((point - run.points[i]).dot(along) / (length * length), 0.0, 1.0);
+      if ((run.points[i] + t * along - point).norm() > 1e-6) continue;
+      from = std::min(from, arc[i] + t * length);
+      to = std::max(to, arc[i] + t * length);
+    }
+  }
+  Run part = run;
+  part.points.clear();
+  part.segmentEdge.clear();
+  if (!(to - from > 1e-6)) return part;
+  auto pointAt = [&](int segment, double position) {
+    const double span = arc[segment + 1] - arc[segment];
+    const double t = span > 0 ? std::clamp((position - arc[segment]) / span, 0.0, 1.0) : 0.0;
+    return Vec2(run.points[segment] + t * (run.points[segment + 1] - run.points[segment]));
+  };
+  for (int i = 0; i + 1 < count; ++i) {
+    if (arc[i + 1] <= from + 1e-12 || arc[i] >= to - 1e-12) continue;
+    if (part.points.empty()) part.points.push_back(pointAt(i, std::max(from, arc[i])));
+    part.points.push_back(pointAt(i, std::min(to, arc[i + 1])));
+    part.segmentEdge.push_back(run.segmentEdge[i]);
+  }
+  return part;
+}
+
 // Tabs along one chain, run by run, every new tab checked against the piece and the tabs before it.
 // Only the tabs already placed near the chain (within a few tab widths of its box) can meet its tabs: they are
 // the ones copied, not all of the piece's.
@@ -545,11 +607,14 @@ std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain,
     if (run.points.size() < 2) continue;
     Candidate candidate;
     candidate.tab.seam = chain.seam;
-    if (!fitTab(run, width, params.minimumTabWidth, piece, placed, candidate)) continue;
-    candidate.tab.fold = run.points;
-    candidate.tab.foldFrom = run.points.front();
-    candidate.tab.foldTo = run.points.back();
-    for (int edge : run.segmentEdge) {
+    if (!fitTab(run, width, params.minimumTabWidth, params.tabClearance, piece, placed, candidate)) continue;
+    // A clipped tab folds along the part of the run it still touches, and covers only those edges.
+    const Run touched = candidate.tab.clipped ? touchedPart(run, candidate.tab.polygon) : run;
+    if (touched.points.size() < 2) continue;
+    candidate.tab.fold = touched.points;
+    candidate.tab.foldFrom = touched.points.front();
+    candidate.tab.foldTo = touched.points.back();
+    for (int edge : touched.segmentEdge) {
       if (candidate.tab.edges.empty() || candidate.tab.edges.back() != edge) candidate.tab.edges.push_back(edge);
     }
     candidate.tab.outlineEdge = candidate.tab.edges.front();
@@ -654,6 +719,70 @@ std::vector<std::vector<std::vector<int>>> seamSides(const PieceSet& pieces, con
     for (auto& side : parts.back()) std::sort(side.begin(), side.end());
   }
   return parts;
+}
+
+// Where a slit's two sides leave their closed end (the point where the paper is still whole) they lie within
+// a hair of each other on the paper: the two copies of each 3D point there are closer than wholeSlitOpening.
+// Those edges, from the closed end to the first point that opens wider, are not cut at all: no scissors
+// separate sides that close, and the paper takes up the sub-millimetre excess as a shallow ripple. Each
+// stretch is recorded once (from the side that leaves the closed end) with the sliver between its two
+// sides, which layout adds to the cut outline. Returns, per outline edge, whether it is left whole.
+std::vector<bool> wholeSlitEdges(const Piece& piece, const Polygon2& outline, const std::vector<OutlineChain>& chains,
+                                 const TabParams& params, int pieceIndex, TabsResult& result) {
+  const int count = static_cast<int>(outline.size());
+  std::vector<bool> whole(count, false);
+  if (!(params.wholeSlitOpening > 0) || piece.positions3d.size() != piece.positions2d.size()) return whole;
+  auto key = [](const Vec3& point) {
+    return std::array<long long, 3>{std::llround(point.x() * 1e7), std::llround(point.y() * 1e7), std::llround(point.z() * 1e7)};
+  };
+  std::map<std::array<long long, 3>, std::vector<int>> slotsOfPoint;
+  for (int slot = 0; slot < count; ++slot) slotsOfPoint[key(piece.positions3d[piece.outline[slot]])].push_back(slot);
+  // The other copy of a slot's 3D point nearest on the paper, or -1.
+  auto copyOf = [&](int slot) {
+    int nearest = -1;
+    for (int other : slotsOfPoint[key(piece.positions3d[piece.outline[slot]])]) {
+      if (other != slot && (nearest < 0 || (outline[other] - outline[slot]).norm() < (outline[nearest] - outline[slot]).norm())) {
+        nearest = other;
+      }
+    }
+    return nearest;
+  };
+  for (const OutlineChain& chain : chains) {
+    if (chain.seam < 0 || chain.edges.size() < 1) continue;
+    const int first = chain.edges.front();
+    const int previous = (first + count - 1) % count;
+    // A closed end: the edge before the chain is on the same seam and folds back onto the chain's first edge
+    // (outlineChains splits there), so the chain leaves the point where the slit's two sides meet.
+    if (piece.outlineSeam[previous] != chain.seam) continue;
+    const int before = piece.outline[previous], after = piece.outline[(first + 1) % count];
+    if ((piece.positions3d[before] - piece.positions3d[after]).norm() > 1e-9 * (1 + piece.positions3d[after].norm())) continue;
+    WholeStretch stretch;
+    stretch.piece = pieceIndex;
+    stretch.seam = chain.seam;
+    Polygon2 side = {outline[first]}, partner;
+    std::vector<int> partnerEdges;
+    for (int edge : chain.edges) {
+      const int end = (edge + 1) % count;
+      const int copy = copyOf(end);
+      if (copy < 0 || (outline[copy] - outline[end]).norm() > params.wholeSlitOpening) break;
+      // The copy's edge towards the closed end is the partner edge (the other side walks the other way).
+      const int partnerEdge = copy;
+      if (piece.outlineSeam[partnerEdge] != chain.seam) break;
+      stretch.edges.push_back(edge);
+      partnerEdges.push_back(partnerEdge);
+      side.push_back(outline[end]);
+      partner.push_back(outline[copy]);
+      stretch.length += (outline[end] - outline[edge]).norm();
+    }
+    if (stretch.edges.empty()) continue;
+    for (int edge : stretch.edges) whole[edge] = true;
+    for (int edge : partnerEdges) whole[edge] = true;
+    stretch.edges.insert(stretch.edges.end(), partnerEdges.begin(), partnerEdges.end());
+    stretch.sliver = side;
+    stretch.sliver.insert(stretch.sliver.end(), partner.rbegin(), partner.rend());
+    result.wholeStretches.push_back(std::move(stretch));
+  }
+  return whole;
 }
 
 }  // namespace
@@ -791,14 +920,36 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
       box.add(shape.outline[(edge + 1) % count]);
       shape.edgeBoxes.push_back(box);
     }
-    for (OutlineChain& run : outlineChains(piece)) {
-      Chain chain{index, run.seam, std::move(run.edges)};
-      if (chain.seam < 0) {
-        ringChains.push_back(std::move(chain));
-      } else {
-        chainsOfSeam[chain.seam].push_back(std::move(chain));
+    std::vector<OutlineChain> runs = outlineChains(piece);
+    const std::vector<bool> whole = wholeSlitEdges(piece, shape.outline, runs, params, index, result);
+    for (OutlineChain& run : runs) {
+      if (run.seam < 0) {
+        ringChains.push_back(Chain{index, run.seam, std::move(run.edges)});
+        continue;
       }
+      // The edges left whole drop out; what is left of the chain is glued as usual, stretch by stretch.
+      std::vector<Chain>& ofSeam = chainsOfSeam[run.seam];
+      bool open = false;
+      for (int edge : run.edges) {
+        if (whole[edge]) {
+          open = false;
+          continue;
+        }
+        if (!open) ofSeam.push_back(Chain{index, run.seam, {}});
+        ofSeam.back().edges.push_back(edge);
+        open = true;
+      }
+      if (ofSeam.empty()) chainsOfSeam.erase(run.seam);
     }
+  }
+  {
+    std::set<int> cutSeams, wholeSeams;
+    for (const auto& entry : chainsOfSeam) cutSeams.insert(entry.first);
+    for (const WholeStretch& stretch : result.wholeStretches) {
+      result.wholeLength += stretch.length;
+      if (!cutSeams.count(stretch.seam)) wholeSeams.insert(stretch.seam);
+    }
+    result.wholeSeamCount = static_cast<int>(wholeSeams.size());
   }
   std::map<int, int> preferredPiece;
   for (const Seam& seam : pieces.seams) {

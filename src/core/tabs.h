@@ -7,11 +7,15 @@
 // with slanted ends (45° at the chain's ends, mitred where the outline bends inward). The ring chain is cut
 // into stretches of about `ringTabLength` the same way. Each tab is checked against its own piece (bounding
 // boxes and segment tests first, Clipper only where they cannot decide) and the piece's other tabs; a tab that
-// collides gets steeper ends, then is clipped by what it overlaps, then narrowed, then dropped. The side of a
-// seam that keeps more tab area carries it; ties go to the piece with fewer tabs, so tabs alternate.
-// Where no tab fits (a slit: the seam's two sides lie on one piece and touch in 2D, or a seam too short or
-// too cramped for any tab), the stretch gets a glue strip instead: a loose strip of paper twice the tab width
-// that follows the seam's shape and is glued under both sides, so every seam is glued somewhere.
+// collides gets steeper ends, then narrower, then is clipped: cut back to `tabClearance` short of its piece
+// and the other tabs, less every part narrower than the minimum width (in a wedge, a tapered tab that follows
+// the far side of the gap), then dropped. The side of a seam that keeps more tab area carries it; ties go to
+// the piece with fewer tabs, so tabs alternate.
+// A slit (a seam whose two sides lie on one piece) is not cut next to its closed end while its sides stay
+// within `wholeSlitOpening` of each other on the paper: that stretch needs no glue (WholeStretch).
+// Where no tab fits (a slit's narrow wedge, a seam too short or too cramped for any tab), the stretch gets a
+// glue strip instead: a loose strip of paper twice the tab width that follows the seam's shape and is glued
+// under both sides, so every seam is glued somewhere.
 #pragma once
 #include <vector>
 
@@ -31,12 +35,18 @@ struct TabParams {
   double ringTabLength = 0.03;    // metres: ring tabs are short so they follow the ring's curve
   double ringTabGap = 0.003;      // metres between neighbouring ring tabs
   double minimumTabWidth = 0.003; // narrower tabs are not worth gluing: the edge gets none
+  // A tab cut back by its own piece (in a wedge, tapered to follow the far side) keeps this far from it, so
+  // the cut between tab and piece stays a line of its own.
+  double tabClearance = 0.001;
   double splitAngleDegrees = 30;  // a tab ends where the outline turns more sharply than this
   double maximumTabTurnDegrees = 30;  // a tab whose seam curls more than this in all is cut into shorter tabs
   // A stretch of seam no tab covers gets a glue strip, unless it is shorter than this and its seam has tabs
   // elsewhere (the corners the slanted tab ends leave bare; the tabs beside them hold it).
   double minimumBareLength = 0.004;
   double minimumGlueStripLength = 0.008;  // metres: a strip under a shorter seam is made this long (a glue patch)
+  // Where a slit's two sides leave its closed end closer than this on the paper, the slit is not cut there
+  // (see WholeStretch). 0 cuts every slit to its end.
+  double wholeSlitOpening = 0.001;
 };
 
 // One tab, in its piece's own 2D frame. It hangs on a run of consecutive outline edges (a ring tab may begin
@@ -64,10 +74,23 @@ struct GlueStrip {
   double length = 0;        // metres along `centre`
 };
 
+// A stretch of a slit (a seam joining a piece to itself) next to its closed end, where the two sides lie
+// within wholeSlitOpening of each other on the paper: it is left uncut, so it needs no glue (the paper is
+// whole there) and the cut outline bridges it. `sliver` is the thin region between the two sides (one side
+// from the closed end outward, then the other back), in the piece's frame.
+struct WholeStretch {
+  int seam = -1;
+  int piece = -1;
+  std::vector<int> edges;  // the outline edges of both sides left uncut
+  Polygon2 sliver;
+  double length = 0;       // metres along one side
+};
+
 struct TabsResult {
   std::vector<std::vector<Tab>> tabsOfPiece;  // indexed like PieceSet::pieces
   std::vector<GlueStrip> glueStrips;
-  std::vector<int> seamIds;                   // every seam id found on the outlines, ascending
+  std::vector<WholeStretch> wholeStretches;
+  std::vector<int> seamIds;                   // every seam id cut somewhere on the outlines, ascending
   std::vector<int> tabPieceOfSeam;            // per entry of seamIds: the piece carrying its tabs (-1: none fit)
   std::vector<int> glueStripsOfSeam;          // per entry of seamIds: how many glue strips it has
   int seamTabCount = 0;
@@ -78,6 +101,8 @@ struct TabsResult {
   int glueStripEdgeCount = 0;   // of those, the edges a glue strip covers
   int glueStripSeamCount = 0;   // seams glued by strips alone (no tab fitted anywhere on them)
   int ungluedSeamCount = 0;     // seams with neither a tab nor a glue strip (expected 0)
+  int wholeSeamCount = 0;       // slits left uncut all along (not in seamIds: nothing to cut or glue)
+  double wholeLength = 0;       // metres of slit left uncut
   int coveredSeamEdgeCount = 0; // seam edges on the chosen side that a tab covers
   // m², the largest overlap of an accepted tab with its piece or another tab, as Clipper measured it where the
   // segment tests could not prove them disjoint (≈ 0)
