@@ -640,6 +640,50 @@ TEST(Tabs, ShortSeamGetsAGluePatchAtLeastTheMinimumLong) {
   EXPECT_NEAR(sky::signedArea(strip.polygon), 2 * params.tabWidth * params.minimumGlueStripLength, 1e-8);
 }
 
+TEST(Tabs, AShortRunBetweenCornersIsTakenIntoTheTabBeside) {
+  // Two flat pieces either side of a zigzag seam: 40 mm, a 5 mm step at 40° each way, 40 mm. The corners cut
+  // the seam into three runs; the step is too short for a tab with slanted ends of its own. Without
+  // absorbing it gets a loose strip; with it, the tab before it runs on round the corner and covers it.
+  const double step = 0.005, turn = 40 * kPi / 180;
+  const Vec3 p0(0, 0, 0), p1(0.04, 0, 0), p2 = p1 + step * Vec3(std::cos(turn), std::sin(turn), 0), p3 = p2 + Vec3(0.04, 0, 0);
+  PieceSet set;
+  for (int side = 0; side < 2; ++side) {
+    Piece piece;
+    piece.name = side ? "A2" : "A1";
+    const double y = side ? 0.03 : -0.03;
+    piece.positions3d = {p0, p1, p2, p3, Vec3(p3.x(), y, 0), Vec3(0, y, 0)};
+    piece.triangles = side ? std::vector<sky::Triangle>{{0, 1, 5}, {1, 2, 5}, {2, 3, 4}, {2, 4, 5}}
+                           : std::vector<sky::Triangle>{{5, 4, 1}, {5, 1, 0}, {1, 4, 2}, {2, 4, 3}};
+    unfold(piece);
+    outlineOf(piece, [](const Vec3& a, const Vec3& b) { return std::abs(a.y()) < 0.01 && std::abs(b.y()) < 0.01 ? 1 : -1; });
+    set.pieces.push_back(std::move(piece));
+  }
+  addSeams(set);
+  sky::TabParams params;
+  params.absorbRunLength = 0;
+  auto apart = sky::glueTabs(set, params);
+  ASSERT_TRUE(apart.ok()) << apart.error().message;
+  expectTabsClear(set, *apart);
+  expectEverySeamGlued(set, *apart, params);
+  ASSERT_EQ(apart->glueStrips.size(), 1u);
+  EXPECT_NEAR(apart->glueStrips.front().length, step, 1e-12);
+
+  params = sky::TabParams{};
+  auto absorbed = sky::glueTabs(set, params);
+  ASSERT_TRUE(absorbed.ok()) << absorbed.error().message;
+  expectTabsClear(set, *absorbed);
+  expectEverySeamGlued(set, *absorbed, params);
+  EXPECT_TRUE(absorbed->glueStrips.empty());
+  EXPECT_EQ(absorbed->seamTabCount, 2);  // two tabs, one of them round a corner
+  const int carrier = absorbed->tabPieceOfSeam.at(0);
+  ASSERT_GE(carrier, 0);
+  std::set<int> covered;
+  for (const auto& tab : absorbed->tabsOfPiece[carrier]) {
+    if (tab.seam == 1) covered.insert(tab.edges.begin(), tab.edges.end());
+  }
+  EXPECT_EQ(covered.size(), 3u);  // every edge of the seam under a tab
+}
+
 TEST(Tabs, RejectsClockwiseOutline) {
   PieceSet set = cylinderLantern(4);
   std::reverse(set.pieces[0].outline.begin(), set.pieces[0].outline.end());

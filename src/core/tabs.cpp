@@ -582,6 +582,22 @@ Run touchedPart(const Run& run, const Polygon2& tab) {
   return part;
 }
 
+double runLength(const Run& run) {
+  double length = 0;
+  for (std::size_t i = 1; i < run.points.size(); ++i) length += (run.points[i] - run.points[i - 1]).norm();
+  return length;
+}
+
+// Two consecutive runs of a chain as one (the first's start, the second's end).
+Run joinedRuns(const Run& first, const Run& second) {
+  Run joined = first;
+  joined.points.insert(joined.points.end(), second.points.begin() + 1, second.points.end());
+  joined.segmentEdge.insert(joined.segmentEdge.end(), second.segmentEdge.begin(), second.segmentEdge.end());
+  joined.endInset = second.endInset;
+  joined.afterEdge = second.afterEdge;
+  return joined;
+}
+
 // Tabs along one chain, run by run, every new tab checked against the piece and the tabs before it.
 // Only the tabs already placed near the chain (within a few tab widths of its box) can meet its tabs: they are
 // the ones copied, not all of the piece's.
@@ -603,14 +619,14 @@ std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain,
       if (shape.box.overlaps(reach)) placed.push_back(shape);
     }
   }
-  for (const Run& run : chainRuns(piece.outline, chain, params, width)) {
-    if (run.points.size() < 2) continue;
-    Candidate candidate;
+  // One tab on a run, recorded with the part of the fold it lies along; false when none fits.
+  auto fitted = [&](const Run& run, Candidate& candidate) {
+    candidate = Candidate{};
     candidate.tab.seam = chain.seam;
-    if (!fitTab(run, width, params.minimumTabWidth, params.tabClearance, piece, placed, candidate)) continue;
+    if (!fitTab(run, width, params.minimumTabWidth, params.tabClearance, piece, placed, candidate)) return false;
     // A clipped tab folds along the part of the run it still touches, and covers only those edges.
     const Run touched = candidate.tab.clipped ? touchedPart(run, candidate.tab.polygon) : run;
-    if (touched.points.size() < 2) continue;
+    if (touched.points.size() < 2) return false;
     candidate.tab.fold = touched.points;
     candidate.tab.foldFrom = touched.points.front();
     candidate.tab.foldTo = touched.points.back();
@@ -618,8 +634,61 @@ std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain,
       if (candidate.tab.edges.empty() || candidate.tab.edges.back() != edge) candidate.tab.edges.push_back(edge);
     }
     candidate.tab.outlineEdge = candidate.tab.edges.front();
+    return true;
+  };
+  auto accept = [&](Candidate& candidate) {
     placed.push_back({toPath(candidate.tab.polygon), boxOf(candidate.tab.polygon), candidate.tab.polygon});
     tabs.push_back(std::move(candidate));
+  };
+  // A short run that gets no tab of its own (too short for its slanted ends, between two corners) would need a
+  // glue strip of its own: the tab beside it is lengthened over it instead, round the corner, where it fits
+  // that way (the previous tab first, else the next one).
+  const double absorbLength = chain.seam >= 0 ? params.absorbRunLength : 0.0;
+  std::vector<Run> runs = chainRuns(piece.outline, chain, params, width);
+  bool previousFitted = false;  // the last tab accepted is the previous run's
+  Run previousRun, pending;
+  bool hasPending = false;
+  for (Run& run : runs) {
+    if (run.points.size() < 2) {
+      previousFitted = hasPending = false;
+      continue;
+    }
+    Candidate candidate;
+    if (hasPending) {
+      hasPending = false;
+      Run merged = joinedRuns(pending, run);
+      if (fitted(merged, candidate)) {
+        accept(candidate);
+        previousRun = merged;
+        previousFitted = true;
+        continue;
+      }
+    }
+    if (fitted(run, candidate)) {
+      accept(candidate);
+      previousRun = run;
+      previousFitted = true;
+      continue;
+    }
+    if (!(runLength(run) < absorbLength)) {
+      previousFitted = false;
+      continue;
+    }
+    if (previousFitted && (previousRun.points.back() - run.points.front()).norm() < 1e-12) {
+      const PlacedShape last = placed.back();
+      placed.pop_back();
+      Run merged = joinedRuns(previousRun, run);
+      if (fitted(merged, candidate)) {
+        tabs.pop_back();
+        accept(candidate);
+        previousRun = merged;
+        continue;
+      }
+      placed.push_back(last);
+    }
+    previousFitted = false;
+    pending = run;
+    hasPending = true;
   }
   return tabs;
 }

@@ -40,6 +40,9 @@ struct TabParams {
   double tabClearance = 0.001;
   double splitAngleDegrees = 30;  // a tab ends where the outline turns more sharply than this
   double maximumTabTurnDegrees = 30;  // a tab whose seam curls more than this in all is cut into shorter tabs
+  // A run of a seam shorter than this that gets no tab of its own is taken into the tab beside it, where that
+  // lengthened tab fits (rather than a loose glue strip of a few millimetres).
+  double absorbRunLength = 0.016;
   // A stretch of seam no tab covers gets a glue strip, unless it is shorter than this and its seam has tabs
   // elsewhere (the corners the slanted tab ends leave bare; the tabs beside them hold it).
   double minimumBareLength = 0.004;
