@@ -32,10 +32,7 @@ std::string replay(const fs::path& file) {
   const char* end = text + bytes->size();
   if (target == "pipeline") {
     if (bytes->size() < 2) return "too short";
-    const sky::DesignParams params = skyfuzz::pipelineParams((*bytes)[0]);
-    sky::Pipeline pipeline;
-    pipeline.setModel("fuzz.obj", std::vector<std::uint8_t>(bytes->begin() + 1, bytes->end()));
-    auto design = pipeline.run(params);
+    auto design = skyfuzz::designForFuzzing((*bytes)[0], std::vector<std::uint8_t>(bytes->begin() + 1, bytes->end()));
     if (!design) return design.error().message.empty() ? "(empty message)" : design.error().message;
     return "";
   }
@@ -59,6 +56,10 @@ std::string replay(const fs::path& file) {
 const std::map<std::string, std::string>& expectedOutcomes() {
   static const std::map<std::string, std::string> outcomes = {
       {"ply-huge-list-count-in-message.ply", "face 4 has a list of 4.66667e+61 entries that runs past the end"},
+      // Timeouts of the old fuzz parameters, which designed at the optimal size: 1.6 m (56 pieces on 30
+      // sheets) and 8.3 m (70 pieces on 45 sheets, 2 s natively) took over 30 s each in the fuzz build.
+      {"pipeline-tetrahedron-optimal-1.6m-timeout.off", ""},
+      {"pipeline-flat-octahedron-optimal-8m-timeout.obj", ""},
   };
   return outcomes;
 }
