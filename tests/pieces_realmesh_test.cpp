@@ -148,6 +148,42 @@ TEST(PiecesRealMesh, SpotCowAboveItsLegs) {
   EXPECT_LE(result.hausdorff, params.tolerance * 1.05);
 }
 
+// Scraps of a few square centimetres (what is left where a saddle's own triangles would not flatten whole)
+// are dissolved into their neighbours: fewer pieces, fewer scraps, and the pieces still valid and within the
+// tolerance.
+TEST(PiecesRealMesh, SmallScrapsDissolveIntoTheirNeighbours) {
+  SKY_REQUIRE_TESTDATA();
+  Mesh mesh = readObj(skytest::testdataPath("good/odedstein-meshes/spot.obj"));
+  ASSERT_GT(mesh.triangleCount(), 20000);
+  Lantern lantern = makeLantern(mesh, 'y', 0.25, 0.6);
+  sky::StripParams keepScraps;
+  keepScraps.smallPieceArea = 0;
+  auto undissolved = sky::developablePieces(lantern.surface, lantern.opening, {}, keepScraps);
+  ASSERT_TRUE(undissolved.ok()) << undissolved.error().message;
+  sky::StripParams params;
+  ASSERT_GT(params.smallPieceArea, 0);
+  auto result = run(lantern, {}, params, "spot, scraps dissolved");
+  expectValidPieces(result, params);
+  auto scraps = [&](const sky::StripsResult& r) {
+    int count = 0;
+    for (const auto& piece : r.pieces.pieces) {
+      double area = 0;
+      for (const auto& t : piece.triangles) {
+        const Vec2 u = piece.positions2d[t[1]] - piece.positions2d[t[0]], v = piece.positions2d[t[2]] - piece.positions2d[t[0]];
+        area += 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
+      }
+      count += area < params.smallPieceArea;
+    }
+    return count;
+  };
+  std::printf("scraps under %.0f cm2: %d of %d pieces kept whole, %d of %d dissolved\n", params.smallPieceArea * 1e4,
+              scraps(*undissolved), undissolved->pieceCount, scraps(result), result.pieceCount);
+  EXPECT_LT(result.pieceCount, undissolved->pieceCount);
+  EXPECT_LT(scraps(result), scraps(*undissolved) * 3 / 4);  // most scraps find neighbours
+  // The same paper: dissolving moves triangles between pieces, it adds or drops none.
+  EXPECT_EQ(result.developable.triangleCount(), undissolved->developable.triangleCount());
+}
+
 }  // namespace
 
 namespace {

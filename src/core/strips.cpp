@@ -913,6 +913,22 @@ struct PieceBuilder {
   Sheet sheet;
   std::vector<int> localOf;  // scratch, sized to the triangle count, kept at -1 between calls
   std::vector<int> rimSlot;  // per link side (2 × link + 0 for its triangle a, 1 for b): its edge on its work's rim
+  std::vector<int> slotOfTriangle;  // per triangle: its index in its work (a hint: checked before use)
+
+  // The flattened corner of `triangle` at `vertex` in work w: the corners are what assemble() compares, so a
+  // join is decided on them, not on a rim's copy of a shared corner (which may differ by rounding).
+  Vec2 cornerOf(const Work& w, int triangle, int vertex) const {
+    int slot = slotOfTriangle[triangle];
+    if (slot < 0 || slot >= static_cast<int>(w.triangles.size()) || w.triangles[slot] != triangle)
+      slot = static_cast<int>(std::find(w.triangles.begin(), w.triangles.end(), triangle) - w.triangles.begin());
+    if (slot >= static_cast<int>(w.triangles.size())) return Vec2(0, 0);
+    for (int k = 0; k < 3; ++k)
+      if (triangles[triangle][k] == vertex) return w.corners[slot][k];
+    return Vec2(0, 0);
+  }
+  void registerTriangles(const Work& w, size_t from = 0) {
+    for (size_t i = from; i < w.triangles.size(); ++i) slotOfTriangle[w.triangles[i]] = static_cast<int>(i);
+  }
 
   bool acceptable(const Work& work, Assembled* assembledOut = nullptr) {
     for (size_t i = 0; i < work.triangles.size(); ++i) localOf[work.triangles[i]] = static_cast<int>(i);
@@ -980,6 +996,7 @@ struct PieceBuilder {
     const int nA = static_cast<int>(a.size()), nB = static_cast<int>(b.size());
     if (nA < 3 || nB < 3) return -1;
     const Graph::Link& hingeLink = graph.links[hinge];
+    const int hingeB = workOf[hingeLink.a] == wa ? hingeLink.b : hingeLink.a;  // the hinge's triangle in B
     std::vector<Vec2> moved(nB);
     Eigen::AlignedBox2d boxA, boxB;
     for (const Vec2& p : a.point) boxA.extend(p);
@@ -1013,7 +1030,15 @@ struct PieceBuilder {
         for (int k = 0; k < 3; ++k)
           shortest = std::min(shortest, (positions[triangles[tri][k]] - positions[triangles[tri][(k + 1) % 3]]).norm());
       const double limit = std::min(tolerance, 1e-11 * shortest);
-      if ((a.point[j] - moved[i1]).norm() > limit || (a.point[j1] - moved[i]).norm() > limit) continue;
+      // B's corner moved into A's frame (the hinge triangle's two hinge corners landed on A's).
+      auto movedCorner = [&](int triangle, int vertex) -> Vec2 {
+        if (triangle == hingeB && vertex == hingeLink.u) return hingeU;
+        if (triangle == hingeB && vertex == hingeLink.v) return hingeV;
+        return offset + rotation * (cornerOf(B, triangle, vertex) - origin);
+      };
+      if ((cornerOf(A, other, a.vertex[j]) - movedCorner(b.triangle[i], a.vertex[j])).norm() > limit ||
+          (cornerOf(A, other, a.vertex[j1]) - movedCorner(b.triangle[i], a.vertex[j1])).norm() > limit)
+        continue;
       partnerOfA[j] = i;
       ++joined;
     }
@@ -1348,7 +1373,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     return attempt;
   }
   PieceBuilder builder{positions, triangles, graph, sheet, std::vector<int>(triangles.size(), -1),
-                       std::vector<int>(2 * graph.links.size(), -1)};
+                       std::vector<int>(2 * graph.links.size(), -1), std::vector<int>(triangles.size(), -1)};
   // Each strip's spanning tree (Kruskal over its inner links, cheapest first: cuts land at the back).
   std::vector<Work> works;
   {
@@ -1413,9 +1438,75 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         for (int t : works[w].triangles) workOf[t] = static_cast<int>(w);
     };
     reindex();
-    for (const Work& w : works) builder.registerRim(w.rim);
+    for (const Work& w : works) {
+      builder.registerRim(w.rim);
+      builder.registerTriangles(w);
+    }
     long nextIdentity = 1;
     for (Work& w : works) w.identity = nextIdentity++;
+    // Joins work wb into work wa through the hinge link when the union flattens as one simple disc that fits
+    // the sheet; wb is left empty. Returns whether it joined.
+    auto joinThrough = [&](int wa, int wb, int hinge) -> bool {
+      const auto& link = graph.links[hinge];
+      int ta = workOf[link.a] == wa ? link.a : link.b;
+      int tb = ta == link.a ? link.b : link.a;
+      if (workOf[tb] != wb) return false;
+      Work& A = works[wa];
+      Work& B = works[wb];
+      const Vec2 au = builder.cornerOf(A, ta, link.u), av = builder.cornerOf(A, ta, link.v);
+      const Vec2 bu = builder.cornerOf(B, tb, link.u), bv = builder.cornerOf(B, tb, link.v);
+      double angle = std::atan2((av - au).y(), (av - au).x()) - std::atan2((bv - bu).y(), (bv - bu).x());
+      Eigen::Rotation2Dd rotation(angle);
+      // Cheap test first: the union's convex hull must fit the sheet.
+      std::vector<Vec2> both;
+      {
+        if (A.hull.empty()) A.hull = cornerHull(A);
+        if (B.hull.empty()) B.hull = cornerHull(B);
+        both = A.hull;
+        for (const Vec2& p : B.hull) both.push_back(au + rotation * (p - bu));
+        if (!fitOnSheet(both, sheet, nullptr)) return false;
+      }
+      Rim joinedRim;
+      const int spliced = builder.spliceRims(A, B, hinge, bu, au, rotation, au, av, workOf, wa, &joinedRim);
+      if (spliced == 0) return false;
+      // B moved into A's frame, its hinge corners landed exactly on A's so the agreement test joins them.
+      auto appendMovedB = [&](Work& into) {
+        const size_t first = into.triangles.size();
+        into.triangles.insert(into.triangles.end(), B.triangles.begin(), B.triangles.end());
+        for (size_t i = 0; i < B.triangles.size(); ++i) {
+          std::array<Vec2, 3> c;
+          for (int k = 0; k < 3; ++k) c[k] = au + rotation * (B.corners[i][k] - bu);
+          into.corners.push_back(c);
+        }
+        for (size_t i = first; i < into.triangles.size(); ++i)
+          if (into.triangles[i] == tb)
+            for (int k = 0; k < 3; ++k) {
+              if (triangles[tb][k] == link.u) into.corners[i][k] = au;
+              if (triangles[tb][k] == link.v) into.corners[i][k] = av;
+            }
+        into.tree.insert(into.tree.end(), B.tree.begin(), B.tree.end());
+        into.tree.push_back(hinge);
+        into.hull = convexHull(both);
+        builder.registerTriangles(into, first);
+      };
+      if (spliced < 0) {
+        // The rims could not decide: assemble the union and check it whole.
+        Work joined = A;
+        appendMovedB(joined);
+        Assembled assembled;
+        if (!builder.acceptable(joined, &assembled)) return false;
+        joinedRim = builder.rimOf(joined, assembled);
+        A = std::move(joined);
+      } else {
+        appendMovedB(A);  // in place: the work grows without copying what it had
+      }
+      A.rim = std::move(joinedRim);
+      builder.registerRim(A.rim);
+      A.identity = nextIdentity++;
+      for (int t : B.triangles) workOf[t] = wa;
+      B = Work();
+      return true;
+    };
     std::set<std::pair<long, long>> failed;  // pairs of works already tried without success
     for (int pass = 0; pass < 6; ++pass) {
       // Shared hinge-candidate length per pair of works.
@@ -1483,85 +1574,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
                 candidates.push_back(l);
         }
         for (int hinge : candidates) {
-          const auto& link = graph.links[hinge];
-          int ta = workOf[link.a] == wa ? link.a : link.b;
-          int tb = ta == link.a ? link.b : link.a;
-          if (workOf[tb] != wb) continue;
-          Work& A = works[wa];
-          Work& B = works[wb];
-          auto cornerAt = [&](const Work& w, int triangle, int vertex) {
-            for (size_t i = 0; i < w.triangles.size(); ++i)
-              if (w.triangles[i] == triangle)
-                for (int k = 0; k < 3; ++k)
-                  if (triangles[triangle][k] == vertex) return w.corners[i][k];
-            return Vec2(0, 0);
-          };
-          // The hinge's corners: from the rims (the hinge lies on both), else from the triangles.
-          auto rimCorners = [&](const Work& w, int triangle, Vec2* u, Vec2* v) {
-            const int slot = builder.rimSlot[2 * hinge + (triangle == link.a ? 0 : 1)];
-            const int n = static_cast<int>(w.rim.size());
-            if (slot < 0 || slot >= n || w.rim.link[slot] != hinge || w.rim.triangle[slot] != triangle) {
-              *u = cornerAt(w, triangle, link.u);
-              *v = cornerAt(w, triangle, link.v);
-              return;
-            }
-            const bool forward = w.rim.vertex[slot] == link.u;
-            *u = w.rim.point[forward ? slot : (slot + 1) % n];
-            *v = w.rim.point[forward ? (slot + 1) % n : slot];
-          };
-          Vec2 au, av, bu, bv;
-          rimCorners(A, ta, &au, &av);
-          rimCorners(B, tb, &bu, &bv);
-          double angle = std::atan2((av - au).y(), (av - au).x()) - std::atan2((bv - bu).y(), (bv - bu).x());
-          Eigen::Rotation2Dd rotation(angle);
-          // Cheap test first: the union's convex hull must fit the sheet.
-          std::vector<Vec2> both;
-          {
-            if (A.hull.empty()) A.hull = cornerHull(A);
-            if (B.hull.empty()) B.hull = cornerHull(B);
-            both = A.hull;
-            for (const Vec2& p : B.hull) both.push_back(au + rotation * (p - bu));
-            if (!fitOnSheet(both, sheet, nullptr)) continue;
-          }
-          Rim joinedRim;
-          const int spliced = builder.spliceRims(A, B, hinge, bu, au, rotation, au, av, workOf, wa, &joinedRim);
-          if (spliced == 0) continue;
-          // B moved into A's frame, its hinge corners landed exactly on A's so the agreement test joins them.
-          auto appendMovedB = [&](Work& into) {
-            const size_t first = into.triangles.size();
-            into.triangles.insert(into.triangles.end(), B.triangles.begin(), B.triangles.end());
-            for (size_t i = 0; i < B.triangles.size(); ++i) {
-              std::array<Vec2, 3> c;
-              for (int k = 0; k < 3; ++k) c[k] = au + rotation * (B.corners[i][k] - bu);
-              into.corners.push_back(c);
-            }
-            for (size_t i = first; i < into.triangles.size(); ++i)
-              if (into.triangles[i] == tb)
-                for (int k = 0; k < 3; ++k) {
-                  if (triangles[tb][k] == link.u) into.corners[i][k] = au;
-                  if (triangles[tb][k] == link.v) into.corners[i][k] = av;
-                }
-            into.tree.insert(into.tree.end(), B.tree.begin(), B.tree.end());
-            into.tree.push_back(hinge);
-            into.hull = convexHull(both);
-          };
-          if (spliced < 0) {
-            // The rims could not decide: assemble the union and check it whole.
-            Work joined = A;
-            appendMovedB(joined);
-            Assembled assembled;
-            if (!builder.acceptable(joined, &assembled)) continue;
-            joinedRim = builder.rimOf(joined, assembled);
-            A = std::move(joined);
-          } else {
-            appendMovedB(A);  // in place: the work grows without copying what it had
-          }
-          A.rim = std::move(joinedRim);
-          builder.registerRim(A.rim);
-          A.identity = nextIdentity++;
+          if (!joinThrough(wa, wb, hinge)) continue;
           joinedThem = true;
-          for (int t : B.triangles) workOf[t] = wa;
-          B = Work();
           alive[wb] = 0;
           redirect[wb] = wa;
           merged = true;
@@ -1575,6 +1589,121 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       works = std::move(survivors);
       reindex();
       if (!merged) break;
+    }
+    // Small leftovers — a few triangles that no hinge could attach whole, often where a part kept the
+    // surface's own triangles around a saddle — are fiddly to cut and glue: each is dissolved when every one
+    // of its triangles can join a neighbouring piece through one of its edges (one at a time, so a triangle
+    // may hang on one that joined before it). Otherwise it stays as it was.
+    {
+      auto areaOf = [](const Work& w) {
+        double area = 0;
+        for (const auto& c : w.corners) {
+          const Vec2 u = c[1] - c[0], v = c[2] - c[0];
+          area += 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
+        }
+        return area;
+      };
+      std::vector<std::pair<double, int>> small;
+      for (size_t w = 0; w < works.size(); ++w) {
+        const double area = areaOf(works[w]);
+        if (area < params.smallPieceArea && works[w].triangles.size() <= 64) small.push_back({area, static_cast<int>(w)});
+      }
+      std::sort(small.begin(), small.end());
+      works.reserve(works.size() + 1);  // the single-triangle work pushed below never moves the others
+      bool dissolvedAny = false;
+      for (const auto& [area, f] : small) {
+        Work& fragment = works[f];
+        if (fragment.triangles.empty()) continue;
+        struct Saved {
+          int work;
+          size_t triangles, corners, tree;
+          Rim rim;
+          std::vector<Vec2> hull;
+          long identity;
+        };
+        std::vector<Saved> journal;
+        std::vector<int> pending = fragment.triangles;
+        std::unordered_map<int, std::array<Vec2, 3>> cornersOf;
+        for (size_t i = 0; i < fragment.triangles.size(); ++i) cornersOf[fragment.triangles[i]] = fragment.corners[i];
+        bool progress = true;
+        while (!pending.empty() && progress) {
+          progress = false;
+          for (size_t p = 0; p < pending.size(); ++p) {
+            const int t = pending[p];
+            bool attached = false;
+            for (int l : graph.linksOfTriangle[t]) {
+              const Graph::Link& link = graph.links[l];
+              if (link.kind == 2) continue;
+              const int other = link.a == t ? link.b : link.a;
+              const int target = workOf[other];
+              if (target < 0 || target == f || works[target].triangles.empty()) continue;
+              // The triangle as a work of its own, at its place in the fragment.
+              Work single;
+              single.triangles = {t};
+              single.corners = {cornersOf[t]};
+              single.hull.assign(single.corners[0].begin(), single.corners[0].end());
+              for (int k = 0; k < 3; ++k) {
+                const int u = triangles[t][k], v = triangles[t][(k + 1) % 3];
+                int edgeLink = -1;
+                for (int m : graph.linksOfTriangle[t]) {
+                  const Graph::Link& candidate = graph.links[m];
+                  if (candidate.kind != 2 && ((candidate.u == u && candidate.v == v) || (candidate.u == v && candidate.v == u)))
+                    edgeLink = m;
+                }
+                single.rim.point.push_back(single.corners[0][k]);
+                single.rim.vertex.push_back(u);
+                single.rim.link.push_back(edgeLink);
+                single.rim.triangle.push_back(t);
+              }
+              if (std::none_of(journal.begin(), journal.end(), [&](const Saved& s) { return s.work == target; })) {
+                const Work& w = works[target];
+                journal.push_back({target, w.triangles.size(), w.corners.size(), w.tree.size(), w.rim, w.hull, w.identity});
+              }
+              works.push_back(std::move(single));
+              const int ws = static_cast<int>(works.size()) - 1;
+              workOf[t] = ws;
+              attached = joinThrough(target, ws, l);
+              works.pop_back();
+              if (!attached) {
+                workOf[t] = f;
+                continue;
+              }
+              break;
+            }
+            if (attached) {
+              pending.erase(pending.begin() + p);
+              --p;
+              progress = true;
+            }
+          }
+        }
+        if (pending.empty()) {
+          fragment = Work();
+          dissolvedAny = true;
+          continue;
+        }
+        // Undo: the neighbours shrink back to what they were, the fragment keeps its triangles.
+        for (auto it = journal.rbegin(); it != journal.rend(); ++it) {
+          Work& w = works[it->work];
+          for (size_t i = it->triangles; i < w.triangles.size(); ++i) workOf[w.triangles[i]] = f;
+          w.triangles.resize(it->triangles);
+          w.corners.resize(it->corners);
+          w.tree.resize(it->tree);
+          w.rim = std::move(it->rim);
+          w.hull = std::move(it->hull);
+          w.identity = it->identity;
+          builder.registerRim(w.rim);
+        }
+        builder.registerRim(fragment.rim);
+        builder.registerTriangles(fragment);
+      }
+      if (dissolvedAny) {
+        std::vector<Work> survivors;
+        for (Work& w : works)
+          if (!w.triangles.empty()) survivors.push_back(std::move(w));
+        works = std::move(survivors);
+        reindex();
+      }
     }
   }
   // Final pieces: orient each on the sheet, name it, record which developable edges stayed joined.

@@ -41,7 +41,12 @@
 //     without overlap (outline crossings deeper than 1 µm) and fits the sheet less margins and tabs. The
 //     hinge is tried in the middle of the shared border and then at both its ends: two strips hinged at a
 //     point turn apart by the difference of their border's geodesic curvature, so from the right end the
-//     whole border opens where from the middle one half would close onto the other strip. Closed
+//     whole border opens where from the middle one half would close onto the other strip. A join is
+//     decided on the two works' rims (their outlines, kept per work): the union is a simple disc exactly
+//     when the edges that land on each other form one run along each rim, and it overlaps only where an edge
+//     of one crosses one of the other, inside both boxes — the same decision as re-assembling the union,
+//     in time proportional to the outlines. Pieces under `smallPieceArea` (10 cm²) left at the end are
+//     dissolved into their neighbours triangle by triangle where every triangle finds one. Closed
 //     bands and cone caps are cut along the ruling at the back of the lantern: the −Y side in the lantern frame
 //     (the app shows +Y to the camera); the first gore border is at −Y too. Region borders (features) are
 //     never joined, so they are always seams.
@@ -71,6 +76,10 @@ struct StripParams {
   // where a band part still misses the tolerance it keeps the surface's own triangles, unfolded like a
   // papercraft model, rather than becoming a sliver of paper thinner than its glue tabs.
   double minStripWidth = 0.01;
+  // Pieces smaller than this (m² at the final size) are dissolved into their neighbours, triangle by
+  // triangle, where every triangle finds a neighbour to hang on: scraps of a few square centimetres are
+  // fiddly to cut out and glue.
+  double smallPieceArea = 0.001;
 };
 
 struct StripsResult {
