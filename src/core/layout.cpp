@@ -111,6 +111,50 @@ std::vector<OutlineChain> seamChains(const Piece& piece) {
   return chains;
 }
 
+// Douglas–Peucker on the run first..last of `points` (closed loop indices taken modulo its size): marks the
+// points that stay.
+void keepFarthest(const Polygon2& points, int first, int last, double tolerance, std::vector<bool>& keep) {
+  const int count = static_cast<int>(points.size());
+  while (last - first > 1) {
+    const Vec2& a = points[first % count];
+    const Vec2& b = points[last % count];
+    int farthest = -1;
+    double distance = tolerance;
+    for (int i = first + 1; i < last; ++i) {
+      const double d = distanceToSegment(points[i % count], a, b);
+      if (d > distance) {
+        distance = d;
+        farthest = i;
+      }
+    }
+    if (farthest < 0) return;
+    keep[farthest % count] = true;
+    keepFarthest(points, first, farthest, tolerance, keep);
+    first = farthest;
+  }
+}
+
+// A closed line with the points that lie within `tolerance` of the line through their neighbours left out:
+// the cut of a piece from a fine mesh has thousands of nearly collinear points, and every one of them is a
+// drawing command in each file. The loop is split at its first point and the point farthest from it.
+Polygon2 simplifiedLoop(const Polygon2& loop, double tolerance) {
+  const int count = static_cast<int>(loop.size());
+  if (count <= 4 || !(tolerance > 0)) return loop;
+  int far = 0;
+  for (int i = 1; i < count; ++i) {
+    if ((loop[i] - loop[0]).squaredNorm() > (loop[far] - loop[0]).squaredNorm()) far = i;
+  }
+  std::vector<bool> keep(count, false);
+  keep[0] = keep[far] = true;
+  keepFarthest(loop, 0, far, tolerance, keep);
+  keepFarthest(loop, far, count, tolerance, keep);
+  Polygon2 out;
+  for (int i = 0; i < count; ++i) {
+    if (keep[i]) out.push_back(loop[i]);
+  }
+  return out.size() >= 3 ? out : loop;
+}
+
 // Whether two labels' boxes overlap (defined below).
 bool labelsCollide(const Label& first, const Label& second);
 
@@ -495,6 +539,7 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
         parts.push_back(std::move(sliver));
       }
       placed.cut = polygonUnion(parts);
+      for (Polygon2& line : placed.cut) line = simplifiedLoop(line, params.cutTolerance);
     }
     for (FoldLine fold : pieceFolds(piece, params.foldThresholdDegrees)) {
       fold.from = placed.toSheet(fold.from);

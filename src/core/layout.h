@@ -26,6 +26,7 @@ struct LayoutParams {
   double footerHeight = 0.012;       // metres kept free at the bottom of every page for its legend
   double pieceSpacing = 0.003;       // metres between packed pieces (room for the scissors)
   double cellSize = 0.002;           // packing raster resolution, metres (the spacing is kept exactly at any size)
+  double cutTolerance = 0.00002;     // metres a drawn cut line may leave out of its outline (0.02 mm, under a printer dot)
 };
 
 enum class FoldKind { Mountain, Valley, Tab };

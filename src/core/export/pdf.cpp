@@ -360,6 +360,56 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
   auto reaches = [&](Vec2 low, Vec2 high) {
     return low.x() <= visibleHigh.x() && high.x() >= visibleLow.x() && low.y() <= visibleHigh.y() && high.y() >= visibleLow.y();
   };
+  // A line is drawn only along the stretches that reach this tile: a piece spanning several tiles would
+  // otherwise put its whole outline on each of them (five times over on koala's tissue, most of the PDF).
+  auto strokeVisible = [&](const Polygon2& line, bool closed) {
+    const std::size_t count = line.size();
+    if (count < 2) return;
+    const std::size_t segments = closed ? count : count - 1;
+    std::vector<bool> visible(segments);
+    bool all = true;
+    for (std::size_t i = 0; i < segments; ++i) {
+      const Vec2& a = line[i];
+      const Vec2& b = line[(i + 1) % count];
+      visible[i] = reaches(a.cwiseMin(b), a.cwiseMax(b));
+      all = all && visible[i];
+    }
+    if (all) {
+      canvas.path(polygonOnPage(line), closed);
+      return;
+    }
+    // Runs of visible segments; a closed line's run may wrap past its first point, so it is walked from the
+    // segment after a hidden one.
+    std::size_t start = 0;
+    if (closed) {
+      while (visible[start]) ++start;  // not all are visible
+      ++start;
+    }
+    Polygon2 run;
+    for (std::size_t step = 0; step < segments; ++step) {
+      const std::size_t i = (start + step) % segments;
+      if (visible[i]) {
+        if (run.empty()) run.push_back(onPage(line[i]));
+        run.push_back(onPage(line[(i + 1) % count]));
+      } else if (!run.empty()) {
+        canvas.path(run, false);
+        run.clear();
+      }
+    }
+    if (!run.empty()) canvas.path(run, false);
+  };
+  auto boxReaches = [&](const Polygon2& polygon) {
+    Vec2 low = Vec2::Constant(1e300), high = Vec2::Constant(-1e300);
+    for (const Vec2& point : polygon) {
+      low = low.cwiseMin(point);
+      high = high.cwiseMax(point);
+    }
+    return reaches(low, high);
+  };
+  auto labelReaches = [&](const Label& label) {
+    const Vec2 reach = Vec2::Constant(label.height * (label.text.size() + 1));
+    return reaches(label.position - reach, label.position + reach);
+  };
   for (const PatternPiece& piece : pattern.pieces) {
     if (piece.sheet != page.sheet) continue;
     Vec2 low = Vec2::Constant(1e300), high = Vec2::Constant(-1e300);
@@ -376,6 +426,7 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
     if (!piece.cut.empty() && !reaches(low, high)) continue;
     canvas.gray(0.88);
     for (const PlacedTab& tab : piece.tabs) {
+      if (!boxReaches(tab.polygon)) continue;
       canvas.path(polygonOnPage(tab.polygon), true);
       canvas.fill();
     }
@@ -383,7 +434,7 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
     canvas.dash({});
     canvas.gray(0);
     for (const Polygon2& cut : piece.cut) {
-      canvas.path(polygonOnPage(cut), true);
+      strokeVisible(cut, true);
       canvas.stroke();
     }
     canvas.width(0.35);
@@ -408,10 +459,13 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
     canvas.gray(0.15);
     canvas.width(0.5);
     for (const Polygon2& mark : piece.marks) {
+      if (!boxReaches(mark)) continue;
       canvas.path(polygonOnPage(mark), false);
       canvas.stroke();
     }
-    for (const Label& label : piece.labels) canvas.text(label.text, onPage(label.position), label.height, label.direction);
+    for (const Label& label : piece.labels) {
+      if (labelReaches(label)) canvas.text(label.text, onPage(label.position), label.height, label.direction);
+    }
   }
   // Glue strips: grey all over like tabs (they are glue), cut along their outline, the seam dotted down
   // the middle.
@@ -429,16 +483,18 @@ void drawPatternPage(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const
     canvas.gray(0);
     canvas.width(0.45);
     canvas.dash({});
-    canvas.path(polygonOnPage(strip.polygon), true);
+    strokeVisible(strip.polygon, true);
     canvas.stroke();
     canvas.gray(0.35);
     canvas.width(0.3);
     canvas.dash({1, 1});
-    canvas.path(polygonOnPage(strip.centre), false);
+    strokeVisible(strip.centre, false);
     canvas.stroke();
     canvas.dash({});
     canvas.gray(0);
-    for (const Label& label : strip.labels) canvas.text(label.text, onPage(label.position), label.height, label.direction);
+    for (const Label& label : strip.labels) {
+      if (labelReaches(label)) canvas.text(label.text, onPage(label.position), label.height, label.direction);
+    }
   }
   // Alignment marks in the overlaps, and the overlap's inner edge on tiles that have a neighbour.
   canvas.gray(0);
