@@ -2,8 +2,8 @@
 // prepare → cut → ring → fairing → physics → pieces → physics on the pieces → layout and pages, with the
 // parameters the first byte picks, sometimes twice (pipeline_params.h), so the fuzzer explores parameters
 // and the pipeline's cache as well as shapes.
-// The output files are not written: the PDF alone takes seconds under ASan with coverage, and the exporters
-// read only the pattern. Inputs over kMaximumPipelineTriangles are skipped (the reader targets cover them).
+// Of the output files only the cheap ones are made (report.json, the OBJs, the DXF): the PDF alone takes
+// seconds under ASan with coverage. Inputs over kMaximumPipelineTriangles are skipped (the reader targets cover them).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

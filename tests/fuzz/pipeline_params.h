@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/params.h"
@@ -54,19 +55,32 @@ inline double automaticHeightBound(const sky::Flight& flight) {
   return bound;
 }
 
+// The output files made of every fuzzed design: the cheap ones (a few ms natively). pattern.json and the SVG
+// take 20 ms each and the PDF 60 ms on a 14-piece design, as much as the design itself.
+inline const std::vector<std::string>& fuzzedFileNames() {
+  static const std::vector<std::string> names = {"report.json", "optimized.obj", "lantern.obj", "pattern.dxf"};
+  return names;
+}
+
 // One fuzz input through the pipeline: the design at 250 mm, then (bit 6) the same Pipeline again without the
-// fixed height, as the app re-runs after one change (the stages up to the fairing come from its cache).
-// Returns the last run's result.
+// fixed height, as the app re-runs after one change (the stages up to the fairing come from its cache); then
+// the files of fuzzedFileNames. Returns the last run's result, or the first file's error.
 inline sky::Result<std::shared_ptr<const sky::Design>> designForFuzzing(std::uint8_t choice,
                                                                         std::vector<std::uint8_t> model) {
   sky::DesignParams params = pipelineParams(choice);
   sky::Pipeline pipeline;
   pipeline.setModel("fuzz.obj", std::move(model));
   auto design = pipeline.run(params);
-  if (!design || !(choice & 0x40) || !(automaticHeightBound(design.value()->flight) <= kMaximumOptimalHeightM))
-    return design;
-  params.heightMm.reset();
-  return pipeline.run(params);
+  if (design && (choice & 0x40) && automaticHeightBound(design.value()->flight) <= kMaximumOptimalHeightM) {
+    params.heightMm.reset();
+    design = pipeline.run(params);
+  }
+  if (!design) return design;
+  for (const std::string& name : fuzzedFileNames()) {
+    auto file = sky::designFile(*design.value(), name);
+    if (!file) return file.error();
+  }
+  return design;
 }
 
 }  // namespace skyfuzz
