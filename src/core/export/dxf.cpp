@@ -1,5 +1,7 @@
 #include "core/export/dxf.h"
 
+#include "core/export/decimal.h"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -10,12 +12,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSheetGap = 0.02;  // metres between sheets laid side by side
 
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.4f", value);
-  return buffer;
-}
-
 // Group code / value pairs, one per line each, as DXF wants them.
 struct Writer {
   std::string text;
@@ -25,7 +21,12 @@ struct Writer {
     text += value;
     text += '\n';
   }
-  void pair(int code, double value) { pair(code, number(value)); }
+  void pair(int code, double value) {
+    text += std::to_string(code);
+    text += '\n';
+    appendDecimal(text, value, 4, false);
+    text += '\n';
+  }
   void pair(int code, int value) { pair(code, std::to_string(value)); }
 };
 

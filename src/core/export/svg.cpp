@@ -1,5 +1,7 @@
 #include "core/export/svg.h"
 
+#include "core/export/decimal.h"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -10,12 +12,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3f", value);
-  std::string text = buffer;
-  while (!text.empty() && text.back() == '0') text.pop_back();
-  if (!text.empty() && text.back() == '.') text.pop_back();
-  return text == "-0" ? "0" : text;
+  std::string text;
+  appendDecimal(text, value, 3, true);
+  return text;
 }
 
 std::string mm(double metres) { return number(metres * 1000); }
@@ -36,8 +35,12 @@ std::string escaped(const std::string& text) {
 
 std::string pathData(const Polygon2& points, bool closed) {
   std::string data;
+  data.reserve(points.size() * 18);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    data += (i == 0 ? "M" : " L") + mm(points[i].x()) + " " + mm(points[i].y());
+    data += i == 0 ? "M" : " L";
+    appendDecimal(data, points[i].x() * 1000, 3, true);
+    data += ' ';
+    appendDecimal(data, points[i].y() * 1000, 3, true);
   }
   if (closed) data += " Z";
   return data;
