@@ -11,6 +11,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "core/export/decimal.h"
 #include "core/export/dxf.h"
 #include "core/export/pattern_json.h"
 #include "core/export/pdf.h"
@@ -386,4 +387,29 @@ TEST(Pdf, DegenerateDrawingsKeepLibharusGraphicsModeValid) {
   ASSERT_TRUE(std::regex_search(info, pages, std::regex(R"(Pages:\s+(\d+))"))) << info;
   EXPECT_EQ(std::stoul(pages[1].str()), pattern.pages.size() + 1) << info;
   std::system(("rm -rf " + directory).c_str());
+}
+
+TEST(Decimal, FixedPointTextAsPrintfWouldWriteIt) {
+  auto text = [](double value, int decimals, bool trim) {
+    std::string out = "x";
+    sky::appendDecimal(out, value, decimals, trim);
+    return out.substr(1);
+  };
+  EXPECT_EQ(text(12.34567, 4, false), "12.3457");
+  EXPECT_EQ(text(0.1, 3, false), "0.100");
+  EXPECT_EQ(text(0.1, 3, true), "0.1");
+  EXPECT_EQ(text(100, 3, true), "100");
+  EXPECT_EQ(text(-1.25, 1, false), "-1.3");  // half away from zero
+  EXPECT_EQ(text(-0.00001, 4, false), "0.0000");  // no -0
+  EXPECT_EQ(text(-0.0004, 3, true), "0");
+  EXPECT_EQ(text(-7.0625, 4, false), "-7.0625");
+  EXPECT_EQ(text(123456.789, 2, false), "123456.79");
+  EXPECT_EQ(text(0, 4, false), "0.0000");
+  for (double value : {0.5, 3.14159, -271.828, 1e-3, 499.9995, -0.02}) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.4f", value);
+    EXPECT_EQ(text(value, 4, false), buffer) << value;
+  }
+  EXPECT_EQ(text(std::nan(""), 2, false).substr(0, 3) == "nan" || text(std::nan(""), 2, false).substr(0, 4) == "-nan", true);
+  EXPECT_EQ(text(2e15, 1, false), "2000000000000000.0");
 }
