@@ -1,10 +1,11 @@
 // The app's start-up and a parameter change in headless Chromium (issue 8's last figure): serves build/web
-// like the browser tests, opens the page, and prints as JSON the time from navigation to the sample lantern
-// decoded (firstLanternMs) and drawn (lanternDrawnMs), to the page being ready with its files
-// (sampleDesignedMs), to the worker's own design of it in the background (workerDesignedMs), the longest
-// frame while it designed, and then a cut change: from setParams to the updated 3D view (changeToViewMs) and
-// to its files (changeToFilesMs). Run by scripts/bench; needs scripts/build web, Debian's chromium and
-// playwright-core (npm ci).
+// like the browser tests, opens the page, and prints as JSON the time from navigation to the app's script
+// (appScriptMs), the sample's design fetched (designFetchedMs), the app's first frame (uiReadyMs), the sample
+// lantern decoded (firstLanternMs), drawn in plain paper (lanternDrawnMs) and printed (lanternPrintedMs), to
+// the page being ready with its files (sampleDesignedMs), to the worker's own design of it in the
+// background (workerDesignedMs), the longest frame while it designed, and then a cut change: from
+// setParams to the updated 3D view (changeToViewMs) and to its files (changeToFilesMs). Run by
+// scripts/bench; needs scripts/build web, Debian's chromium and playwright-core (npm ci).
 import { startApp } from '../tests/browser/harness.mjs';
 
 const app = await startApp();
@@ -27,8 +28,12 @@ try {
   });
   const round = (value) => (typeof value === 'number' ? Math.round(value) : null);
   console.log(JSON.stringify({
+    appScriptMs: round(timings.appScriptMs),
+    designFetchedMs: round(timings.designFetchedMs),
+    uiReadyMs: round(timings.uiReadyMs),
     firstLanternMs: round(timings.firstLanternMs),
     lanternDrawnMs: round(timings.lanternDrawnMs),
+    lanternPrintedMs: round(timings.firstPrintedMs),
     sampleDesignedMs: round(timings.sampleDesignedMs),
     workerDesignedMs: round(timings.workerDesignedMs),
     longestFrameWhileDesigningMs: round(timings.longestFrameWhileDesigningMs),

@@ -323,7 +323,17 @@ Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
                   readArray(table, bytes, base, "flatPiece", scene.flatPiece) &&
                   readArray(table, bytes, base, "patternSegments", scene.patternSegments);
   if (!ok) return broken;
-  for (const json& piece : scene.header.value("pieces", json::array())) {
+  // Read through references and then dropped from the header: the labels of a large design are thousands of
+  // JSON values, and the page's thread decodes this while the design is shown (a copy of them cost more
+  // than all the arrays).
+  static const json none = json::array();
+  const auto listOf = [&](const char* key) -> const json& {
+    const auto found = scene.header.find(key);
+    return found != scene.header.end() && found->is_array() ? *found : none;
+  };
+  const json& pieces = listOf("pieces");
+  scene.pieces.reserve(pieces.size());
+  for (const json& piece : pieces) {
     ScenePiece info;
     info.name = piece.value("name", "");
     info.areaM2 = piece.value("area_m2", 0.0);
@@ -332,7 +342,10 @@ Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
     info.sheet = piece.value("sheet", -1);
     scene.pieces.push_back(info);
   }
-  for (const json& label : scene.header.value("labels", json::array())) {
+  const json& labels = listOf("labels");
+  scene.labels.reserve(labels.size());
+  for (const json& label : labels) {
+    if (!label.is_array() || label.size() < 5) return broken;
     SceneLabel read{label[0].get<std::string>(), label[1].get<int>(), label[2].get<float>(), label[3].get<float>(),
                     label[4].get<float>()};
     if (label.size() >= 7) {
@@ -345,6 +358,9 @@ Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
     scene.flatWidthMm = scene.header["flat_mm"][0].get<float>();
     scene.flatHeightMm = scene.header["flat_mm"][1].get<float>();
   }
+  scene.header.erase("labels");
+  scene.header.erase("pieces");
+  scene.header.erase("arrays");
   return scene;
 }
 

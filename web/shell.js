@@ -32,6 +32,25 @@
     longestMessageType: null };
   let appStarted = false;
 
+  // The lantern's printed pattern is drawn into its texture over several frames after a design is shown
+  // (src/app/lantern_view.h); the app says when it is complete ("lantern-printed").
+  let lanternPrinted = true;  // nothing to wait for until a design is shown
+  let printedWaiters = [];
+  function lanternShown() {
+    lanternPrinted = false;
+  }
+  function onLanternPrinted() {
+    lanternPrinted = true;
+    timings.lanternPrintedMs = performance.now();
+    if (!timings.firstPrintedMs) timings.firstPrintedMs = timings.lanternPrintedMs;
+    const waiters = printedWaiters;
+    printedWaiters = [];
+    for (const waiter of waiters) waiter();
+  }
+  function whenPrinted() {
+    return lanternPrinted ? Promise.resolve() : new Promise((resolve) => printedWaiters.push(resolve));
+  }
+
   function showFatal(text) {
     message.textContent = text;
     message.hidden = false;
@@ -264,6 +283,7 @@
       failJob(request, answer.error, true);
       return;
     }
+    lanternShown();
     shownReport = JSON.parse(data.report);
     request.report = shownReport;
     timings.lastViewMs = performance.now() - request.createdMs;
@@ -545,6 +565,8 @@
         start().catch((error) => {
           if (error.message !== 'cancelled') rejectReady(error);
         });
+      } else if (event === 'lantern-printed') {
+        onLanternPrinted();
       } else if (event === 'open-file') {
         fileInput.click();
       } else if (event === 'run') {
@@ -606,6 +628,7 @@
   function showPrecomputed(name, design, files) {
     const answer = JSON.parse(Module.skyShowDesign(design.scene, design.report));
     if (!answer.ok) return false;
+    lanternShown();
     shownReport = JSON.parse(design.report);
     shownFiles = new Map();
     const request = { id: 'precomputed', report: shownReport, deferred: deferred(), createdMs: performance.now() };
@@ -628,14 +651,14 @@
     return true;
   }
 
-  // One frame with the lantern drawn and its files at hand, then the page is ready.
+  // The lantern printed, a frame drawn with it and its files at hand, then the page is ready.
   function announceReady(files = filesReady()) {
-    requestAnimationFrame(() => requestAnimationFrame(() => {
+    whenPrinted().then(() => requestAnimationFrame(() => requestAnimationFrame(() => {
       files.catch(() => {}).then(() => {
         timings.sampleDesignedMs = performance.now();
         resolveReady();
       });
-    }));
+    })));
   }
 
   function tooLargeToKeep(model) {
@@ -684,15 +707,17 @@
     if (model.sample && JSON.stringify(params()) === JSON.stringify(defaultParams)) {
       const design = await (model.sample === sampleName && prefetched ? prefetched : precomputedDesign(model.sample));
       const afterTwoFrames = () => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve)));
-      const files = afterTwoFrames().then(() => precomputedFiles(model.sample));
+      // The files (10 MB to fetch and unpack) and the worker (a module to compile) wait until the lantern's
+      // print is in, so that neither takes the page's thread or the processor from the frames that make it.
+      const printedThenFrame = () => whenPrinted().then(afterTwoFrames);
+      const files = printedThenFrame().then(() => precomputedFiles(model.sample));
       if (design && !current && showPrecomputed(model.sample, design, files)) {
         timings.firstLanternMs = performance.now();
         afterTwoFrames().then(() => { timings.lanternDrawnMs = performance.now(); });
         acceptModel(model);
         announceReady(filesReady());
-        // The worker designs it again in the background, so that a change re-runs only what it invalidates;
-        // from the lantern's first frames on, so that they do not share the processor with its start.
-        afterTwoFrames().then(() => {
+        // The worker designs it again in the background, so that a change re-runs only what it invalidates.
+        files.then(() => {
           if (!current && !queued && acceptedModel === model) designModel(name, model, true).catch(() => {});
         });
         return;

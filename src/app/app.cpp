@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -20,6 +21,13 @@
 #include "app/page_host.h"
 #include "app/panels.h"
 #include "wasm_bindings/page_api.h"
+
+// A frame's parts (see finishGpuWork), appended to window.skyFrameLog.
+EM_JS(void, logFrame, (double totalMs, const double* parts), {
+  (window.skyFrameLog = window.skyFrameLog || []).push({ at: performance.now(), ms: totalMs,
+    panels: HEAPF64[parts >> 3], scene: HEAPF64[(parts >> 3) + 1], atlas: HEAPF64[(parts >> 3) + 2],
+    draw: HEAPF64[(parts >> 3) + 3] });
+});
 
 namespace sky::app {
 
@@ -193,6 +201,15 @@ void mouseRay(const AppState& state, float x, float y, Eigen::Vector3f& origin, 
   direction = (farPoint.head<3>() / farPoint.w() - origin).normalized();
 }
 
+// Profiling (window.skyProfileGpu set before the app starts): the GPU finishes each part of a frame before
+// the part's time is taken, so a part's cost includes the work it queued (SwiftShader runs it in the GPU
+// process, where it would otherwise land in a later frame's canvas read-back), and every frame's parts go
+// to window.skyFrameLog. It slows every frame down; never on in normal use.
+void finishGpuWork() {
+  std::uint8_t pixel[4];
+  glReadPixels(0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
+}
+
 bool showsPieces(PanelId panel) { return panel == PanelId::Pieces; }
 
 // The later panels show the lantern as built: the printed pieces around their bamboo ring.
@@ -325,16 +342,41 @@ void handlePanelRequests(AppState& state, const PanelRequests& requests) {
   }
 }
 
+// The print is complete: the page hears of it, and the next frames show it.
+void lanternPrinted(AppState& state) {
+  web::notifyPage("lantern-printed");
+  wake(state);
+}
+
+// A frame that only prints the next slice of the lantern's atlas (ImGui's font and draw list data stay
+// valid between frames).
+void printOnly(AppState& state) {
+  const double started = emscripten_get_now();
+  state.lantern.printNextSlice(state.design->scene);
+  if (state.profileGpu) finishGpuWork();
+  if (!state.lantern.printing()) lanternPrinted(state);
+  const double parts[4] = {0, 0, emscripten_get_now() - started, 0};
+  if (state.profileGpu) logFrame(parts[2], parts);
+}
+
 void frame(void* userData) {
   AppState& state = *static_cast<AppState*>(userData);
   glfwPollEvents();
   if (matchCanvasToPage(state)) wake(state);
-  if (state.framesToDraw <= 0 && emscripten_get_now() > state.drawUntilMs) return;  // nothing happened: rest
+  const bool pictureWanted = state.framesToDraw > 0 || emscripten_get_now() <= state.drawUntilMs;
+  if (!pictureWanted) {
+    // Nothing on screen changes while the lantern's print is made (it is shown in plain paper until the
+    // print is complete): such a frame only prints, and the canvas, not drawn to, is neither read back nor
+    // composited again.
+    if (state.design && state.lanternUploaded && state.lantern.printing()) printOnly(state);
+    return;  // otherwise nothing happened: rest
+  }
   --state.framesToDraw;
   const double frameStart = emscripten_get_now();
   double partStart = frameStart;
   double parts[4] = {};  // panels, scene, atlas, draw
   auto endPart = [&](int part) {
+    if (state.profileGpu) finishGpuWork();
     const double now = emscripten_get_now();
     parts[part] += now - partStart;
     partStart = now;
@@ -369,12 +411,17 @@ void frame(void* userData) {
     state.fitPending = false;
   }
   endPart(0);
+  const bool lanternArrives = state.design && !state.lanternUploaded;
   updateScene(state);
   endPart(1);
-  // The printed sheets go into the lantern's texture one per frame; the frames go on until all are in.
-  if (state.design && state.lantern.sheetsPending()) {
-    state.lantern.drawNextSheet(state.design->scene);
-    wake(state);
+  // The printed pattern goes into the lantern's texture a slice per frame, from the frame after the one
+  // that first shows the lantern (in plain paper), and the frames go on until it is all in; the page hears
+  // when the lantern is complete (at once for one with nothing printed on it).
+  if (state.design && state.lantern.printing()) {
+    if (!lanternArrives) state.lantern.printNextSlice(state.design->scene);
+    if (!state.lantern.printing()) lanternPrinted(state);
+  } else if (lanternArrives) {
+    web::notifyPage("lantern-printed");
   }
   endPart(2);
   ImGui::Render();
@@ -399,6 +446,7 @@ void frame(void* userData) {
   endPart(3);
   FrameCost& frameCost = state.frameCost;
   frameCost.lastMs = emscripten_get_now() - frameStart;
+  if (state.profileGpu) logFrame(frameCost.lastMs, parts);
   ++frameCost.drawn;
   if (frameCost.lastMs > frameCost.longestMs) {
     static const char* names[] = {"panels", "scene", "atlas", "draw"};
@@ -426,8 +474,13 @@ int main() {
   glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_ES_API);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
+  // An opaque canvas without a stencil buffer: the page's compositor copies it instead of blending it over
+  // the page, which a software compositor (SwiftShader, no GPU) pays for on every frame.
+  glfwWindowHint(GLFW_ALPHA_BITS, 0);
+  glfwWindowHint(GLFW_STENCIL_BITS, 0);
   // The state outlives main: the browser calls frame() after main returns.
   AppState* state = new AppState;
+  state->profileGpu = EM_ASM_INT({ return window.skyProfileGpu ? 1 : 0; }) != 0;
   state->window = glfwCreateWindow(1280, 800, "skylantern", nullptr, nullptr);
   if (!state->window) {
     sky::web::notifyPage("error:this browser offers no WebGL2, which the 3D view needs");

@@ -119,6 +119,7 @@ struct AppState {
   bool readyAnnounced = false;   // "ui-ready" goes to the page after the first frame
   bool runRequested = false;     // a panel changed a parameter: the page starts a design
   FrameCost frameCost;
+  bool profileGpu = false;       // each frame part waits for the GPU and is logged (see finishGpuWork)
   float statusHeight = 30.0f;    // the status line's height in the last frame (it wraps on narrow screens)
   float errorBoxBottom = 0.0f;   // the error box's bottom edge in this frame, 0 when there is none
   int framesToDraw = 0;          // the app draws while either is left (see wake)

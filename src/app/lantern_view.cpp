@@ -15,8 +15,17 @@ namespace sky::app {
 namespace {
 
 constexpr int kFloatsPerVertex = 9;  // position, normal, sheet coordinate, material (0 paper, 1 bamboo)
-constexpr float kMostPixelsPerMm = 2.0f;
-constexpr int kLargestAtlas = 4096;
+// About three times what the default view shows of the paper (a lantern of a metre or two on a few hundred
+// pixels): sharp when zoomed in a little, and a fraction of the pixels of the printer's 2 px/mm.
+constexpr float kMostPixelsPerMm = 1.5f;
+constexpr int kLargestAtlas = 2048;
+// What one frame gives the atlas on a software renderer: measured with window.skyProfileGpu (app.cpp) in
+// headless Chromium on SwiftShader, a slice of 200 000 atlas pixels took 30-230 ms on this shared two-core
+// machine at a load average of 5-7 (the lantern and the panels together take as long again per drawn frame).
+constexpr float kTilePixelsPerSlice = 200000.0f;
+constexpr int kSegmentsPerSlice = 2500;
+constexpr int kMipPixelsPerSlice = 400000;
+constexpr int kSmallestMip = 16;  // the mip chain stops at a level this many pixels across
 
 const char* kVertexShader = R"(#version 300 es
 layout(location = 0) in vec3 position;
@@ -37,7 +46,8 @@ void main() {
 }
 )";
 
-// Unlit, the paper is shaded like the other views, its colour times the print. Lit, the flame is the light:
+// Unlit, the paper is shaded like the other views (without their highlight: tissue is matte, and a software
+// renderer pays for every instruction of this shader on every pixel), its colour times the print. Lit, the flame is the light:
 // tissue passes most of it, so each point glows with what reaches it (falling off with the distance from the
 // flame), the ink blocks it, and the inside seen through the opening is brighter still; a little of the day
 // light stays so the shape reads.
@@ -63,8 +73,7 @@ void main() {
   vec3 ambient = mix(vec3(0.32, 0.27, 0.24), vec3(0.50, 0.56, 0.72), 0.5 + 0.5 * normal.z);
   vec3 toLight = normalize(toEye + vec3(0.0, 0.0, 0.5));
   float diffuse = max(dot(normal, toLight), 0.0);
-  float specular = pow(max(dot(normal, normalize(toLight + toEye)), 0.0), 40.0) * 0.18;
-  vec3 day = (inside ? base * 0.5 : base) * (0.6 * ambient + 0.7 * diffuse) + vec3(specular);
+  vec3 day = (inside ? base * 0.5 : base) * (0.6 * ambient + 0.7 * diffuse);
   vec3 colour = day;
   if (lit > 0.5) {
     vec3 fromFlame = worldPosition - flame;
@@ -80,7 +89,32 @@ void main() {
 }
 )";
 
-ImU32 inkOf(int kind) {
+// A mip level from the level above it: each texel the mean of its 2 x 2 block (the last row or column of an
+// odd size repeats). The source's base level is the level above, so texelFetch's level 0 is that level.
+const char* kMipVertexShader = R"(#version 300 es
+void main() {
+  vec2 corner = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
+  gl_Position = vec4(corner, 0.0, 1.0);
+}
+)";
+
+const char* kMipFragmentShader = R"(#version 300 es
+precision highp float;
+uniform sampler2D source;
+out vec4 fragmentColour;
+void main() {
+  ivec2 last = textureSize(source, 0) - 1;
+  ivec2 at = 2 * ivec2(gl_FragCoord.xy);
+  fragmentColour = 0.25 * (texelFetch(source, min(at, last), 0) + texelFetch(source, min(at + ivec2(1, 0), last), 0) +
+                           texelFetch(source, min(at + ivec2(0, 1), last), 0) + texelFetch(source, min(at + ivec2(1, 1), last), 0));
+}
+)";
+
+// The colour a segment leaves on the lantern's paper, 0 for none. A tiled print puts the pattern on template
+// pages, not on the tissue: what shows of it on the lantern are the pieces' edges, where each overlaps its
+// neighbour's glue tab (a double layer of tissue, a little darker).
+ImU32 inkOf(int kind, bool tiled) {
+  if (tiled) return static_cast<web::SegmentKind>(kind) == web::SegmentKind::Cut ? IM_COL32(196, 184, 170, 255) : 0;
   switch (static_cast<web::SegmentKind>(kind)) {
     case web::SegmentKind::Cut: return IM_COL32(30, 28, 26, 255);
     case web::SegmentKind::Mountain: return IM_COL32(190, 55, 45, 255);
@@ -130,21 +164,28 @@ void addRing(std::vector<float>& vertices, const Eigen::Vector3f& centre, const 
 LanternRenderer::~LanternRenderer() {
   if (framebuffer_) glDeleteFramebuffers(1, &framebuffer_);
   if (texture_) glDeleteTextures(1, &texture_);
+  if (blankTexture_) glDeleteTextures(1, &blankTexture_);
   if (vertexBuffer_) glDeleteBuffers(1, &vertexBuffer_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
+  if (emptyVertexArray_) glDeleteVertexArrays(1, &emptyVertexArray_);
   if (program_) glDeleteProgram(program_);
+  if (mipProgram_) glDeleteProgram(mipProgram_);
 }
 
 bool LanternRenderer::create(std::string& message) {
   program_ = linkProgram(kVertexShader, kFragmentShader, "lantern shader program", message);
   if (!program_) return false;
+  mipProgram_ = linkProgram(kMipVertexShader, kMipFragmentShader, "mip level program", message);
+  if (!mipProgram_) return false;
   viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
   eyeLocation_ = glGetUniformLocation(program_, "eye");
   paperLocation_ = glGetUniformLocation(program_, "paperColour");
   litLocation_ = glGetUniformLocation(program_, "lit");
   flameLocation_ = glGetUniformLocation(program_, "flame");
   patternLocation_ = glGetUniformLocation(program_, "pattern");
+  mipSourceLocation_ = glGetUniformLocation(mipProgram_, "source");
   glGenVertexArrays(1, &vertexArray_);
+  glGenVertexArrays(1, &emptyVertexArray_);
   glGenBuffers(1, &vertexBuffer_);
   glBindVertexArray(vertexArray_);
   glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
@@ -158,22 +199,25 @@ bool LanternRenderer::create(std::string& message) {
     offset += sizes[attribute];
   }
   glBindVertexArray(0);
-  glGenTextures(1, &texture_);
+  glGenTextures(1, &blankTexture_);
   glGenFramebuffers(1, &framebuffer_);
   warmUp();
   return true;
 }
 
 // A software renderer (SwiftShader) compiles a program's code at its first draw, which would otherwise fall
-// in the frame that first shows a lantern. One pixel drawn now, with the atlas's sampler state, lets the GPU
-// process compile while the page fetches and decodes the design.
+// in the frame that first shows a lantern. One pixel drawn now, with the atlas's sampler state (the blank
+// texture keeps it, so the lantern is drawn the same way before and after its print), lets the GPU process
+// compile while the page fetches and decodes the design; the mip program likewise.
 void LanternRenderer::warmUp() {
   const std::uint8_t white[4] = {255, 255, 255, 255};
-  glBindTexture(GL_TEXTURE_2D, texture_);
+  glBindTexture(GL_TEXTURE_2D, blankTexture_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   std::vector<float> vertices;
   const Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
   for (const Eigen::Vector3f& corner : {Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(3, -1, 0), Eigen::Vector3f(-1, 3, 0)})
@@ -189,20 +233,71 @@ void LanternRenderer::warmUp() {
   draw(camera, 1, 1, ViewStyle{}, false);
   draw(camera, 1, 1, ViewStyle{}, true);
   vertexCount_ = 0;
+
+  // The mip program, drawing into a 1 x 1 texture from the blank one.
+  GLuint target = 0;
+  glGenTextures(1, &target);
+  glBindTexture(GL_TEXTURE_2D, target);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 1, 1);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, blankTexture_);
+  glUseProgram(mipProgram_);
+  glUniform1i(mipSourceLocation_, 0);
+  glBindVertexArray(emptyVertexArray_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteTextures(1, &target);
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+// The atlas's storage with its mip chain down to kSmallestMip. A texture of the same size is reused; its
+// contents are painted over tile by tile.
+void LanternRenderer::allocateAtlas(int width, int height) {
+  if (width != atlasWidth_ || height != atlasHeight_ || !texture_) {
+    if (texture_) glDeleteTextures(1, &texture_);
+    glGenTextures(1, &texture_);
+    atlasWidth_ = width;
+    atlasHeight_ = height;
+    atlasLevels_ = 1;
+    while (std::max(width >> atlasLevels_, height >> atlasLevels_) >= kSmallestMip) ++atlasLevels_;
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glTexStorage2D(GL_TEXTURE_2D, atlasLevels_, GL_RGBA8, width, height);
+  } else {
+    glBindTexture(GL_TEXTURE_2D, texture_);
+  }
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, atlasLevels_ - 1);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 void LanternRenderer::upload(const web::DesignScene& scene) {
-  const nlohmann::json& pattern = scene.header.value("pattern", nlohmann::json::object());
-  sheetCount_ = pattern.value("sheets", 0);
-  sheetsDrawn_ = 0;
+  static const nlohmann::json none = nlohmann::json::object();
+  const auto sectionOf = [&](const char* key) -> const nlohmann::json& {
+    const auto found = scene.header.find(key);
+    return found != scene.header.end() && found->is_object() ? *found : none;
+  };
+  const nlohmann::json& pattern = sectionOf("pattern");
+  const int sheetCount = pattern.value("sheets", 0);
+  printed_ = false;
+  tilesPrinted_ = 0;
+  mipLevel_ = 0;
+  mipRowsDone_ = 0;
+  slicesDrawn_ = 0;
   const web::SceneMesh& paper = scene.paper;
   const int vertexTotal = paper.vertexCount();
   const std::vector<std::int32_t>& starts = scene.paperPieceStart;
-  const bool printable = sheetCount_ > 0 && static_cast<int>(scene.paperSheetMm.size()) == 2 * vertexTotal &&
-                         static_cast<int>(scene.paperSheet.size()) == vertexTotal && starts.size() >= 2 &&
-                         starts.back() == vertexTotal;
-  if (!printable) sheetCount_ = 0;
+  tiledPrint_ = pattern.value("print_mode", std::string()) == "tiled";
+  printable_ = sheetCount > 0 && static_cast<int>(scene.paperSheetMm.size()) == 2 * vertexTotal &&
+               static_cast<int>(scene.paperSheet.size()) == vertexTotal && starts.size() >= 2 &&
+               starts.back() == vertexTotal;
 
   // The tiles: each piece's rectangle on its sheet with a margin for the texture filter, packed in shelves
   // (tallest first) about as wide as the packing is tall.
@@ -210,7 +305,7 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
   std::vector<int> tileOfVertex(vertexTotal, -1);
   constexpr float margin = 2.0f, gap = 2.0f;
   double area = 0;
-  for (size_t piece = 0; printable && piece + 1 < starts.size(); ++piece) {
+  for (size_t piece = 0; printable_ && piece + 1 < starts.size(); ++piece) {
     Tile tile;
     tile.minX = tile.minY = FLT_MAX;
     tile.maxX = tile.maxY = -FLT_MAX;
@@ -224,7 +319,7 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
     }
     if (tile.maxX < tile.minX) continue;
     area += (tile.maxX - tile.minX + gap) * (tile.maxY - tile.minY + gap);
-    tiles_.push_back(tile);
+    tiles_.push_back(std::move(tile));
   }
   std::vector<int> order(tiles_.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -243,45 +338,53 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
       y += shelfHeight + gap;
       shelfHeight = 0;
     }
-    tile.atlasX = x;
-    tile.atlasY = y;
+    tile.atlasX = x + 0.5f * gap;
+    tile.atlasY = y + 0.5f * gap;
     x += width + gap;
     usedWidth = std::max(usedWidth, x);
     shelfHeight = std::max(shelfHeight, height);
   }
-  const float usedHeight = y + shelfHeight;
+  const float usedHeight = y + shelfHeight + gap;
 
-  // As sharp as the largest texture allows, up to about two pixels per millimetre of paper.
+  // Each tile's share of the pattern, found once through the sheets (a tile reads only its sheet's lines).
+  if (printable_) {
+    std::vector<std::vector<int>> tilesOfSheet(sheetCount);
+    for (size_t index = 0; index < tiles_.size(); ++index)
+      if (tiles_[index].sheet >= 0 && tiles_[index].sheet < sheetCount) tilesOfSheet[tiles_[index].sheet].push_back(static_cast<int>(index));
+    for (size_t s = 0; s + 5 < scene.patternSegments.size(); s += 6) {
+      const float* segment = &scene.patternSegments[s];
+      const int sheet = static_cast<int>(segment[0]);
+      if (sheet < 0 || sheet >= sheetCount || inkOf(static_cast<int>(segment[1]), tiledPrint_) == 0) continue;
+      for (int index : tilesOfSheet[sheet]) {
+        const Tile& tile = tiles_[index];
+        if (std::max(segment[2], segment[4]) < tile.minX || std::min(segment[2], segment[4]) > tile.maxX ||
+            std::max(segment[3], segment[5]) < tile.minY || std::min(segment[3], segment[5]) > tile.maxY)
+          continue;
+        tiles_[index].segments.push_back(static_cast<int>(s / 6));
+      }
+    }
+    for (size_t l = 0; !tiledPrint_ && l < scene.labels.size(); ++l) {
+      const web::SceneLabel& label = scene.labels[l];
+      if (label.sheet < 0 || label.sheet >= sheetCount || label.text.empty()) continue;
+      for (int index : tilesOfSheet[label.sheet]) {
+        const Tile& tile = tiles_[index];
+        if (label.x >= tile.minX && label.x <= tile.maxX && label.y >= tile.minY && label.y <= tile.maxY)
+          tiles_[index].labels.push_back(static_cast<int>(l));
+      }
+    }
+  }
+
+  // As sharp as the largest texture allows, up to kMostPixelsPerMm.
   GLint largest = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
   const float limit = static_cast<float>(std::min(kLargestAtlas, std::max(largest, 256)));
-  if (sheetCount_ > 0 && usedWidth > 0 && usedHeight > 0) {
+  if (printable_ && !tiles_.empty() && usedWidth > 0 && usedHeight > 0) {
     pixelsPerMm_ = std::min({kMostPixelsPerMm, limit / usedWidth, limit / usedHeight});
-    const int width = std::max(1, static_cast<int>(std::ceil(usedWidth * pixelsPerMm_)));
-    const int height = std::max(1, static_cast<int>(std::ceil(usedHeight * pixelsPerMm_)));
-    glBindTexture(GL_TEXTURE_2D, texture_);
-    if (width != atlasWidth_ || height != atlasHeight_) {
-      atlasWidth_ = width;
-      atlasHeight_ = height;
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-      glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
-    } else {
-      glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    }
-    // Until every sheet is drawn the atlas has no mipmaps: plain linear filtering.
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glViewport(0, 0, atlasWidth_, atlasHeight_);
-    glDisable(GL_SCISSOR_TEST);
-    glClearColor(0.98f, 0.97f, 0.94f, 1.0f);  // blank paper until its sheet is printed
-    glClear(GL_COLOR_BUFFER_BIT);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glBindTexture(GL_TEXTURE_2D, 0);
+    allocateAtlas(std::max(1, static_cast<int>(std::ceil(usedWidth * pixelsPerMm_))),
+                  std::max(1, static_cast<int>(std::ceil(usedHeight * pixelsPerMm_))));
   } else {
-    sheetCount_ = 0;
+    printable_ = false;
+    tiles_.clear();
   }
 
   // The paper: unshared corners, so each face keeps its own normal (paper is flat between folds).
@@ -296,7 +399,7 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
     const Eigen::Vector3f normal = (at(corner[1]) - at(corner[0])).cross(at(corner[2]) - at(corner[0])).normalized();
     for (int k = 0; k < 3; ++k) {
       float u = 0.5f, v = 0.5f;
-      const int tileIndex = sheetCount_ > 0 ? tileOfVertex[corner[k]] : -1;
+      const int tileIndex = printable_ ? tileOfVertex[corner[k]] : -1;
       if (tileIndex >= 0) {
         const Tile& tile = tiles_[tileIndex];
         const float xMm = tile.atlasX + scene.paperSheetMm[2 * corner[k]] - tile.minX;
@@ -310,13 +413,13 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
   }
   paperVertexCount_ = static_cast<int>(vertices.size() / kFloatsPerVertex);
 
-  const nlohmann::json& ring = scene.header.value("ring", nlohmann::json::object());
+  const nlohmann::json& ring = sectionOf("ring");
   Eigen::Vector3f centre = Eigen::Vector3f::Zero(), axis = Eigen::Vector3f::UnitZ();
   float radius = 0.0f;
   if (ring.contains("centre") && ring.contains("radius")) {
     for (int i = 0; i < 3; ++i) centre[i] = ring["centre"][i].get<float>();
     radius = ring["radius"].get<float>();
-    const nlohmann::json& cut = scene.header.value("cut", nlohmann::json::object());
+    const nlohmann::json& cut = sectionOf("cut");
     if (ring.contains("normal")) {
       for (int i = 0; i < 3; ++i) axis[i] = ring["normal"][i].get<float>();
     } else if (cut.contains("normal")) {
@@ -332,9 +435,34 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
   vertexCount_ = static_cast<int>(vertices.size() / kFloatsPerVertex);
 }
 
-bool LanternRenderer::drawNextSheet(const web::DesignScene& scene) {
-  if (sheetsDrawn_ >= sheetCount_) return false;
-  const int sheet = sheetsDrawn_++;
+bool LanternRenderer::printNextSlice(const web::DesignScene& scene) {
+  if (!printing()) return false;
+  ++slicesDrawn_;
+  if (tilesPrinted_ < static_cast<int>(tiles_.size())) {
+    printTiles(scene);
+    if (tilesPrinted_ == static_cast<int>(tiles_.size())) {
+      mipLevel_ = 1;
+      mipRowsDone_ = 0;
+    }
+    if (mipLevel_ == 0 || atlasLevels_ > 1) return true;
+  } else {
+    reduceMipBand();
+  }
+  if (mipLevel_ >= atlasLevels_) {
+    // The whole chain is made: the lantern samples every level of it from now on.
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, atlasLevels_ - 1);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    printed_ = true;
+  }
+  return true;
+}
+
+// Paints tiles from the next one on until this slice's budget of atlas pixels or lines is spent (at least
+// one tile): the tile's paper (with half the gap around it, so coarse mip levels do not darken its edges),
+// then its lines and its labels.
+void LanternRenderer::printTiles(const web::DesignScene& scene) {
   const float scale = pixelsPerMm_;
   ImDrawList list(ImGui::GetDrawListSharedData());
   list._ResetForNewFrame();
@@ -342,36 +470,41 @@ bool LanternRenderer::drawNextSheet(const web::DesignScene& scene) {
   list.PushTextureID(font->ContainerAtlas->TexID);
   // Lines about half a millimetre wide, as printed; never thinner than a pixel and a half.
   const float width = std::max(1.5f, 0.5f * scale);
-  for (const Tile& tile : tiles_) {
-    if (tile.sheet != sheet) continue;
+  constexpr float halfGap = 1.0f;
+  float pixels = 0;
+  int segments = 0;
+  const int first = tilesPrinted_;
+  while (tilesPrinted_ < static_cast<int>(tiles_.size())) {
+    const Tile& tile = tiles_[tilesPrinted_];
+    const float tilePixels = scale * scale * (tile.maxX - tile.minX + 2 * halfGap) * (tile.maxY - tile.minY + 2 * halfGap);
+    const int tileSegments = static_cast<int>(tile.segments.size()) + 4 * static_cast<int>(tile.labels.size());
+    if (tilesPrinted_ > first && (pixels + tilePixels > kTilePixelsPerSlice || segments + tileSegments > kSegmentsPerSlice)) break;
+    pixels += tilePixels;
+    segments += tileSegments;
+    ++tilesPrinted_;
     auto at = [&](float xMm, float yMm) {
       return ImVec2(scale * (tile.atlasX + xMm - tile.minX), scale * (tile.atlasY + yMm - tile.minY));
     };
-    list.PushClipRect(at(tile.minX, tile.minY), at(tile.maxX, tile.maxY));
-    for (size_t s = 0; s + 5 < scene.patternSegments.size(); s += 6) {
-      const float* segment = &scene.patternSegments[s];
-      if (static_cast<int>(segment[0]) != sheet) continue;
-      if (std::max(segment[2], segment[4]) < tile.minX || std::min(segment[2], segment[4]) > tile.maxX ||
-          std::max(segment[3], segment[5]) < tile.minY || std::min(segment[3], segment[5]) > tile.maxY)
-        continue;
-      const ImU32 ink = inkOf(static_cast<int>(segment[1]));
-      if (ink == 0) continue;
-      list.AddLine(at(segment[2], segment[3]), at(segment[4], segment[5]), ink, width);
+    const ImVec2 low = at(tile.minX - halfGap, tile.minY - halfGap), high = at(tile.maxX + halfGap, tile.maxY + halfGap);
+    list.PushClipRect(low, high);
+    list.AddRectFilled(low, high, IM_COL32(250, 247, 240, 255));  // blank paper, then its print
+    for (int index : tile.segments) {
+      const float* segment = &scene.patternSegments[6 * static_cast<size_t>(index)];
+      list.AddLine(at(segment[2], segment[3]), at(segment[4], segment[5]), inkOf(static_cast<int>(segment[1]), tiledPrint_), width);
     }
-    for (const web::SceneLabel& label : scene.labels) {
-      if (label.sheet != sheet || label.text.empty()) continue;
-      if (label.x < tile.minX || label.x > tile.maxX || label.y < tile.minY || label.y > tile.maxY) continue;
+    for (int index : tile.labels) {
+      const web::SceneLabel& label = scene.labels[index];
       const float size = std::max(label.height * scale, 4.0f);
       const ImVec2 extent = font->CalcTextSizeA(size, FLT_MAX, 0.0f, label.text.c_str());
       const ImVec2 centre = at(label.x, label.y);
-      const int first = list.VtxBuffer.Size;
+      const int firstVertex = list.VtxBuffer.Size;
       list.AddText(font, size, ImVec2(centre.x - 0.5f * extent.x, centre.y - 0.5f * extent.y), IM_COL32(40, 36, 32, 255),
                    label.text.c_str());
       // Turned to the label's direction about its centre (y down, as on the sheet).
       const float cosine = label.directionX, sine = label.directionY;
       if (std::abs(cosine - 1.0f) > 1e-4f || std::abs(sine) > 1e-4f) {
-        for (int index = first; index < list.VtxBuffer.Size; ++index) {
-          ImVec2& p = list.VtxBuffer[index].pos;
+        for (int vertex = firstVertex; vertex < list.VtxBuffer.Size; ++vertex) {
+          ImVec2& p = list.VtxBuffer[vertex].pos;
           const float dx = p.x - centre.x, dy = p.y - centre.y;
           p = ImVec2(centre.x + cosine * dx - sine * dy, centre.y + sine * dx + cosine * dy);
         }
@@ -380,29 +513,55 @@ bool LanternRenderer::drawNextSheet(const web::DesignScene& scene) {
     list.PopClipRect();
   }
   list.PopTextureID();
+  if (list.VtxBuffer.Size == 0) return;
+  ImDrawList* lists[] = {&list};
+  ImDrawData data;
+  data.Valid = true;
+  data.CmdLists = lists;
+  data.CmdListsCount = 1;
+  data.TotalVtxCount = list.VtxBuffer.Size;
+  data.TotalIdxCount = list.IdxBuffer.Size;
+  data.DisplayPos = ImVec2(0.0f, 0.0f);
+  data.DisplaySize = ImVec2(static_cast<float>(atlasWidth_), static_cast<float>(atlasHeight_));
+  data.FramebufferScale = ImVec2(1.0f, 1.0f);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+  ImGui_ImplOpenGL3_RenderDrawData(&data);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
 
-  if (list.VtxBuffer.Size > 0) {
-    ImDrawList* lists[] = {&list};
-    ImDrawData data;
-    data.Valid = true;
-    data.CmdLists = lists;
-    data.CmdListsCount = 1;
-    data.TotalVtxCount = list.VtxBuffer.Size;
-    data.TotalIdxCount = list.IdxBuffer.Size;
-    data.DisplayPos = ImVec2(0.0f, 0.0f);
-    data.DisplaySize = ImVec2(static_cast<float>(atlasWidth_), static_cast<float>(atlasHeight_));
-    data.FramebufferScale = ImVec2(1.0f, 1.0f);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    ImGui_ImplOpenGL3_RenderDrawData(&data);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+// The next band of rows of mip level mipLevel_, from level mipLevel_ - 1; on to the next level when the
+// band ends this one.
+void LanternRenderer::reduceMipBand() {
+  if (mipLevel_ < 1 || mipLevel_ >= atlasLevels_) return;
+  const int levelWidth = std::max(1, atlasWidth_ >> mipLevel_), levelHeight = std::max(1, atlasHeight_ >> mipLevel_);
+  const int rows = std::max(1, std::min(levelHeight - mipRowsDone_, kMipPixelsPerSlice / levelWidth));
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  // Sampling only the level above, while drawing into this one, is no feedback loop.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, mipLevel_ - 1);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mipLevel_ - 1);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, mipLevel_);
+  glViewport(0, 0, levelWidth, levelHeight);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(0, mipRowsDone_, levelWidth, rows);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(mipProgram_);
+  glUniform1i(mipSourceLocation_, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(emptyVertexArray_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glDisable(GL_SCISSOR_TEST);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  mipRowsDone_ += rows;
+  if (mipRowsDone_ >= levelHeight) {
+    ++mipLevel_;
+    mipRowsDone_ = 0;
   }
-  if (sheetsDrawn_ == sheetCount_) {
-    glBindTexture(GL_TEXTURE_2D, texture_);
-    glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-    glBindTexture(GL_TEXTURE_2D, 0);
-  }
-  return true;
 }
 
 void LanternRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight,
@@ -421,10 +580,19 @@ void LanternRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int 
   glUniform3f(flameLocation_, flame_.x(), flame_.y(), flame_.z());
   glUniform1f(litLocation_, lit ? 1.0f : 0.0f);
   glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, texture_);
+  glBindTexture(GL_TEXTURE_2D, printed_ ? texture_ : blankTexture_);
   glUniform1i(patternLocation_, 0);
   glBindVertexArray(vertexArray_);
+  // The faces towards the eye first, then the others: most of the inside is then hidden behind the outside
+  // already drawn, and the depth test rejects it before its colour is worked out (the fragment shader is
+  // the costly part of a software-rendered frame).
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
   glDrawArrays(GL_TRIANGLES, 0, vertexCount_);
+  glCullFace(GL_FRONT);
+  glDrawArrays(GL_TRIANGLES, 0, vertexCount_);
+  glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_2D, 0);
   glDisable(GL_DEPTH_TEST);

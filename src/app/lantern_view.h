@@ -3,9 +3,13 @@
 // paper (brighter near the flame). The printed sheets — cut lines, folds, marks and labels, as the Sheets view
 // draws them — are drawn once per design into a texture atlas with ImGui's own draw lists into a framebuffer:
 // one tile per piece (its rectangle on its sheet, packed in shelves, so the atlas holds paper, not the empty
-// sheet between pieces), one sheet's pieces per frame so that no frame carries them all. Each paper vertex
-// takes its texture coordinate from its place on its sheet, which is the piece's own 2D position (isometric
-// to the 3D one), moved into its piece's tile.
+// sheet between pieces). Each paper vertex takes its texture coordinate from its place on its sheet, which is
+// the piece's own 2D position (isometric to the 3D one), moved into its piece's tile.
+// A software renderer (SwiftShader, headless browsers, machines without a GPU) takes long over big textures,
+// so the atlas is made a slice per frame: a few tiles at a time within a budget of pixels and lines, then its
+// mip levels one band at a time (glGenerateMipmap would do the whole chain in one frame). Until it is done,
+// the lantern is shown in plain paper. A tiled print leaves the tissue unprinted (the pattern is printed on
+// the template pages): its lantern shows only the pieces' edges, where they overlap their neighbours' tabs.
 #pragma once
 #include <Eigen/Core>
 #include <GLES3/gl3.h>
@@ -27,15 +31,22 @@ class LanternRenderer {
 
   // Compiles the shaders and makes the atlas's framebuffer; false (with the log in `message`) on refusal.
   bool create(std::string& message);
-  // A new design: the paper with its atlas coordinates and the ring go to the GPU; the atlas starts blank
-  // (paper white) and fills as drawNextSheet is called.
+  // A new design: the paper with its atlas coordinates and the ring go to the GPU; the atlas is made by
+  // later calls of printNextSlice, and the lantern is plain paper until then.
   void upload(const web::DesignScene& scene);
-  // Draws the next sheet of `scene` into the atlas; call between ImGui::NewFrame and ImGui::Render (the text
-  // uses ImGui's font). False when there was nothing left to draw.
-  bool drawNextSheet(const web::DesignScene& scene);
-  bool sheetsPending() const { return sheetsDrawn_ < sheetCount_; }
+  // The next slice of the atlas of `scene` (the design last uploaded): tiles within this frame's budget, or
+  // a band of a mip level; call between ImGui::NewFrame and ImGui::Render (the text uses ImGui's font).
+  // False when there was nothing left to do.
+  bool printNextSlice(const web::DesignScene& scene);
+  bool printing() const { return printable_ && !printed_; }
+  // The atlas is complete and on the lantern.
+  bool printed() const { return printed_; }
+  // The print is tiled: the lantern shows the pieces' edges, not the pattern.
+  bool tiledPrint() const { return tiledPrint_; }
   bool hasPaper() const { return paperVertexCount_ > 0; }
-  int sheetsDrawn() const { return sheetsDrawn_; }
+  int tilesPrinted() const { return tilesPrinted_; }
+  int tileCount() const { return static_cast<int>(tiles_.size()); }
+  int slicesDrawn() const { return slicesDrawn_; }
   int atlasWidth() const { return atlasWidth_; }
   int atlasHeight() const { return atlasHeight_; }
   // lit: the flame burns (the paper glows from inside); otherwise the lantern is lit like the other views.
@@ -44,26 +55,41 @@ class LanternRenderer {
 
  private:
   void warmUp();
+  void allocateAtlas(int width, int height);
+  void printTiles(const web::DesignScene& scene);
+  void reduceMipBand();
 
   GLuint program_ = 0;
+  GLuint mipProgram_ = 0;  // one mip level from the one above it (a 2 x 2 box of texels)
   GLuint vertexArray_ = 0;
   GLuint vertexBuffer_ = 0;
+  GLuint emptyVertexArray_ = 0;  // the mip pass makes its triangle from gl_VertexID
   GLuint texture_ = 0;
+  GLuint blankTexture_ = 0;  // one white texel: the lantern before its atlas is printed
   GLuint framebuffer_ = 0;
   GLint viewProjectionLocation_ = -1, eyeLocation_ = -1, paperLocation_ = -1, litLocation_ = -1,
-        flameLocation_ = -1, patternLocation_ = -1;
+        flameLocation_ = -1, patternLocation_ = -1, mipSourceLocation_ = -1;
   int paperVertexCount_ = 0;  // the ring's vertices follow the paper's in the buffer
   int vertexCount_ = 0;
-  // A piece's rectangle on its sheet (mm) and where it sits in the atlas (mm of atlas, before pixelsPerMm_).
+  // A piece's rectangle on its sheet (mm), where it sits in the atlas (mm of atlas, before pixelsPerMm_),
+  // and the pattern's segments and labels that fall in it (indices into the scene's).
   struct Tile {
     int sheet = 0;
     float minX = 0, minY = 0, maxX = 0, maxY = 0;
     float atlasX = 0, atlasY = 0;
+    std::vector<int> segments;
+    std::vector<int> labels;
   };
   std::vector<Tile> tiles_;
-  int atlasWidth_ = 0, atlasHeight_ = 0;
+  int atlasWidth_ = 0, atlasHeight_ = 0, atlasLevels_ = 0;
   float pixelsPerMm_ = 1.0f;
-  int sheetCount_ = 0, sheetsDrawn_ = 0;
+  bool printable_ = false;  // this design has an atlas to print
+  bool tiledPrint_ = false;
+  bool printed_ = false;
+  int tilesPrinted_ = 0;
+  int mipLevel_ = 0;    // the level being made (1 …), 0 while tiles are printed
+  int mipRowsDone_ = 0; // rows of that level made
+  int slicesDrawn_ = 0;
   Eigen::Vector3f flame_ = Eigen::Vector3f::Zero();
 };
 

@@ -615,10 +615,17 @@ bool viewPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, P
     }
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Lights the flame: the assembled lantern glows from inside, brightest near the flame");
     ImGui::SameLine();
-    hint(assembledPanel ? "the assembled lantern, printed" : "shown from Flight to Export");
+    hint(!assembledPanel ? "shown from Flight to Export"
+         : state.lantern.tiledPrint() ? "as built, tissue not printed"
+                                      : "the assembled lantern, printed");
     rows["lit"] = yesNo(state.lit);
     rows["assembled"] = yesNo(assembledPanel && state.lantern.hasPaper());
-    rows["printed sheets"] = std::to_string(state.lantern.sheetsDrawn());
+    const LanternRenderer& lantern = state.lantern;
+    rows["printed"] = yesNo(lantern.printed());
+    rows["print on the paper"] = lantern.tiledPrint() ? "edges only (tiled print)" : "pattern";
+    rows["printed tiles"] = std::to_string(lantern.tilesPrinted()) + " of " + std::to_string(lantern.tileCount());
+    rows["print slices"] = std::to_string(lantern.slicesDrawn());
+    rows["atlas"] = std::to_string(lantern.atlasWidth()) + "x" + std::to_string(lantern.atlasHeight());
     hint("drag: orbit, right- or shift-drag: pan, wheel: zoom; touch: one finger orbits, two pinch");
     rows["edges"] = state.style.showEdges ? "yes" : "no";
   }

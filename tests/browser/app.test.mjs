@@ -364,27 +364,59 @@ describe('skylantern web app', () => {
     await screenshot(page, 'view-export.png');
   });
 
-  test('the assembled lantern: its printed pattern on the pieces, the bamboo ring, and lit it glows', { timeout: 60000 }, async (t) => {
+  test('the assembled lantern: its printed pattern on the pieces, the bamboo ring, and lit it glows', { timeout: 240000 }, async (t) => {
     let panels = await openPanel('Export');
-    const report = await api(() => window.skylantern.report());
-    await page.waitForFunction((sheets) => Number(window.skylantern.panels().View.rows['printed sheets']) === sheets,
-      report.pattern.sheets, { timeout: 30000 });
-    for (let frame = 0; frame < 4; ++frame) await settle(page);
-    panels = await api(() => window.skylantern.panels());
+    const printedView = async (print) => {
+      await page.waitForFunction((mode) => {
+        const rows = window.skylantern.panels().View.rows;
+        return rows.printed === 'yes' && rows['print on the paper'] === mode;
+      }, print, { timeout: 60000 });
+      for (let frame = 0; frame < 4; ++frame) await settle(page);
+      return api(() => window.skylantern.panels());
+    };
+    // Ink: the printed lines and labels, dark and grey on the paper (the background is night blue).
+    const isInk = ([red, green, blue]) => red < 110 && red >= blue && Math.abs(red - green) < 60 && red > 25;
+    // The same view printed two ways: pixels of the lantern that the direct print darkens by ink.
+    const darkenedPixels = (printed, plain, [left, top, width, height]) => {
+      let count = 0;
+      for (let y = Math.max(0, Math.round(top)); y < Math.min(printed.height, top + height); y += 2) {
+        for (let x = Math.max(0, Math.round(left)); x < Math.min(printed.width, left + width); x += 2) {
+          const a = printed.pixel(x, y);
+          const b = plain.pixel(x, y);
+          if (isPaper(b) && b[0] + b[1] + b[2] - (a[0] + a[1] + a[2]) > 90) count += 1;
+        }
+      }
+      return count;
+    };
+
+    // The sample's default print is tiled: the pattern goes on template pages and the tissue stays
+    // unprinted, so its lantern shows the pieces' edges and none of the template's lines and labels.
+    assert.equal((await api(() => window.skylantern.report())).pattern.print_mode, 'tiled');
+    panels = await printedView('edges only (tiled print)');
+    const region = [330, 0, panels.View.rect[0] - 340, viewport.height - 40];
+    const tiled = await screenshot(page, 'view-assembled-tiled.png');
+
+    // Printed direct on the lantern's paper, the pattern is on the pieces (the camera stays where it was).
+    t.after(() => api(() => window.skylantern.setParams({ print: 'auto' })));  // the later tests expect the sample as it was
+    const report = await api(() => window.skylantern.setParams({ print: 'direct' }));
+    assert.equal(report.pattern.print_mode, 'direct');
+    panels = await printedView('pattern');
     assert.equal(panels.View.rows.assembled, 'yes');
     const image = await screenshot(page, 'view-assembled.png');
     // The lantern's box: where the paper colour is, right of the column and left of the View panel.
-    const region = [330, 0, panels.View.rect[0] - 340, viewport.height - 40];
     const paper = countPixels(image, region, isPaper);
-    // Ink: the printed lines and labels, dark and grey on the paper (the background is night blue).
-    const ink = countPixels(image, region, ([red, green, blue]) => red < 110 && red >= blue && Math.abs(red - green) < 60 &&
-      red > 25);
+    const ink = countPixels(image, region, isInk);
     // Bamboo: a pale tan, less saturated than the orange paper.
     const bamboo = countPixels(image, region, ([red, green, blue]) => red > 90 && green / red > 0.68 && green / red < 0.9 &&
       blue / red > 0.3 && blue / red < 0.62);
-    t.diagnostic(`assembled view: ${paper} paper, ${ink} ink, ${bamboo} bamboo pixels (sampled every other pixel)`);
+    const darkened = darkenedPixels(image, tiled, region);
+    t.diagnostic(`assembled view: ${paper} paper, ${ink} ink, ${bamboo} bamboo pixels (sampled every other pixel); ` +
+      `${darkened} darkened by the direct print against the tiled one; atlas ${panels.View.rows.atlas} in ` +
+      `${panels.View.rows['print slices']} slices`);
     assert.ok(paper > 20000, `only ${paper} lantern pixels`);
     assert.ok(ink > 150, `only ${ink} printed pixels on the lantern: the pattern is not drawn on it`);
+    // The tiled lantern lacks the lines and labels the direct one has: its tissue is not printed.
+    assert.ok(darkened > 150, `only ${darkened} pixels differ by ink between the direct and the tiled print`);
     assert.ok(bamboo > 100, `only ${bamboo} ring pixels`);
 
     // Lit: the flame at the ring's centre lights the paper from inside, the lower part (near it) brightest.

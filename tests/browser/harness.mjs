@@ -11,7 +11,8 @@ import { chromium } from 'playwright-core';
 import { decodePng } from './png.mjs';
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-export const webDir = path.join(root, 'build/web');
+// The built page: build/web, or the folder SKY_WEB_DIR names (a build of one's own, e.g. build/h-app-web).
+export const webDir = process.env.SKY_WEB_DIR ? path.resolve(root, process.env.SKY_WEB_DIR) : path.join(root, 'build/web');
 export const testdata = path.resolve(root, '../shared/testdata');
 export const outputDir = path.join(root, 'test-output');
 export const hasTestdata = fs.existsSync(path.join(testdata, 'MANIFEST.tsv'));

@@ -6,6 +6,7 @@
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { noTestdata, outputDir, screenshot, settle, startApp, testdata, waitForIdle, waitForStage } from './harness.mjs';
 
@@ -57,6 +58,8 @@ describe('the page\'s figures', () => {
 
   after(async () => {
     await app?.close();
+    // The machine is shared (two cores): how busy it was while these figures were taken.
+    figures.loadAverage = os.loadavg().map((load) => Number(load.toFixed(2)));
     fs.writeFileSync(path.join(outputDir, 'timing.json'), JSON.stringify(figures, null, 2) + '\n');
   });
 
@@ -69,10 +72,15 @@ describe('the page\'s figures', () => {
     // ready waits for the files too: exportFile answers at once.
     const pdf = await page.evaluate(() => new TextDecoder().decode(window.skylantern.exportFile('pdf').slice(0, 5)));
     assert.equal(pdf, '%PDF-');
-    figures.startup = { firstLanternMs: timings.firstLanternMs, lanternDrawnMs: timings.lanternDrawnMs,
-      readyMs: timings.sampleDesignedMs };
-    t.diagnostic(`sample lantern decoded ${Math.round(timings.firstLanternMs)} ms, drawn ${Math.round(timings.lanternDrawnMs)} ms, ` +
-      `ready with its files ${Math.round(timings.sampleDesignedMs)} ms after navigation`);
+    figures.startup = { appScriptMs: timings.appScriptMs, designFetchedMs: timings.designFetchedMs,
+      uiReadyMs: timings.uiReadyMs, firstLanternMs: timings.firstLanternMs, lanternDrawnMs: timings.lanternDrawnMs,
+      lanternPrintedMs: timings.firstPrintedMs, readyMs: timings.sampleDesignedMs,
+      longestFrameMs: timings.longestFrameMs };
+    t.diagnostic(`app script ${Math.round(timings.appScriptMs)} ms, design fetched ${Math.round(timings.designFetchedMs)} ms, ` +
+      `first frame ${Math.round(timings.uiReadyMs)} ms; sample lantern decoded ${Math.round(timings.firstLanternMs)} ms, ` +
+      `drawn ${Math.round(timings.lanternDrawnMs)} ms, printed ${Math.round(timings.firstPrintedMs)} ms, ` +
+      `ready with its files ${Math.round(timings.sampleDesignedMs)} ms after navigation; longest frame ` +
+      `${Math.round(timings.longestFrameMs)} ms`);
     await waitForIdle(page, 170000);
     await screenshot(page, 'timing-start.png');
   });
@@ -107,7 +115,12 @@ describe('the page\'s figures', () => {
         const check = () => {
           const state = window.skylantern.state();
           if (state.file === 'spot.obj' && (state.stage === 'done' || state.stage === 'error')) {
-            window.skylantern.filesReady().then(() => resolve(state), () => resolve(state));
+            // Then its files, and the lantern's print (made a slice per frame after it is shown).
+            const printed = () => {
+              if (state.stage !== 'done' || window.skylantern.panels().View?.rows.printed === 'yes') resolve(state);
+              else setTimeout(printed, 50);
+            };
+            window.skylantern.filesReady().then(printed, printed);
           } else {
             setTimeout(check, 100);
           }
@@ -123,6 +136,7 @@ describe('the page\'s figures', () => {
     assert.ok(report.approximation.pieces > 20, `spot has ${report.approximation.pieces} pieces`);
     const { timings } = result;
     figures.spot = { designShownMs: timings.lastViewMs, filesMs: timings.lastFilesMs, workerMs: timings.lastDesignMs,
+      printedAfterShownMs: timings.lanternPrintedMs - timings.lastDesignShownMs,
       pieces: report.approximation.pieces, sheets: report.pattern.sheets,
       longestFrameWhileDesigningMs: result.longestWhileDesigningMs, medianFrameWhileDesigningMs: result.medianWhileDesigningMs,
       framesOver100Ms: result.over100MsWhileDesigning, longestFrameMs: result.longestMs, longestFrameStage: result.longestStage,
@@ -130,7 +144,8 @@ describe('the page\'s figures', () => {
     t.diagnostic(`spot.obj: shown ${Math.round(timings.lastViewMs)} ms, files ${Math.round(timings.lastFilesMs)} ms after ` +
       `it was chosen (${report.approximation.pieces} pieces on ${report.pattern.sheets} sheets); frames while designing: ` +
       `longest ${Math.round(result.longestWhileDesigningMs)} ms, median ${Math.round(result.medianWhileDesigningMs)} ms, ` +
-      `${result.over100MsWhileDesigning} over 100 ms`);
+      `${result.over100MsWhileDesigning} over 100 ms; printed ${Math.round(figures.spot.printedAfterShownMs)} ms after shown; ` +
+      `longest frame overall ${Math.round(result.longestMs)} ms (${result.longestStage})`);
     await waitForIdle(page);
     // The assembled lantern, printed (Export is the panel open after start-up), then lit.
     await page.waitForFunction(() => {
