@@ -274,6 +274,105 @@ inline PieceSet slitCone(double radius = 0.1, double height = 0, int segments = 
   return set;
 }
 
+// Every seam is glued: each seam edge lies under a tab or a glue strip, on its own side or on the other
+// side's edge with the same 3D end points. Only stretches shorter than minimumBareLength on seams that have
+// tabs may stay bare (the corners that slanted tab ends leave).
+inline void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tabs, const sky::TabParams& params = {}) {
+  auto key = [](const Vec3& a, const Vec3& b) {
+    auto round = [](const Vec3& p) {
+      return std::array<long long, 3>{std::llround(p.x() * 1e7), std::llround(p.y() * 1e7), std::llround(p.z() * 1e7)};
+    };
+    // By value: std::minmax of two temporaries returns references to them, dangling after this line.
+    const auto first = round(a), second = round(b);
+    return second < first ? std::make_pair(second, first) : std::make_pair(first, second);
+  };
+  auto edgeKey = [&](int piece, int edge) {
+    const Piece& p = set.pieces[piece];
+    return key(p.positions3d[p.outline[edge]], p.positions3d[p.outline[(edge + 1) % p.outline.size()]]);
+  };
+  std::set<decltype(edgeKey(0, 0))> glued;
+  std::set<int> tabbedSeams;
+  for (std::size_t piece = 0; piece < set.pieces.size(); ++piece) {
+    for (const auto& tab : tabs.tabsOfPiece[piece]) {
+      if (tab.seam < 0) continue;
+      tabbedSeams.insert(tab.seam);
+      for (int edge : tab.edges) glued.insert(edgeKey(static_cast<int>(piece), edge));
+    }
+  }
+  for (const auto& strip : tabs.glueStrips) {
+    for (int edge : strip.edges) glued.insert(edgeKey(strip.piece, edge));
+  }
+  // A slit left uncut next to its closed end is held by the paper itself: its sides must really touch there.
+  std::set<std::pair<int, int>> wholeEdges;
+  for (const auto& stretch : tabs.wholeStretches) {
+    for (int edge : stretch.edges) wholeEdges.insert({stretch.piece, edge});
+  }
+  for (const auto& stretch : tabs.wholeStretches) {
+    const Piece& p = set.pieces[stretch.piece];
+    const int count = static_cast<int>(p.outline.size());
+    // edges: one side from the closed end outward, then the other side's; each edge of the first side ends
+    // at a point whose other copy lies within the opening (the closed end itself may meet the outline again
+    // elsewhere, so only the far ends are measured).
+    const std::size_t sideEdges = stretch.edges.size() / 2;
+    for (std::size_t slot = 0; slot < stretch.edges.size(); ++slot) {
+      const int edge = stretch.edges[slot];
+      glued.insert(edgeKey(stretch.piece, edge));
+      EXPECT_EQ(p.outlineSeam[edge], stretch.seam);
+      if (slot >= sideEdges) continue;
+      for (int end : {(edge + 1) % count}) {
+        double nearest = 1e300;
+        for (int other = 0; other < count; ++other) {
+          if (other != end && (p.positions3d[p.outline[other]] - p.positions3d[p.outline[end]]).norm() < 1e-12) {
+            nearest = std::min(nearest, (p.positions2d[p.outline[other]] - p.positions2d[p.outline[end]]).norm());
+          }
+        }
+        // The closed end itself has no second copy.
+        if (nearest < 1e300) EXPECT_LE(nearest, params.wholeSlitOpening + 1e-12) << p.name << " seam " << stretch.seam;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < tabs.seamIds.size(); ++k) {
+    EXPECT_TRUE(tabs.tabPieceOfSeam[k] >= 0 || tabs.glueStripsOfSeam[k] > 0) << "seam " << tabs.seamIds[k] << " has no glue";
+  }
+  EXPECT_EQ(tabs.ungluedSeamCount, 0);
+  for (std::size_t piece = 0; piece < set.pieces.size(); ++piece) {
+    const Piece& p = set.pieces[piece];
+    const int count = static_cast<int>(p.outline.size());
+    for (const sky::OutlineChain& chain : sky::outlineChains(p)) {
+      if (chain.seam < 0) continue;
+      const bool tabbed = tabbedSeams.count(chain.seam) > 0;
+      // Next to paper left whole (an uncut stretch, or a slit's closed end: the outline edge beyond the
+      // chain is on the same seam) a tabbed seam may stay bare a little longer.
+      auto wholeBeside = [&](int edge) {
+        if (wholeEdges.count({static_cast<int>(piece), edge})) return true;
+        return false;
+      };
+      const int beforeChain = (chain.edges.front() + count - 1) % count, afterChain = (chain.edges.back() + 1) % count;
+      double bare = 0;
+      std::size_t runStart = 0;
+      for (std::size_t slot = 0; slot <= chain.edges.size(); ++slot) {
+        if (slot < chain.edges.size() && !glued.count(edgeKey(static_cast<int>(piece), chain.edges[slot]))) {
+          const int edge = chain.edges[slot];
+          if (bare == 0) runStart = slot;
+          bare += (p.positions2d[p.outline[(edge + 1) % count]] - p.positions2d[p.outline[edge]]).norm();
+          continue;
+        }
+        if (bare > 0) {
+          const int before = runStart == 0 ? beforeChain : chain.edges[runStart - 1];
+          const int after = slot == chain.edges.size() ? afterChain : chain.edges[slot];
+          const bool byWholePaper = wholeBeside(before) || wholeBeside(after) ||
+                                    (runStart == 0 && p.outlineSeam[beforeChain] == chain.seam) ||
+                                    (slot == chain.edges.size() && p.outlineSeam[afterChain] == chain.seam);
+          const double allowed =
+              tabbed ? std::max(params.minimumBareLength, byWholePaper ? params.closedEndBareLength : 0.0) + 1e-12 : 0.0;
+          EXPECT_LE(bare, allowed) << p.name << " seam " << chain.seam << " is bare for " << bare * 1000 << " mm";
+        }
+        bare = 0;
+      }
+    }
+  }
+}
+
 // Every polygon a placed piece puts on its sheet: the outline and its tabs.
 inline std::vector<sky::Polygon2> piecePolygons(const sky::PatternPiece& piece) {
   std::vector<sky::Polygon2> polygons = {piece.outlinePolygon()};
@@ -322,76 +421,6 @@ void expectTabsClear(const PieceSet& set, const sky::TabsResult& tabs) {
   }
 }
 
-// Every seam is glued: each seam edge lies under a tab or a glue strip, on its own side or on the other
-// side's edge with the same 3D end points. Only stretches shorter than minimumBareLength on seams that have
-// tabs may stay bare (the corners that slanted tab ends leave).
-void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tabs, const sky::TabParams& params = {}) {
-  auto key = [](const Vec3& a, const Vec3& b) {
-    auto round = [](const Vec3& p) {
-      return std::array<long long, 3>{std::llround(p.x() * 1e7), std::llround(p.y() * 1e7), std::llround(p.z() * 1e7)};
-    };
-    // By value: std::minmax of two temporaries returns references to them, dangling after this line.
-    const auto first = round(a), second = round(b);
-    return second < first ? std::make_pair(second, first) : std::make_pair(first, second);
-  };
-  auto edgeKey = [&](int piece, int edge) {
-    const Piece& p = set.pieces[piece];
-    return key(p.positions3d[p.outline[edge]], p.positions3d[p.outline[(edge + 1) % p.outline.size()]]);
-  };
-  std::set<decltype(edgeKey(0, 0))> glued;
-  std::set<int> tabbedSeams;
-  for (std::size_t piece = 0; piece < set.pieces.size(); ++piece) {
-    for (const auto& tab : tabs.tabsOfPiece[piece]) {
-      if (tab.seam < 0) continue;
-      tabbedSeams.insert(tab.seam);
-      for (int edge : tab.edges) glued.insert(edgeKey(static_cast<int>(piece), edge));
-    }
-  }
-  for (const auto& strip : tabs.glueStrips) {
-    for (int edge : strip.edges) glued.insert(edgeKey(strip.piece, edge));
-  }
-  // A slit left uncut next to its closed end is held by the paper itself: its sides must really touch there.
-  for (const auto& stretch : tabs.wholeStretches) {
-    const Piece& p = set.pieces[stretch.piece];
-    const int count = static_cast<int>(p.outline.size());
-    for (int edge : stretch.edges) {
-      glued.insert(edgeKey(stretch.piece, edge));
-      EXPECT_EQ(p.outlineSeam[edge], stretch.seam);
-      for (int end : {edge, (edge + 1) % count}) {
-        double nearest = 1e300;
-        for (int other = 0; other < count; ++other) {
-          if (other != end && (p.positions3d[p.outline[other]] - p.positions3d[p.outline[end]]).norm() < 1e-12) {
-            nearest = std::min(nearest, (p.positions2d[p.outline[other]] - p.positions2d[p.outline[end]]).norm());
-          }
-        }
-        // The closed end itself has no second copy.
-        if (nearest < 1e300) EXPECT_LE(nearest, params.wholeSlitOpening + 1e-12) << p.name << " seam " << stretch.seam;
-      }
-    }
-  }
-  for (std::size_t k = 0; k < tabs.seamIds.size(); ++k) {
-    EXPECT_TRUE(tabs.tabPieceOfSeam[k] >= 0 || tabs.glueStripsOfSeam[k] > 0) << "seam " << tabs.seamIds[k] << " has no glue";
-  }
-  EXPECT_EQ(tabs.ungluedSeamCount, 0);
-  for (std::size_t piece = 0; piece < set.pieces.size(); ++piece) {
-    const Piece& p = set.pieces[piece];
-    const int count = static_cast<int>(p.outline.size());
-    for (const sky::OutlineChain& chain : sky::outlineChains(p)) {
-      if (chain.seam < 0) continue;
-      const double allowed = tabbedSeams.count(chain.seam) ? params.minimumBareLength + 1e-12 : 0.0;
-      double bare = 0;
-      for (std::size_t slot = 0; slot <= chain.edges.size(); ++slot) {
-        if (slot < chain.edges.size() && !glued.count(edgeKey(static_cast<int>(piece), chain.edges[slot]))) {
-          const int edge = chain.edges[slot];
-          bare += (p.positions2d[p.outline[(edge + 1) % count]] - p.positions2d[p.outline[edge]]).norm();
-          continue;
-        }
-        EXPECT_LE(bare, allowed) << p.name << " seam " << chain.seam << " is bare for " << bare * 1000 << " mm";
-        bare = 0;
-      }
-    }
-  }
-}
 
 }  // namespace
 

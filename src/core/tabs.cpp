@@ -962,6 +962,7 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
   std::vector<std::vector<PlacedShape>> placed(pieceCount);
   std::map<int, std::vector<Chain>> chainsOfSeam;
   std::vector<Chain> ringChains;
+  std::vector<std::vector<bool>> wholeOfPiece(pieceCount);  // per outline edge: left whole (not cut)
   for (int index = 0; index < pieceCount; ++index) {
     const Piece& piece = pieces.pieces[index];
     if (piece.outline.size() < 3) {
@@ -990,7 +991,8 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
       shape.edgeBoxes.push_back(box);
     }
     std::vector<OutlineChain> runs = outlineChains(piece);
-    const std::vector<bool> whole = wholeSlitEdges(piece, shape.outline, runs, params, index, result);
+    wholeOfPiece[index] = wholeSlitEdges(piece, shape.outline, runs, params, index, result);
+    const std::vector<bool>& whole = wholeOfPiece[index];
     for (OutlineChain& run : runs) {
       if (run.seam < 0) {
         ringChains.push_back(Chain{index, run.seam, std::move(run.edges)});
@@ -1111,6 +1113,22 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
       double length = 0;
       for (int edge : stretch.edges) length += (outline[(edge + 1) % count] - outline[edge]).norm();
       if (carrier >= 0 && length < params.minimumBareLength) continue;
+      // Next to the paper left whole (an uncut stretch of a slit, or its closed end) a short stretch needs
+      // no glue of its own: it is held at one end by the whole paper and at the other by the seam's glue.
+      if (carrier >= 0 && length < params.closedEndBareLength) {
+        const Piece& piece = pieces.pieces[stretch.piece];
+        const int before = (stretch.edges.front() + count - 1) % count, after = (stretch.edges.back() + 1) % count;
+        const std::vector<bool>& whole = wholeOfPiece[stretch.piece];
+        auto closedEndAt = [&](int first, int second) {  // edges first, second meet at a slit's closed end
+          return piece.outlineSeam[first] == seamId && piece.outlineSeam[second] == seamId &&
+                 (piece.positions3d[piece.outline[first]] - piece.positions3d[piece.outline[(second + 1) % count]]).norm() <=
+                     1e-9 * (1 + piece.positions3d[piece.outline[second]].norm());
+        };
+        if (whole[before] || whole[after] || closedEndAt(before, stretch.edges.front()) ||
+            closedEndAt(stretch.edges.back(), after)) {
+          continue;
+        }
+      }
       for (GlueStrip& strip : glueStripsAlong(outline, Chain{stretch.piece, seamId, stretch.edges}, params)) {
         result.glueStripEdgeCount += static_cast<int>(strip.edges.size());
         result.glueStrips.push_back(std::move(strip));

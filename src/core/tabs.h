@@ -46,6 +46,9 @@ struct TabParams {
   // A stretch of seam no tab covers gets a glue strip, unless it is shorter than this and its seam has tabs
   // elsewhere (the corners the slanted tab ends leave bare; the tabs beside them hold it).
   double minimumBareLength = 0.004;
+  // The same for a stretch next to the paper left whole (a slit's closed end or its uncut part, see
+  // WholeStretch): held at that end by the paper itself, like the short ends papercraft tools leave.
+  double closedEndBareLength = 0.010;
   double minimumGlueStripLength = 0.008;  // metres: a strip under a shorter seam is made this long (a glue patch)
   // Where a slit's two sides leave its closed end closer than this on the paper, the slit is not cut there
   // (see WholeStretch). 0 cuts every slit to its end.
