@@ -399,6 +399,15 @@ void frame(void* userData) {
                                      {"longest part", cost.longestPart}, {"longest part ms", cost.longestPartMs},
                                      {"show design ms", cost.showDesignMs},
                                      {"longest show design ms", cost.longestShowDesignMs}, {"drawn", cost.drawn}}}};
+  // Auto-sized windows settle over a few frames after a panel opens or closes: the app draws on until the
+  // column stops moving, or what it shows (and where a click lands) would be a layout ImGui has left.
+  std::string layout;
+  for (const auto& [name, panel] : trace.panels.items())
+    if (panel.contains("rect")) layout += name + panel["rect"].dump();
+  if (layout != state.lastLayout) {
+    state.lastLayout = std::move(layout);
+    state.framesToDraw = std::max(state.framesToDraw, 2);
+  }
   state.lastFrame = std::move(trace);
   handleMouse(state);
   pickPieces(state);

@@ -113,6 +113,7 @@ struct AppState {
   std::string uploaded;          // which surface the renderer holds ("input", "cut", ...), to upload on change
   Surface surface;
   PanelTrace lastFrame;
+  std::string lastLayout;        // the windows' rectangles in the last frame, to draw until they settle
   TouchGesture touch;
   TouchPointer touchPointer;
   bool fitPending = false;       // frame the design on the next frame, once the canvas size is known
