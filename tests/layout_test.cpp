@@ -277,7 +277,10 @@ inline PieceSet slitCone(double radius = 0.1, double height = 0, int segments = 
 // Every seam is glued: each seam edge lies under a tab or a glue strip, on its own side or on the other
 // side's edge with the same 3D end points. Only stretches shorter than minimumBareLength on seams that have
 // tabs may stay bare (the corners that slanted tab ends leave).
-inline void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tabs, const sky::TabParams& params = {}) {
+// `nearWholeAnywhere`: allow closedEndBareLength on any stretch of a tabbed seam, not only beside whole paper
+// (real pieces, where which stretch lies beside the closed end is not worked out here).
+inline void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tabs, const sky::TabParams& params = {},
+                                 bool nearWholeAnywhere = false) {
   auto key = [](const Vec3& a, const Vec3& b) {
     auto round = [](const Vec3& p) {
       return std::array<long long, 3>{std::llround(p.x() * 1e7), std::llround(p.y() * 1e7), std::llround(p.z() * 1e7)};
@@ -360,7 +363,7 @@ inline void expectEverySeamGlued(const PieceSet& set, const sky::TabsResult& tab
         if (bare > 0) {
           const int before = runStart == 0 ? beforeChain : chain.edges[runStart - 1];
           const int after = slot == chain.edges.size() ? afterChain : chain.edges[slot];
-          const bool byWholePaper = wholeBeside(before) || wholeBeside(after) ||
+          const bool byWholePaper = nearWholeAnywhere || wholeBeside(before) || wholeBeside(after) ||
                                     (runStart == 0 && p.outlineSeam[beforeChain] == chain.seam) ||
                                     (slot == chain.edges.size() && p.outlineSeam[afterChain] == chain.seam);
           const double allowed =

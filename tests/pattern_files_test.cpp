@@ -229,6 +229,10 @@ TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
   // Or left whole (a slit not cut, so nothing to glue): the seam is then no seam of the pattern's count.
   auto tabs = sky::glueTabs(set, sky::tabParamsOf(sky::LayoutParams{}));
   ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  // Edge by edge: under a tab or a strip, left whole, or bare for at most closedEndBareLength on a tabbed
+  // seam (a slit cut in several chains once left 14-35 mm stretches bare, whose partners the two-colouring
+  // had put on the same side).
+  expectEverySeamGlued(set, *tabs, sky::tabParamsOf(sky::LayoutParams{}), true);
   std::set<int> whole;
   for (const auto& stretch : tabs->wholeStretches) whole.insert(stretch.seam);
   std::set<int> cut(tabs->seamIds.begin(), tabs->seamIds.end());

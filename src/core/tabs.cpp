@@ -790,6 +790,18 @@ std::vector<std::vector<std::vector<int>>> seamSides(const PieceSet& pieces, con
   return parts;
 }
 
+// A piece's outline edge by its two 3D end points (rounded, in either order): the same on both sides of a seam.
+using EdgeKey3 = std::pair<std::array<long long, 3>, std::array<long long, 3>>;
+EdgeKey3 edgeKey3(const Piece& piece, int edge) {
+  auto key = [](const Vec3& point) {
+    return std::array<long long, 3>{std::llround(point.x() * 1e7), std::llround(point.y() * 1e7), std::llround(point.z() * 1e7)};
+  };
+  const int count = static_cast<int>(piece.outline.size());
+  auto a = key(piece.positions3d[piece.outline[edge]]), b = key(piece.positions3d[piece.outline[(edge + 1) % count]]);
+  if (b < a) std::swap(a, b);
+  return {a, b};
+}
+
 // Where a slit's two sides leave their closed end (the point where the paper is still whole) they lie within
 // a hair of each other on the paper: the two copies of each 3D point there are closer than wholeSlitOpening.
 // Those edges, from the closed end to the first point that opens wider, are not cut at all: no scissors
@@ -1099,6 +1111,33 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
           ++result.seamTabCount;
         }
       }
+      // A slit cut in three or more chains can pair two chains that the two-colouring put on the same side
+      // (an odd cycle of partners): their edges have no partner on the side that was glued. Each such pair
+      // of edges is glued from one of them, as a bare stretch of its own.
+      auto has3d = [&](int piece) { return pieces.pieces[piece].positions3d.size() == pieces.pieces[piece].positions2d.size(); };
+      if (bestSide >= 0 && std::all_of(chains.begin(), chains.end(), [&](const Chain& chain) { return has3d(chain.piece); })) {
+        std::set<EdgeKey3> onGluedSide, orphanDone;
+        for (int chainIndex : sides[bestSide]) {
+          for (int edge : chains[chainIndex].edges) onGluedSide.insert(edgeKey3(pieces.pieces[chains[chainIndex].piece], edge));
+        }
+        for (int chainIndex : sides[1 - bestSide]) {
+          const Chain& chain = chains[chainIndex];
+          const int count = static_cast<int>(geometry[chain.piece].outline.size());
+          bool open = false;
+          for (int edge : chain.edges) {
+            const EdgeKey3 key = edgeKey3(pieces.pieces[chain.piece], edge);
+            if (onGluedSide.count(key) || !orphanDone.insert(key).second) {
+              open = false;
+              continue;
+            }
+            const bool continues = open && !bare.empty() && bare.back().edges.back() == (edge + count - 1) % count;
+            if (!continues) bare.push_back({chain.piece, chainIndex, {}});
+            bare.back().edges.push_back(edge);
+            ++result.droppedEdgeCount;
+            open = true;
+          }
+        }
+      }
     }
     int carrier = -1;
     for (const auto& [piece, area] : areaOnPiece) {
@@ -1120,7 +1159,7 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
         const int before = (stretch.edges.front() + count - 1) % count, after = (stretch.edges.back() + 1) % count;
         const std::vector<bool>& whole = wholeOfPiece[stretch.piece];
         auto closedEndAt = [&](int first, int second) {  // edges first, second meet at a slit's closed end
-          return piece.outlineSeam[first] == seamId && piece.outlineSeam[second] == seamId &&
+          return piece.positions3d.size() == piece.positions2d.size() && piece.outlineSeam[first] == seamId && piece.outlineSeam[second] == seamId &&
                  (piece.positions3d[piece.outline[first]] - piece.positions3d[piece.outline[(second + 1) % count]]).norm() <=
                      1e-9 * (1 + piece.positions3d[piece.outline[second]].norm());
         };
