@@ -779,6 +779,24 @@ void drawFlatViews(AppState& state, PanelTrace& trace) {
   ImGui::End();
 }
 
+namespace {
+
+// What the status line suggests next, from the open panel: the panels in their order, then the PDF.
+const char* nextStep(PanelId panel) {
+  switch (panel) {
+    case PanelId::Model: return "open Cut to see where the model is cut open for the ring.";
+    case PanelId::Cut: return "open Shape to see the surface smoothed for paper.";
+    case PanelId::Shape: return "open Pieces to see the paper pieces.";
+    case PanelId::Pieces: return "open Flight to see whether it flies and at what size.";
+    case PanelId::Flight: return "open Pattern to see the sheets to cut.";
+    case PanelId::Pattern: return "open Export and press PDF for the pages to print.";
+    case PanelId::Export: break;
+  }
+  return "press PDF for the pages to print (at 100%), or open another model.";
+}
+
+}  // namespace
+
 void drawStatusLine(AppState& state, PanelRequests& requests, PanelTrace& trace) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   // Along the bottom, leaving the page's "Open model..." button its corner (web/style.css); as tall as its
@@ -816,9 +834,12 @@ void drawStatusLine(AppState& state, PanelRequests& requests, PanelTrace& trace)
     } else if (state.design) {
       const json& physics = state.design->report.value("physics", json::object());
       const json& pattern = state.design->report.value("pattern", json::object());
+      const int sheets = pattern.value("sheets", 0), pages = pattern.value("pages", 0);
+      const bool tiled = pattern.value("print_mode", std::string()) == "tiled";
       line = shown + ": " + physics.value("verdict", std::string("designed")) + ". " +
-             std::to_string(state.design->scene.pieces.size()) + " pieces on " + std::to_string(pattern.value("sheets", 0)) +
-             " sheets. Next: download the PDF in Export, or open another model.";
+             std::to_string(state.design->scene.pieces.size()) + " pieces on " + std::to_string(sheets) + " sheets" +
+             (tiled ? " (a template of " + std::to_string(pages) + " printed pages)" : "") + ". Next: " +
+             nextStep(state.activePanel);
       if (!physics.value("flies", true)) line = shown + ": " + physics.value("verdict", std::string()) + ".";
     } else {
       line = "Starting ...";
