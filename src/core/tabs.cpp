@@ -1039,7 +1039,10 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
     if (seam.pieceA >= 0) preferredPiece[seam.id] = seam.pieceA;
   }
 
-  for (const auto& [seamId, chains] : chainsOfSeam) {
+  for (const auto& seamEntry : chainsOfSeam) {
+    // Named copies, not structured bindings: C++17 lambdas cannot capture those (clang refuses).
+    const int seamId = seamEntry.first;
+    const auto& chains = seamEntry.second;
     result.seamIds.push_back(seamId);
     std::map<int, double> areaOnPiece;
     struct BareStretch {
