@@ -272,12 +272,12 @@ std::string guessUp(const Mesh& mesh, const std::string& format, bool closed, co
   const bool shapeDecides = best && bestScore > 0 && (best->name == convention || conventionScore < 0.9 * bestScore);
   if (!shapeDecides) {
     warnings.push_back("up axis guessed as " + convention + ": the usual one for ." + format +
-                       " files (the shape does not stand clearly on one side); choose another with --up if it "
+                       " files (the shape does not stand clearly on one side); choose another up axis (Up in the Model panel, --up on the command line) if it "
                        "lies on its side");
     return convention;
   }
   warnings.push_back(std::string("up axis guessed as ") + best->name +
-                     " from how the model stands (the file does not say); choose another with --up if that is wrong");
+                     " from how the model stands (the file does not say); choose another up axis (Up in the Model panel, --up on the command line) if that is wrong");
   return best->name;
 }
 

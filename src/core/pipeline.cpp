@@ -158,7 +158,7 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
       design->upAxis = axes[i];
       if (i > 0)
         axisNote = ("no cut works with the guessed up axis " + axes.front() + ", so the model stands on " +
-                                   axes[i] + " (choose another with --up)");
+                                   axes[i] + " (choose another up axis: Up in the Model panel, --up on the command line)");
       break;
     }
     if (!firstError) firstError = error;
