@@ -111,6 +111,19 @@ TEST(Cut, SphereOpeningHasTheAnalyticRadius) {
   }
 }
 
+// A cut near the top keeps a cap far wider than it is tall: no lantern, a clear error (a cap at 90% is fine).
+TEST(Cut, FlatSliverAboveTheCutIsAClearError) {
+  sky::Mesh sphere = icosphere(0.5, 4);
+  sky::CutParams params;
+  params.heightFraction = 0.9;  // cap 0.1 tall, 0.6 wide
+  EXPECT_TRUE(sky::cutOpen(sphere, params).ok());
+  params.heightFraction = 0.98;  // cap 0.02 tall, 0.28 wide: 14 to 1
+  auto cut = sky::cutOpen(sphere, params);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.error().message.find("flat sliver"), std::string::npos) << cut.error().message;
+  EXPECT_NE(cut.error().message.find("try a lower cut"), std::string::npos) << cut.error().message;
+}
+
 TEST(Cut, PlaneAlongEdgesCutsCleanly) {
   // A tower of four cubes, height 1: the plane z = 0.5 runs through vertices and along edges.
   sky::Mesh tower = voxels({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}, 0.25);

@@ -60,6 +60,9 @@ const std::map<std::string, std::string>& expectedOutcomes() {
       // sheets) and 8.3 m (70 pieces on 45 sheets, 2 s natively) took over 30 s each in the fuzz build.
       {"pipeline-tetrahedron-optimal-1.6m-timeout.off", ""},
       {"pipeline-flat-octahedron-optimal-8m-timeout.obj", ""},
+      // A mutated, decimated bunny whose cut keeps a 1 mm spike that the ring then spread 18 times wider
+      // than tall: 120 pieces in 12 s before; now the flat shape is refused at once.
+      {"pipeline-bunny-spike-spread-flat-timeout.obj", "is a flat sliver"},
   };
   return outcomes;
 }

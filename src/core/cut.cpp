@@ -9,6 +9,9 @@
 #include <sstream>
 
 namespace sky {
+
+// The widest a part above the cut may be for its height (width : height) and still make a lantern.
+constexpr double kFlattestPart = 10;
 namespace {
 
 struct UnionFind {
@@ -607,6 +610,20 @@ Result<CutResult> cutOpen(const Mesh& lanternFrame, const CutParams& params) {
     return cannotBuild("the cut at " + percent(fraction) +
                        " leaves an opening that is not a simple loop; try a slightly different height");
   measureOpening(result);
+  // A lantern needs height: a part far wider than it is tall (the plane kept only a cap, or a stray shell of
+  // the model) would be a flat disc of paper metres across at any flyable height.
+  {
+    double height = 0;
+    for (const Vec3& p : result.surface.positions)
+      height = std::max(height, result.planeNormal.dot(p) - result.planeOffset);
+    if (result.lanternRadius > 0 && 2 * result.lanternRadius > kFlattestPart * height) {
+      std::ostringstream out;
+      out << "the part above the cut at " << percent(fraction) << " is a flat sliver, "
+          << std::lround(2 * result.lanternRadius / std::max(height, 1e-300)) << " times as wide as it is tall: "
+          << "no lantern can be made of it; try a lower cut or another up axis";
+      return cannotBuild(out.str());
+    }
+  }
   return result;
 }
 

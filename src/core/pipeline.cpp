@@ -12,6 +12,9 @@
 #include "core/units.h"
 
 namespace sky {
+
+// The widest an optimized shape may be for its height (width : height) and still make a lantern.
+constexpr double kFlattestShape = 10;
 namespace {
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -178,7 +181,16 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
     return *error;
   design->fairing = *fairing_.value;
   if (auto error = stage("physics", 0.02, toJson(params.materials).dump() + all["height"].dump(), flight_,
-                         [&]() {
+                         [&]() -> Result<Flight> {
+                           // A lantern needs height: a shape far wider than tall (the cut kept a stray shell,
+                           // the ring then spread it out) would be a disc of paper metres across.
+                           const BoundingBox box = boundingBox(fairing_.value->surface);
+                           const double width = std::max(box.extent().x(), box.extent().y()), tall = box.extent().z();
+                           if (!(tall > 0) || width > kFlattestShape * tall)
+                             return cannotBuild("the shape above the cut is a flat sliver, " +
+                                                std::to_string(std::lround(width / std::max(tall, 1e-300))) +
+                                                " times as wide as it is tall: no lantern can be made of it; try a lower "
+                                                "cut, another up axis, or check the model for stray parts");
                            FlightParams flightParams;
                            flightParams.materials = params.materials;
                            if (params.heightMm) flightParams.fixedHeight = *params.heightMm / 1000.0;
