@@ -958,17 +958,21 @@ struct PieceBuilder {
       if (found == triangleOfEdge.end()) return Rim();
       const int t = work.triangles[found->second];
       const int u = assembled.developableVertex[x], v = assembled.developableVertex[y];
-      int linkId = -1;
-      for (int l : graph.linksOfTriangle[t]) {
-        const Graph::Link& link = graph.links[l];
-        if (link.kind != 2 && ((link.u == u && link.v == v) || (link.u == v && link.v == u))) linkId = l;
-      }
       rim.point.push_back(assembled.positions2d[x]);
       rim.vertex.push_back(u);
-      rim.link.push_back(linkId);
+      rim.link.push_back(joinableLink(t, u, v));
       rim.triangle.push_back(t);
     }
     return rim;
+  }
+
+  // The link across triangle t's edge (u, v) that may be joined, or −1 (a border, or a link never joined).
+  int joinableLink(int t, int u, int v) const {
+    for (int l : graph.linksOfTriangle[t]) {
+      const Graph::Link& link = graph.links[l];
+      if (link.kind != 2 && ((link.u == u && link.v == v) || (link.u == v && link.v == u))) return l;
+    }
+    return -1;
   }
 
   // Records where each link side lies on `rim` (for finding the partner edge of a join in constant time).
@@ -1644,15 +1648,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
               single.hull.assign(single.corners[0].begin(), single.corners[0].end());
               for (int k = 0; k < 3; ++k) {
                 const int u = triangles[t][k], v = triangles[t][(k + 1) % 3];
-                int edgeLink = -1;
-                for (int m : graph.linksOfTriangle[t]) {
-                  const Graph::Link& candidate = graph.links[m];
-                  if (candidate.kind != 2 && ((candidate.u == u && candidate.v == v) || (candidate.u == v && candidate.v == u)))
-                    edgeLink = m;
-                }
                 single.rim.point.push_back(single.corners[0][k]);
                 single.rim.vertex.push_back(u);
-                single.rim.link.push_back(edgeLink);
+                single.rim.link.push_back(builder.joinableLink(t, u, v));
                 single.rim.triangle.push_back(t);
               }
               if (std::none_of(journal.begin(), journal.end(), [&](const Saved& s) { return s.work == target; })) {
