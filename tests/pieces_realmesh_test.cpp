@@ -137,11 +137,17 @@ TEST(PiecesRealMesh, FandiskFeaturesLieOnSeams) {
   EXPECT_LE(result.hausdorff, params.tolerance * 1.05);
 }
 
+// spot.obj above its legs, 0.6 m tall (empty when the file reads as too small).
+Lantern spotAboveItsLegs() {
+  Mesh mesh = readObj(skytest::testdataPath("good/odedstein-meshes/spot.obj"));
+  if (mesh.triangleCount() <= 20000) return {};
+  return makeLantern(mesh, 'y', 0.25, 0.6);
+}
+
 TEST(PiecesRealMesh, SpotCowAboveItsLegs) {
   SKY_REQUIRE_TESTDATA();
-  Mesh mesh = readObj(skytest::testdataPath("good/odedstein-meshes/spot.obj"));
-  ASSERT_GT(mesh.triangleCount(), 20000);
-  Lantern lantern = makeLantern(mesh, 'y', 0.25, 0.6);
+  Lantern lantern = spotAboveItsLegs();
+  ASSERT_GT(lantern.surface.triangleCount(), 0);
   sky::StripParams params;
   auto result = run(lantern, {}, params, "spot");
   expectValidPieces(result, params);
@@ -153,9 +159,8 @@ TEST(PiecesRealMesh, SpotCowAboveItsLegs) {
 // tolerance.
 TEST(PiecesRealMesh, SmallScrapsDissolveIntoTheirNeighbours) {
   SKY_REQUIRE_TESTDATA();
-  Mesh mesh = readObj(skytest::testdataPath("good/odedstein-meshes/spot.obj"));
-  ASSERT_GT(mesh.triangleCount(), 20000);
-  Lantern lantern = makeLantern(mesh, 'y', 0.25, 0.6);
+  Lantern lantern = spotAboveItsLegs();
+  ASSERT_GT(lantern.surface.triangleCount(), 0);
   sky::StripParams keepScraps;
   keepScraps.smallPieceArea = 0;
   auto undissolved = sky::developablePieces(lantern.surface, lantern.opening, {}, keepScraps);
