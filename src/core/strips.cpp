@@ -784,6 +784,18 @@ struct Assembled {
   std::vector<int> joinedLinks;
 };
 
+// How close two triangles' copies of their shared corners must land to be joined: within `tolerance` (relative
+// to the work's extent) and within 1e-11 of the shortest edge that would share the joined vertices, so the
+// isometry stays within 1e-9 on every edge. assemble() and the rim splice decide joins by this one rule.
+double joinLimit(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles, int first, int second,
+                 double tolerance) {
+  double shortest = std::numeric_limits<double>::infinity();
+  for (int tri : {first, second})
+    for (int k = 0; k < 3; ++k)
+      shortest = std::min(shortest, (positions[triangles[tri][k]] - positions[triangles[tri][(k + 1) % 3]]).norm());
+  return std::min(tolerance, 1e-11 * shortest);
+}
+
 // Joins the corners of a work across every link (of kind 0 or 1, not forced cut) whose two sides landed in
 // the same place, then lists the piece's vertices, triangles and boundary.
 Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>& positions,
@@ -817,13 +829,8 @@ Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>
       };
       int ku = cornerIndex(t, link.u), kv = cornerIndex(t, link.v);
       int ou = cornerIndex(other, link.u), ov = cornerIndex(other, link.v);
-      // Two sides join only when they landed on each other to rounding, relative to the shortest edge
-      // that would share the joined vertices (so the isometry stays within 1e-9 on every edge).
-      double shortest = std::numeric_limits<double>::infinity();
-      for (int tri : {t, other})
-        for (int k = 0; k < 3; ++k)
-          shortest = std::min(shortest, (positions[triangles[tri][k]] - positions[triangles[tri][(k + 1) % 3]]).norm());
-      double limit = std::min(tolerance, 1e-11 * shortest);
+      // Two sides join only when they landed on each other to rounding (joinLimit).
+      const double limit = joinLimit(positions, triangles, t, other, tolerance);
       if ((work.corners[local][ku] - work.corners[otherLocal][ou]).norm() > limit) continue;
       if ((work.corners[local][kv] - work.corners[otherLocal][ov]).norm() > limit) continue;
       corners.unite(3 * local + ku, 3 * otherLocal + ou);
@@ -984,16 +991,17 @@ struct PieceBuilder {
     }
   }
 
-  // Whether works A and B, B moved into A's frame by p ↦ offset + rotation (p − origin) with the hinge's two
-  // corners landed on A's (`hingeU`, `hingeV`: the hinge link's u and v in A's frame), join into one simple
+  // Whether works A and B, B moved into A's frame by p ↦ hingeU + rotation (p − origin) (`origin`: the hinge's
+  // u corner in B) with the hinge's two corners landed on A's (`hingeU`, `hingeV`: the hinge link's u and v in
+  // A's frame), join into one simple
   // disc — the same decision as assembling the union and checking it (acceptable()), in time proportional to
   // the two rims: A and B are simple discs already, so the union is one exactly when the edges that join (those
   // between A and B whose ends landed on each other, as in assemble()) form one run along each rim, and it
   // overlaps itself exactly when an edge of A's rest crosses one of B's, which can only happen where their
   // boxes meet. The union's sheet fit is the caller's hull test. Returns 0 (no), 1 (yes, `joinedRim` set) or
   // −1 (an unusual configuration: the caller assembles the union instead).
-  int spliceRims(const Work& A, const Work& B, int hinge, const Vec2& origin, const Vec2& offset,
-                 const Eigen::Rotation2Dd& rotation, const Vec2& hingeU, const Vec2& hingeV,
+  int spliceRims(const Work& A, const Work& B, int hinge, const Vec2& origin, const Eigen::Rotation2Dd& rotation,
+                 const Vec2& hingeU, const Vec2& hingeV,
                  const std::vector<int>& workOf, int wa, Rim* joinedRim) const {
     const Rim& a = A.rim;
     const Rim& b = B.rim;
@@ -1004,7 +1012,7 @@ struct PieceBuilder {
     std::vector<Vec2> moved(nB);
     Eigen::AlignedBox2d boxA, boxB;
     for (const Vec2& p : a.point) boxA.extend(p);
-    for (int i = 0; i < nB; ++i) moved[i] = offset + rotation * (b.point[i] - origin);
+    for (int i = 0; i < nB; ++i) moved[i] = hingeU + rotation * (b.point[i] - origin);
     for (int i = 0; i < nB; ++i) {
       const int l = b.link[i];
       if (l != hinge) continue;
@@ -1029,16 +1037,12 @@ struct PieceBuilder {
       if (j < 0 || j >= nA || a.link[j] != l || a.triangle[j] != other) return -1;
       const int i1 = (i + 1) % nB, j1 = (j + 1) % nA;
       if (a.vertex[j] != b.vertex[i1] || a.vertex[j1] != b.vertex[i]) return -1;  // not opposite: unusual
-      double shortest = std::numeric_limits<double>::infinity();
-      for (int tri : {b.triangle[i], other})
-        for (int k = 0; k < 3; ++k)
-          shortest = std::min(shortest, (positions[triangles[tri][k]] - positions[triangles[tri][(k + 1) % 3]]).norm());
-      const double limit = std::min(tolerance, 1e-11 * shortest);
+      const double limit = joinLimit(positions, triangles, b.triangle[i], other, tolerance);
       // B's corner moved into A's frame (the hinge triangle's two hinge corners landed on A's).
       auto movedCorner = [&](int triangle, int vertex) -> Vec2 {
         if (triangle == hingeB && vertex == hingeLink.u) return hingeU;
         if (triangle == hingeB && vertex == hingeLink.v) return hingeV;
-        return offset + rotation * (cornerOf(B, triangle, vertex) - origin);
+        return hingeU + rotation * (cornerOf(B, triangle, vertex) - origin);
       };
       if ((cornerOf(A, other, a.vertex[j]) - movedCorner(b.triangle[i], a.vertex[j])).norm() > limit ||
           (cornerOf(A, other, a.vertex[j1]) - movedCorner(b.triangle[i], a.vertex[j1])).norm() > limit)
@@ -1471,7 +1475,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         if (!fitOnSheet(both, sheet, nullptr)) return false;
       }
       Rim joinedRim;
-      const int spliced = builder.spliceRims(A, B, hinge, bu, au, rotation, au, av, workOf, wa, &joinedRim);
+      const int spliced = builder.spliceRims(A, B, hinge, bu, rotation, au, av, workOf, wa, &joinedRim);
       if (spliced == 0) return false;
       // B moved into A's frame, its hinge corners landed exactly on A's so the agreement test joins them.
       auto appendMovedB = [&](Work& into) {
