@@ -608,13 +608,76 @@ TEST(Tabs, ASlitWhoseSidesTouchIsLeftWhole) {
   EXPECT_EQ(tabs->glueStrips.size(), 1u);
 }
 
+TEST(Tabs, ANarrowWedgeIsFilledByAFlapOfItsOwnPaper) {
+  // A cone 8 mm high cut along a ruling leaves a wedge 2 mm wide at the rim: too wide to leave whole, too
+  // narrow for a tab beside it. The wedge's paper stays on one side as a flap, cut along the other side only:
+  // a triangle from the apex to the rim that stops the kerf short of the other side. No glue strip.
+  const PieceSet set = slitCone(0.1, 0.008);
+  sky::TabParams params;
+  auto tabs = sky::glueTabs(set, params);
+  ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  expectTabsClear(set, *tabs);
+  expectEverySeamGlued(set, *tabs, params);
+  ASSERT_EQ(tabs->seamIds, std::vector<int>{1});
+  EXPECT_EQ(tabs->tabPieceOfSeam[0], 0);
+  EXPECT_TRUE(tabs->glueStrips.empty());
+  EXPECT_TRUE(tabs->wholeStretches.empty());
+  const Piece& cone = set.pieces[0];
+  const int count = static_cast<int>(cone.outline.size());
+  std::vector<const sky::Tab*> flaps;
+  for (const auto& tab : tabs->tabsOfPiece[0]) {
+    if (tab.seam == 1) flaps.push_back(&tab);
+  }
+  ASSERT_EQ(flaps.size(), 1u);
+  const sky::Tab& flap = *flaps.front();
+  EXPECT_TRUE(flap.wedgeFill);
+  ASSERT_EQ(flap.edges.size(), 1u);
+  // The two sides of the cut: the flap's fold is one of them, the other is its partner.
+  int other = -1;
+  for (int edge = 0; edge < count; ++edge) {
+    if (cone.outlineSeam[edge] == 1 && edge != flap.edges[0]) other = edge;
+  }
+  ASSERT_GE(other, 0);
+  const Vec2 apex = cone.positions2d[cone.positions3d.size() - 1];
+  const Vec2 foldRim = cone.positions2d[cone.outline[flap.edges[0]]] == apex ? cone.positions2d[cone.outline[(flap.edges[0] + 1) % count]]
+                                                                              : cone.positions2d[cone.outline[flap.edges[0]]];
+  const Vec2 otherA = cone.positions2d[cone.outline[other]], otherB = cone.positions2d[cone.outline[(other + 1) % count]];
+  const Vec2 otherRim = otherA == apex ? otherB : otherA;
+  const double opening = (otherRim - foldRim).norm();
+  EXPECT_NEAR(opening, 0.002, 0.0002);
+  // Every point of the flap lies in the wedge (the triangle apex, fold rim, other rim) and keeps the kerf
+  // off the other side, to within Clipper's rounding (0.1 µm).
+  const sky::Polygon2 wedge = {apex, foldRim, otherRim};
+  for (const Vec2& point : flap.polygon) {
+    EXPECT_GE(distanceToPolyline({otherA, otherB}, point), params.wedgeKerf - 1e-6);
+    const double cross1 = (foldRim - apex).x() * (point - apex).y() - (foldRim - apex).y() * (point - apex).x();
+    const double cross2 = (otherRim - apex).x() * (point - apex).y() - (otherRim - apex).y() * (point - apex).x();
+    EXPECT_LE(cross1 * cross2, 1e-12) << "a flap point outside the wedge";
+  }
+  // Its area: the wedge less the kerf along the other side (≈ 100 mm² − 20 mm²; the round ends of the kerf
+  // and the slanted end at the rim take a little more).
+  const double slant = std::hypot(0.1, 0.008);
+  const double expected = 0.5 * slant * opening - params.wedgeKerf * slant;
+  EXPECT_NEAR(sky::signedArea(flap.polygon), expected, 0.1 * expected);
+  // The fold runs along the side it hangs on, from near the apex (where the wedge is narrower than the
+  // kerf, the flap has no paper) to the rim.
+  double foldLength = 0;
+  for (std::size_t k = 1; k < flap.fold.size(); ++k) foldLength += (flap.fold[k] - flap.fold[k - 1]).norm();
+  EXPECT_GT(foldLength, 0.8 * slant);
+  // Without flaps (a kerf of 0) the same wedge gets a glue strip, as before flaps.
+  params.wedgeKerf = 0;
+  auto without = sky::glueTabs(set, params);
+  ASSERT_TRUE(without.ok());
+  EXPECT_EQ(without->glueStrips.size(), 1u);
+}
+
 TEST(Tabs, ASlitGetsAGlueStripInsteadOfATab) {
-  // A cone 8 mm high cut along a ruling leaves a wedge 2 mm wide at the rim: no room for a tab, and too wide
-  // to leave the paper whole, so the cut gets a glue strip. So does a flat disk when nothing is left whole.
-  for (const double height : {0.0, 0.008}) {
+  // A flat disk cut along a radius, when nothing is left whole: the cut's two sides lie on each other, no tab
+  // and no flap fits between them, so the cut gets a glue strip.
+  for (const double height : {0.0}) {
     const PieceSet set = slitCone(0.1, height);
     sky::TabParams params;
-    if (height == 0) params.wholeSlitOpening = 0;
+    params.wholeSlitOpening = 0;
     auto tabs = sky::glueTabs(set, params);
     ASSERT_TRUE(tabs.ok()) << tabs.error().message;
     expectTabsClear(set, *tabs);
@@ -986,10 +1049,17 @@ TEST(Layout, CylinderLanternOnOneSheet) {
 }
 
 TEST(Layout, GlueStripsArePackedLabelledAndClear) {
-  const PieceSet set = slitCone(0.1, 0.008);
+  // A disk cut along a radius, cut all along (nothing left whole): its sides touch, so it needs a glue strip.
+  const PieceSet set = slitCone(0.1, 0);
   sky::LayoutParams params;
   params.modelName = "slit cone";
-  auto pattern = sky::layoutPattern(set, params);
+  sky::TabParams tabParams = sky::tabParamsOf(params);
+  tabParams.wholeSlitOpening = 0;
+  auto tabs = sky::glueTabs(set, tabParams);
+  ASSERT_TRUE(tabs.ok()) << tabs.error().message;
+  auto sheets = sky::layoutSheets(set, *tabs, params);
+  ASSERT_TRUE(sheets.ok()) << sheets.error().message;
+  auto pattern = sky::paginatePattern(*sheets, params);
   ASSERT_TRUE(pattern.ok()) << pattern.error().message;
   expectPatternSound(*pattern);
   ASSERT_EQ(pattern->glueStrips.size(), 1u);
@@ -1012,7 +1082,7 @@ TEST(Layout, GlueStripsArePackedLabelledAndClear) {
   // On the sheet it keeps its shape: the centre as long as the seam in 3D, the strip the tab width either side.
   double centreLength = 0;
   for (std::size_t i = 1; i < strip.centre.size(); ++i) centreLength += (strip.centre[i] - strip.centre[i - 1]).norm();
-  EXPECT_NEAR(centreLength, std::hypot(0.1, 0.008), 1e-9);
+  EXPECT_NEAR(centreLength, 0.1, 1e-9);
   EXPECT_NEAR(std::abs(sky::signedArea(strip.polygon)), 2 * params.tabWidth * centreLength, 1e-8);
   // Labelled with its seam number and what it is, both on the strip.
   ASSERT_EQ(strip.labels.size(), 2u);

@@ -29,7 +29,8 @@ struct Written {
   int svgCount = 0;
 };
 
-Written writeAll(const PieceSet& set, const sky::LayoutParams& params, const std::string& name) {
+// `wholeSlitOpening`: the tabs' (negative: as layoutPattern makes them).
+Written writeAll(const PieceSet& set, const sky::LayoutParams& params, const std::string& name, double wholeSlitOpening = -1) {
   Written written;
   const char* keep = std::getenv("SKY_KEEP_PATTERN_FILES");
   if (keep && *keep) {
@@ -39,7 +40,15 @@ Written writeAll(const PieceSet& set, const sky::LayoutParams& params, const std
     char pattern[] = "/tmp/skylantern-files-XXXXXX";
     written.directory = mkdtemp(pattern) ? pattern : "";
   }
-  auto laid = sky::layoutPattern(set, params);
+  sky::TabParams tabParams = sky::tabParamsOf(params);
+  if (wholeSlitOpening >= 0) tabParams.wholeSlitOpening = wholeSlitOpening;
+  auto tabs = sky::glueTabs(set, tabParams);
+  EXPECT_TRUE(tabs.ok()) << (tabs.ok() ? "" : tabs.error().message);
+  if (!tabs.ok()) return written;
+  auto sheets = sky::layoutSheets(set, *tabs, params);
+  EXPECT_TRUE(sheets.ok()) << (sheets.ok() ? "" : sheets.error().message);
+  if (!sheets.ok()) return written;
+  auto laid = sky::paginatePattern(*sheets, params);
   EXPECT_TRUE(laid.ok()) << (laid.ok() ? "" : laid.error().message);
   if (!laid.ok() || written.directory.empty()) return written;
   written.json = sky::patternJson(*laid);
@@ -169,8 +178,9 @@ std::string fileText(const std::string& path) {
 TEST(PatternFiles, GlueStripOfASlitInEveryFile) {
   sky::LayoutParams params;
   params.modelName = "slit cone";
-  const PieceSet set = slitCone(0.1, 0.008);  // a wedge 2 mm wide at the rim: cut, and too narrow for a tab
-  const Written written = writeAll(set, params, "slit-cone");
+  // A disk cut along a radius all along (nothing left whole): its sides touch, no tab or flap fits between them.
+  const PieceSet set = slitCone(0.1, 0);
+  const Written written = writeAll(set, params, "slit-cone", 0);
   expectFilesAgree(written, set);
   // pattern.json: a tab of A1 flagged as a glue strip, with its own sheet and centre line, 16 mm wide.
   const auto& tabs = written.json["pieces"][0]["tabs"];
@@ -187,7 +197,7 @@ TEST(PatternFiles, GlueStripOfASlitInEveryFile) {
     const auto& a = tab["centre"][0];
     const auto& b = tab["centre"][1];
     const double length = std::hypot(a[0].get<double>() - b[0].get<double>(), a[1].get<double>() - b[1].get<double>());
-    EXPECT_NEAR(length, std::hypot(100.0, 8.0), 0.01);
+    EXPECT_NEAR(length, 100.0, 0.01);
     EXPECT_NEAR(std::abs(sky::signedArea(polygon)), 16 * length, 0.5);  // mm²
   }
   EXPECT_EQ(strips, 1);
@@ -266,8 +276,8 @@ TEST(PatternFiles, GlueStripPrintedDirectOnA4) {
   params.modelName = "slit cone";
   params.sheetWidth = params.pageWidth = 0.210;
   params.sheetHeight = params.pageHeight = 0.297;
-  const PieceSet set = slitCone(0.07, 0.007);  // 2.2 mm wide at the rim
-  const Written written = writeAll(set, params, "slit-cone-a4");
+  const PieceSet set = slitCone(0.07, 0);  // a disk cut along a radius, all along
+  const Written written = writeAll(set, params, "slit-cone-a4", 0);
   expectFilesAgree(written, set);
   EXPECT_EQ(written.json["print"]["mode"], "direct");
   int strips = 0;
@@ -277,5 +287,32 @@ TEST(PatternFiles, GlueStripPrintedDirectOnA4) {
     std::system(("pdftotext " + written.directory + "/pattern.pdf " + written.directory + "/pattern.txt").c_str());
     EXPECT_NE(fileText(written.directory + "/pattern.txt").find("glue strip"), std::string::npos);
   }
+  removeUnlessKept(written);
+}
+
+TEST(PatternFiles, WedgeFlapOfASlitInEveryFile) {
+  // A cone 8 mm high cut along a ruling opens 2 mm at the rim: the wedge is a flap of the piece's own paper,
+  // listed in pattern.json as a tab flagged wedge_fill, cut along the other side only; no glue strip.
+  sky::LayoutParams params;
+  params.modelName = "wedge cone";
+  const PieceSet set = slitCone(0.1, 0.008);
+  const Written written = writeAll(set, params, "wedge-cone");
+  expectFilesAgree(written, set);
+  int flaps = 0, strips = 0;
+  for (const auto& tab : written.json["pieces"][0]["tabs"]) {
+    strips += tab.value("glue_strip", false) ? 1 : 0;
+    if (!tab.value("wedge_fill", false)) continue;
+    ++flaps;
+    EXPECT_EQ(tab["seam"], 1);
+    sky::Polygon2 polygon;
+    for (const auto& point : tab["polygon"]) polygon.emplace_back(point[0].get<double>(), point[1].get<double>());
+    // mm²: the 2 mm wedge along 100 mm, less the 0.2 mm kerf (see Tabs.ANarrowWedgeIsFilledByAFlapOfItsOwnPaper).
+    EXPECT_NEAR(std::abs(sky::signedArea(polygon)), 80, 8);
+  }
+  EXPECT_EQ(flaps, 1);
+  EXPECT_EQ(strips, 0);
+  // The cut line goes round the piece and the flap: one loop in the SVG's cut layer per piece.
+  const std::string svg = fileText(written.directory + "/sheet-1.svg");
+  EXPECT_EQ(svg.find(">glue strip</text>"), std::string::npos);
   removeUnlessKept(written);
 }

@@ -163,13 +163,31 @@ bool labelsCollide(const Label& first, const Label& second);
 // that stays clear of the labels already on the piece (on a narrow strip the numbers of its two long sides
 // and its id otherwise print over each other). A place is worked out (shrunk to fit a narrow piece) only
 // when the ones before it collide: most chains take the first. `toSheet` maps a piece-frame label.
-// A chain left whole all along (a slit not cut) gets no number: there is nothing to match.
+// Only a cut stretch gets a number (see below): a slit left whole has no edge to match.
 template <class ToSheet>
 void addSeamLabels(const Piece& piece, const Polygon2& outline, const std::set<int>& wholeEdges, const ToSheet& toSheet,
                    std::vector<Label>& labels) {
   const int count = static_cast<int>(outline.size());
-  for (const OutlineChain& chain : seamChains(piece)) {
-    if (std::all_of(chain.edges.begin(), chain.edges.end(), [&](int edge) { return wholeEdges.count(edge) > 0; })) continue;
+  for (OutlineChain chain : seamChains(piece)) {
+    // The number goes beside the chain's longest stretch that is cut: where a slit is left whole there is
+    // no edge to match (a chain left whole all along gets none).
+    std::vector<int> longest, current;
+    double longestLength = 0, currentLength = 0;
+    for (std::size_t slot = 0; slot <= chain.edges.size(); ++slot) {
+      if (slot < chain.edges.size() && !wholeEdges.count(chain.edges[slot])) {
+        current.push_back(chain.edges[slot]);
+        currentLength += (outline[(chain.edges[slot] + 1) % count] - outline[chain.edges[slot]]).norm();
+        continue;
+      }
+      if (!current.empty() && currentLength > longestLength) {
+        longest = current;
+        longestLength = currentLength;
+      }
+      current.clear();
+      currentLength = 0;
+    }
+    if (longest.empty()) continue;
+    chain.edges = longest;
     double total = 0;
     for (int edge : chain.edges) total += (outline[(edge + 1) % count] - outline[edge]).norm();
     auto pointAt = [&](double position, Vec2& along) {
@@ -517,6 +535,7 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
       for (const Vec2& point : tab.fold) out.fold.push_back(placed.toSheet(point));
       out.foldFrom = placed.toSheet(tab.foldFrom);
       out.foldTo = placed.toSheet(tab.foldTo);
+      out.wedgeFill = tab.wedgeFill;
       for (std::size_t k = 1; k < out.fold.size(); ++k) {
         FoldLine fold;
         fold.from = out.fold[k - 1];

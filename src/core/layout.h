@@ -56,6 +56,7 @@ struct PlacedTab {
   Polygon2 polygon;  // sheet coordinates
   Polygon2 fold;     // the fold polyline along the outline, sheet coordinates
   Vec2 foldFrom = Vec2::Zero(), foldTo = Vec2::Zero();
+  bool wedgeFill = false;  // a slit's wedge kept as a flap (see TabParams::wedgeKerf)
 };
 
 // A piece on its sheet. sheetPoint = R(rotation) · (x, -y) + translation for a point (x, y) of the piece's

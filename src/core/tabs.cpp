@@ -84,6 +84,10 @@ Box boxOf(const Polygon2& polygon) {
 struct PieceGeometry {
   Polygon2 outline;
   std::vector<Box> edgeBoxes;
+  std::vector<int> seamOfEdge;    // Piece::outlineSeam
+  std::vector<bool> wholeEdge;    // left whole (a slit not cut there, see wholeSlitEdges)
+  std::vector<int> partnerEdge;   // the edge of the same piece with the same 3D end points (a slit's other side), or -1
+  std::vector<Polygon2> slivers;  // the paper left whole between a slit's sides: tabs keep off it like off the piece
 };
 
 // The part of a polygon inside an axis-aligned box (Sutherland–Hodgman against its four sides). Where the
@@ -330,27 +334,123 @@ Polygon2 fromPath(const ClipperLib::Path& path) {
   return polygon;
 }
 
-// The tab minus its piece grown by the clearance and minus the piece's other tabs, with every part narrower
-// than the minimum width taken off (shrunk by half of it and grown back): the largest part left, or empty.
-// In a wedge this is a tapered tab: its outer side follows the far side of the gap, `clearance` short of it,
-// so the cut between the two stays a line of its own; it ends where the gap leaves less than the minimum.
-Polygon2 clippedTab(const ClipperLib::Path& tabPath, const Box& box, const PieceGeometry& piece,
-                    const std::vector<PlacedShape>& placed, double clearance, double minimumWidth) {
-  ClipperLib::Paths keepOff = pieceNear(piece, grown(box, clearance));
-  if (clearance > 0 && !keepOff.empty()) {
-    ClipperLib::ClipperOffset grow(3.0);
-    grow.AddPaths(keepOff, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-    grow.Execute(keepOff, clearance * kClipperScale);
+ClipperLib::Paths positivePaths(ClipperLib::Paths paths) {
+  for (auto& path : paths) {
+    if (!ClipperLib::Orientation(path)) ClipperLib::ReversePath(path);
   }
+  return paths;
+}
+
+ClipperLib::Paths combined(const ClipperLib::Paths& subject, const ClipperLib::Paths& clip, ClipperLib::ClipType type) {
   ClipperLib::Clipper clipper;
-  clipper.AddPath(tabPath, ClipperLib::ptSubject, true);
-  clipper.AddPaths(keepOff, ClipperLib::ptClip, true);
-  for (const PlacedShape& other : placed) {
-    if (other.box.overlaps(box)) clipper.AddPath(other.path, ClipperLib::ptClip, true);
-  }
+  clipper.AddPaths(subject, ClipperLib::ptSubject, true);
+  clipper.AddPaths(clip, ClipperLib::ptClip, true);
   ClipperLib::Paths result;
-  clipper.Execute(ClipperLib::ctDifference, result, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  if (minimumWidth > 0 && !result.empty()) {
+  clipper.Execute(type, result, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return result;
+}
+
+// The gap between a run on a slit and the slit's other side on the same piece (a dart's wedge), within the
+// tab width of the run: per edge of the run that has a partner (the edge with the same 3D end points), the
+// quadrilateral between the two copies of the edge, where it lies outside the piece (the two sides face each
+// other across the gap) and opens less than twice the tab width. Empty for a seam between two pieces.
+ClipperLib::Paths wedgeOf(const Run& run, const PieceGeometry& piece, double width) {
+  const int count = static_cast<int>(piece.outline.size());
+  ClipperLib::Paths quads;
+  for (std::size_t segment = 0; segment < run.segmentEdge.size(); ++segment) {
+    const int edge = run.segmentEdge[segment];
+    if (segment > 0 && run.segmentEdge[segment - 1] == edge) continue;
+    const int partner = piece.partnerEdge.empty() ? -1 : piece.partnerEdge[edge];
+    if (partner < 0) continue;
+    // The partner walks the other way: its start is this edge's end.
+    const Vec2& a = piece.outline[edge];
+    const Vec2& b = piece.outline[(edge + 1) % count];
+    const Vec2& c = piece.outline[partner];
+    const Vec2& d = piece.outline[(partner + 1) % count];
+    if ((b - c).norm() > 2 * width || (a - d).norm() > 2 * width) continue;
+    // Facing: each edge's copy lies on its outer side (right of a counter-clockwise outline).
+    const double slack = 1e-12;
+    if (cross(b - a, c - a) > slack || cross(b - a, d - a) > slack || cross(d - c, a - c) > slack || cross(d - c, b - c) > slack) continue;
+    Polygon2 quad = {a, b, c, d};
+    if (std::abs(signedArea(quad)) < 1e-12) continue;
+    quads.push_back(toPath(quad));
+  }
+  if (quads.empty()) return quads;
+  // Within the tab width of the fold: a wide mouth gets a tab of the usual width, not a flap across it.
+  ClipperLib::ClipperOffset band(2.0, 2e-5 * kClipperScale);
+  ClipperLib::Path fold = toPath(run.points);
+  band.AddPath(fold, ClipperLib::jtMiter, ClipperLib::etOpenButt);
+  ClipperLib::Paths bandPaths;
+  band.Execute(bandPaths, width * kClipperScale);
+  return combined(positivePaths(quads), bandPaths, ClipperLib::ctIntersection);
+}
+
+// A tab cut back by what it would overlap. It keeps off its piece and the paper left whole, the piece's other
+// tabs, and the piece's outline edges (other than its own fold, along which it stays attached) by the
+// clearance, so the cut between them stays a line of its own — except the edges of its own seam (a slit's
+// other side, which closes onto this tab) and the edges that meet the fold's ends, which it keeps off by the
+// kerf only: there the tab's edge and theirs are one cut. Parts narrower than the minimum width are taken off
+// (shrunk by half of it and grown back), except for a flap, the tab joined with `wedge` (see wedgeOf): there
+// the tab is the wedge's own paper, left attached to the fold and cut along the slit's other side, a tapered
+// flap that slides under that side when the dart is closed; its narrow end needs no cut of its own, so it is
+// kept however narrow.
+// Returns the largest part left, or empty; `filled` says whether it fills some of a wedge.
+Polygon2 clippedTab(const ClipperLib::Path& tabPath, const Box& box, const Run& run, const PieceGeometry& piece,
+                    const std::vector<PlacedShape>& placed, const TabParams& params, const ClipperLib::Paths& wedge,
+                    bool& filled) {
+  filled = false;
+  const double reach = std::max(params.tabClearance, params.wedgeKerf);
+  Box near = grown(box, reach);
+  ClipperLib::Paths subject = {tabPath};
+  for (const auto& path : wedge) {
+    subject.push_back(path);
+    for (const auto& point : path) near.add(Vec2(point.X / kClipperScale, point.Y / kClipperScale));
+  }
+  subject = positivePaths(subject);
+  ClipperLib::Paths keepOff = pieceNear(piece, near);
+  for (const Polygon2& sliver : piece.slivers) {
+    if (sliver.size() >= 3 && boxOf(sliver).overlaps(near)) keepOff.push_back(toPath(sliver));
+  }
+  // The outline edges near the tab as open lines, in two classes (kerf, clearance), consecutive edges joined.
+  const int count = static_cast<int>(piece.outline.size());
+  auto ownEdge = [&](int edge) { return std::find(run.segmentEdge.begin(), run.segmentEdge.end(), edge) != run.segmentEdge.end(); };
+  ClipperLib::Paths lines[2];
+  int lastEdge = -2, lastClass = -1;
+  for (int edge = 0; edge < count; ++edge) {
+    if (!piece.edgeBoxes[edge].overlaps(near) || ownEdge(edge) ||
+        (!piece.wholeEdge.empty() && piece.wholeEdge[edge])) {
+      lastEdge = -2;
+      continue;
+    }
+    const bool sameSeam = run.seam >= 0 && !piece.seamOfEdge.empty() && piece.seamOfEdge[edge] == run.seam;
+    const int lineClass = sameSeam || edge == run.beforeEdge || edge == run.afterEdge ? 0 : 1;
+    const Vec2& from = piece.outline[edge];
+    const Vec2& to = piece.outline[(edge + 1) % count];
+    if (lastEdge == edge - 1 && lastClass == lineClass) {
+      lines[lineClass].back().push_back(toPath({to}).front());
+    } else {
+      lines[lineClass].push_back(toPath({from, to}));
+    }
+    lastEdge = edge;
+    lastClass = lineClass;
+  }
+  const double deltas[2] = {params.wedgeKerf, params.tabClearance};
+  for (int lineClass = 0; lineClass < 2; ++lineClass) {
+    if (lines[lineClass].empty() || !(deltas[lineClass] > 0)) continue;
+    ClipperLib::ClipperOffset offset(2.0, 5e-5 * kClipperScale);  // round ends within 0.05 mm: a dozen points
+    offset.AddPaths(lines[lineClass], ClipperLib::jtRound, ClipperLib::etOpenRound);
+    ClipperLib::Paths grownLines;
+    offset.Execute(grownLines, deltas[lineClass] * kClipperScale);
+    keepOff.insert(keepOff.end(), grownLines.begin(), grownLines.end());
+  }
+  const Box subjectBox = near;
+  for (const PlacedShape& other : placed) {
+    if (other.box.overlaps(subjectBox)) keepOff.push_back(other.path);
+  }
+  ClipperLib::Paths result = combined(subject, keepOff, ClipperLib::ctDifference);
+  const double minimumWidth = params.minimumTabWidth;
+  // A flap is the wedge with the tab's slanted ends: nothing there is narrow but the wedge itself.
+  if (minimumWidth > 0 && !result.empty() && wedge.empty()) {
     // Mitred, so the slanted ends and the corners on the fold come back where they were.
     ClipperLib::Paths shrunk, opened;
     ClipperLib::ClipperOffset shrink(4.0);
@@ -360,10 +460,7 @@ Polygon2 clippedTab(const ClipperLib::Path& tabPath, const Box& box, const Piece
     growBack.AddPaths(shrunk, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
     growBack.Execute(opened, 0.5 * minimumWidth * kClipperScale);
     // Growing back may reach past the first cut where two parts were close: cut again.
-    ClipperLib::Clipper again;
-    again.AddPaths(opened, ClipperLib::ptSubject, true);
-    again.AddPaths(result, ClipperLib::ptClip, true);
-    again.Execute(ClipperLib::ctIntersection, opened, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    opened = combined(opened, result, ClipperLib::ctIntersection);
     result.swap(opened);
   }
   const ClipperLib::Path* largest = nullptr;
@@ -380,6 +477,7 @@ Polygon2 clippedTab(const ClipperLib::Path& tabPath, const Box& box, const Piece
   for (const auto& path : result) {
     if (ClipperLib::Area(path) < 0) return {};
   }
+  if (!wedge.empty()) filled = pathsArea(combined({*largest}, wedge, ClipperLib::ctIntersection)) > 1e-8;
   return fromPath(*largest);
 }
 
@@ -389,10 +487,12 @@ struct Candidate {
   double overlap = 0;
 };
 
-// Fits a tab on one run: natural insets, then steeper ends, at full width and then narrower; failing all,
-// the full-width tab clipped by what it overlaps (kept when at least half of it is left); false when nothing fits.
-bool fitTab(const Run& run, double width, double minimumWidth, double clearance, const PieceGeometry& piece,
+// Fits a tab on one run: natural insets, then steeper ends, at full width; on a slit, the flap that fills the
+// wedge (see clippedTab); then narrower; failing all, the full-width tab clipped by what it overlaps (kept when
+// at least a quarter of it is left); false when nothing fits.
+bool fitTab(const Run& run, const TabParams& params, double width, const PieceGeometry& piece,
             const std::vector<PlacedShape>& placed, Candidate& out) {
+  const double minimumWidth = params.minimumTabWidth;
   const double widthFactors[] = {1.0, 0.75, 0.5, 0.375};
   const double insetFactors[] = {1.0, 1.6, 2.5};
   // Along a slit the piece's other side touches the fold: where it does all along (at up to 9 places spread
@@ -406,6 +506,16 @@ bool fitTab(const Run& run, double width, double minimumWidth, double clearance,
     touching += insidePolygon(piece.outline, probe) ? 1 : 0;
   }
   if (touching == probes) return false;
+  // What Clipper left may still touch its piece or a tab along a rounded edge: measure it.
+  auto measured = [&](const Polygon2& clipped) {
+    const ClipperLib::Path clippedPath = toPath(clipped);
+    double overlap = overlapWith(clippedPath, pieceNear(piece, boxOf(clipped)));
+    for (const PlacedShape& other : placed) {
+      if (other.box.overlaps(boxOf(clipped))) overlap = std::max(overlap, overlapWith(clippedPath, {other.path}));
+    }
+    return overlap;
+  };
+  const ClipperLib::Paths wedge = run.seam >= 0 && params.wedgeKerf > 0 ? wedgeOf(run, piece, width) : ClipperLib::Paths{};
   std::vector<Polygon2> natural;  // the first shape at each width, to clip when nothing fits whole
   for (double widthFactor : widthFactors) {
     const double tabWidth = width * widthFactor;
@@ -425,18 +535,28 @@ bool fitTab(const Run& run, double width, double minimumWidth, double clearance,
       out.narrowed = widthFactor < 1.0;
       return true;
     }
+    if (widthFactor == 1.0 && !wedge.empty() && !natural.empty()) {
+      // A slit: the wedge's own paper, attached along the fold, is the tab. Any flap that covers its fold is
+      // worth keeping: the alternative is a loose strip.
+      bool filled = false;
+      Polygon2 flap = clippedTab(toPath(natural.front()), boxOf(natural.front()), run, piece, placed, params, wedge, filled);
+      if (filled && signedArea(flap) >= 1e-6) {
+        out.overlap = measured(flap);
+        if (out.overlap <= kOverlapTolerance) {
+          out.tab.polygon = std::move(flap);
+          out.tab.clipped = true;
+          out.tab.wedgeFill = true;
+          return true;
+        }
+      }
+    }
   }
   for (const Polygon2& shape : natural) {
-    const ClipperLib::Path path = toPath(shape);
-    Polygon2 clipped = clippedTab(path, boxOf(shape), piece, placed, clearance, minimumWidth);
+    bool filled = false;
+    Polygon2 clipped = clippedTab(toPath(shape), boxOf(shape), run, piece, placed, params, {}, filled);
     // Worth gluing: a quarter of the tab it was cut from, and at least a minimum-width square.
     if (!clipped.empty() && signedArea(clipped) >= std::max(0.25 * signedArea(shape), minimumWidth * minimumWidth)) {
-      // What Clipper left may still touch its piece or a tab along a rounded edge: measure it.
-      const ClipperLib::Path clippedPath = toPath(clipped);
-      out.overlap = overlapWith(clippedPath, pieceNear(piece, boxOf(clipped)));
-      for (const PlacedShape& other : placed) {
-        if (other.box.overlaps(boxOf(clipped))) out.overlap = std::max(out.overlap, overlapWith(clippedPath, {other.path}));
-      }
+      out.overlap = measured(clipped);
       if (out.overlap > kOverlapTolerance) continue;
       out.tab.polygon = std::move(clipped);
       out.tab.clipped = true;
@@ -623,7 +743,7 @@ std::vector<Candidate> chainTabs(const PieceGeometry& piece, const Chain& chain,
   auto fitted = [&](const Run& run, Candidate& candidate) {
     candidate = Candidate{};
     candidate.tab.seam = chain.seam;
-    if (!fitTab(run, width, params.minimumTabWidth, params.tabClearance, piece, placed, candidate)) return false;
+    if (!fitTab(run, params, width, piece, placed, candidate)) return false;
     // A clipped tab folds along the part of the run it still touches, and covers only those edges.
     const Run touched = candidate.tab.clipped ? touchedPart(run, candidate.tab.polygon) : run;
     if (touched.points.size() < 2) return false;
@@ -802,65 +922,67 @@ EdgeKey3 edgeKey3(const Piece& piece, int edge) {
   return {a, b};
 }
 
-// Where a slit's two sides leave their closed end (the point where the paper is still whole) they lie within
-// a hair of each other on the paper: the two copies of each 3D point there are closer than wholeSlitOpening.
-// Those edges, from the closed end to the first point that opens wider, are not cut at all: no scissors
-// separate sides that close, and the paper takes up the sub-millimetre excess as a shallow ripple. Each
-// stretch is recorded once (from the side that leaves the closed end) with the sliver between its two
-// sides, which layout adds to the cut outline. Returns, per outline edge, whether it is left whole.
-std::vector<bool> wholeSlitEdges(const Piece& piece, const Polygon2& outline, const std::vector<OutlineChain>& chains,
+// Where a slit's two sides lie within a hair of each other on the paper (the two copies of each 3D point closer
+// than wholeSlitOpening: next to its closed end, where the paper is still whole, and wherever else the sides
+// nearly touch), the slit is not cut: no scissors separate sides that close, and the paper takes up the
+// sub-millimetre excess as a shallow ripple. A stretch left whole away from the closed end is a bridge: the
+// cut stops there and goes on beyond it. Each stretch is recorded once (the side that comes first in outline
+// order, then its partner) with the sliver between its two sides, which layout adds to the cut outline and
+// tabs keep off. Returns, per outline edge, whether it is left whole.
+std::vector<bool> wholeSlitEdges(const Piece& piece, const Polygon2& outline, const std::vector<int>& partnerEdge,
                                  const TabParams& params, int pieceIndex, TabsResult& result) {
   const int count = static_cast<int>(outline.size());
   std::vector<bool> whole(count, false);
   if (!(params.wholeSlitOpening > 0) || piece.positions3d.size() != piece.positions2d.size()) return whole;
-  auto key = [](const Vec3& point) {
-    return std::array<long long, 3>{std::llround(point.x() * 1e7), std::llround(point.y() * 1e7), std::llround(point.z() * 1e7)};
+  // An edge is close when both its ends lie within the opening of their copies on its partner (which walks
+  // the other way: the partner's end is this edge's start).
+  auto close = [&](int edge) {
+    const int partner = partnerEdge[edge];
+    return partner >= 0 && (outline[(partner + 1) % count] - outline[edge]).norm() <= params.wholeSlitOpening &&
+           (outline[partner] - outline[(edge + 1) % count]).norm() <= params.wholeSlitOpening;
   };
-  std::map<std::array<long long, 3>, std::vector<int>> slotsOfPoint;
-  for (int slot = 0; slot < count; ++slot) slotsOfPoint[key(piece.positions3d[piece.outline[slot]])].push_back(slot);
-  // The other copy of a slot's 3D point nearest on the paper, or -1.
-  auto copyOf = [&](int slot) {
-    int nearest = -1;
-    for (int other : slotsOfPoint[key(piece.positions3d[piece.outline[slot]])]) {
-      if (other != slot && (nearest < 0 || (outline[other] - outline[slot]).norm() < (outline[nearest] - outline[slot]).norm())) {
-        nearest = other;
-      }
+  std::vector<bool> isClose(count);
+  for (int edge = 0; edge < count; ++edge) isClose[edge] = close(edge);
+  // Stretches: maximal runs of consecutive close edges of one seam, walked from a start whose predecessor is
+  // not in the same run (an outline made entirely of one closed slit cannot happen: the piece has area).
+  auto continues = [&](int edge) {
+    const int previous = (edge + count - 1) % count;
+    // (At a closed end the two sides meet: each is the other's partner, and a new stretch starts.)
+    return isClose[previous] && piece.outlineSeam[previous] == piece.outlineSeam[edge] && partnerEdge[edge] >= 0 &&
+           partnerEdge[edge] != previous && partnerEdge[previous] == (partnerEdge[edge] + 1) % count;
+  };
+  std::vector<bool> recorded(count, false);
+  for (int first = 0; first < count; ++first) {
+    if (!isClose[first] || recorded[first] || continues(first)) continue;
+    std::vector<int> side;
+    for (int edge = first, steps = 0; steps < count && isClose[edge] && (edge == first || continues(edge)); edge = (edge + 1) % count, ++steps) {
+      side.push_back(edge);
     }
-    return nearest;
-  };
-  for (const OutlineChain& chain : chains) {
-    if (chain.seam < 0 || chain.edges.size() < 1) continue;
-    const int first = chain.edges.front();
-    const int previous = (first + count - 1) % count;
-    // A closed end: the edge before the chain is on the same seam and folds back onto the chain's first edge
-    // (outlineChains splits there), so the chain leaves the point where the slit's two sides meet.
-    if (piece.outlineSeam[previous] != chain.seam) continue;
-    const int before = piece.outline[previous], after = piece.outline[(first + 1) % count];
-    if ((piece.positions3d[before] - piece.positions3d[after]).norm() > 1e-9 * (1 + piece.positions3d[after].norm())) continue;
+    // Its partner run is recorded with it (once: the partner run starts later unless it is this one).
+    std::vector<int> partner;
+    for (auto it = side.rbegin(); it != side.rend(); ++it) partner.push_back(partnerEdge[*it]);
+    bool seen = false;
+    for (int edge : side) seen = seen || recorded[edge];
+    for (int edge : partner) seen = seen || recorded[edge] || std::find(side.begin(), side.end(), edge) != side.end();
+    if (seen) continue;
     WholeStretch stretch;
     stretch.piece = pieceIndex;
-    stretch.seam = chain.seam;
-    Polygon2 side = {outline[first]}, partner;
-    std::vector<int> partnerEdges;
-    for (int edge : chain.edges) {
-      const int end = (edge + 1) % count;
-      const int copy = copyOf(end);
-      if (copy < 0 || (outline[copy] - outline[end]).norm() > params.wholeSlitOpening) break;
-      // The copy's edge towards the closed end is the partner edge (the other side walks the other way).
-      const int partnerEdge = copy;
-      if (piece.outlineSeam[partnerEdge] != chain.seam) break;
-      stretch.edges.push_back(edge);
-      partnerEdges.push_back(partnerEdge);
-      side.push_back(outline[end]);
-      partner.push_back(outline[copy]);
-      stretch.length += (outline[end] - outline[edge]).norm();
+    stretch.seam = piece.outlineSeam[first];
+    Polygon2 sliver = {outline[side.front()]};
+    for (int edge : side) {
+      sliver.push_back(outline[(edge + 1) % count]);
+      stretch.length += (outline[(edge + 1) % count] - outline[edge]).norm();
     }
-    if (stretch.edges.empty()) continue;
-    for (int edge : stretch.edges) whole[edge] = true;
-    for (int edge : partnerEdges) whole[edge] = true;
-    stretch.edges.insert(stretch.edges.end(), partnerEdges.begin(), partnerEdges.end());
-    stretch.sliver = side;
-    stretch.sliver.insert(stretch.sliver.end(), partner.rbegin(), partner.rend());
+    for (int edge : partner) {
+      for (const Vec2& point : {outline[edge], outline[(edge + 1) % count]}) {
+        if ((point - sliver.back()).norm() > 1e-12 && (point - sliver.front()).norm() > 1e-12) sliver.push_back(point);
+      }
+    }
+    for (int edge : side) recorded[edge] = whole[edge] = true;
+    for (int edge : partner) recorded[edge] = whole[edge] = true;
+    stretch.edges = side;
+    stretch.edges.insert(stretch.edges.end(), partner.begin(), partner.end());
+    stretch.sliver = std::move(sliver);
     result.wholeStretches.push_back(std::move(stretch));
   }
   return whole;
@@ -1003,8 +1125,35 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
       shape.edgeBoxes.push_back(box);
     }
     std::vector<OutlineChain> runs = outlineChains(piece);
-    wholeOfPiece[index] = wholeSlitEdges(piece, shape.outline, runs, params, index, result);
+    shape.partnerEdge.assign(count, -1);
+    if (piece.positions3d.size() == piece.positions2d.size()) {
+      // A slit's two sides: edges of one seam on this piece with the same 3D end points (the nearest on the
+      // paper when there are more).
+      std::map<EdgeKey3, std::vector<int>> edgesOfKey;
+      for (int edge = 0; edge < count; ++edge) {
+        if (piece.outlineSeam[edge] >= 0) edgesOfKey[edgeKey3(piece, edge)].push_back(edge);
+      }
+      auto middle = [&](int edge) { return Vec2((shape.outline[edge] + shape.outline[(edge + 1) % count]) / 2); };
+      for (const auto& entry : edgesOfKey) {
+        for (int edge : entry.second) {
+          for (int other : entry.second) {
+            if (other == edge || piece.outlineSeam[other] != piece.outlineSeam[edge]) continue;
+            const int& partner = shape.partnerEdge[edge];
+            if (partner < 0 || (middle(other) - middle(edge)).norm() < (middle(partner) - middle(edge)).norm()) {
+              shape.partnerEdge[edge] = other;
+            }
+          }
+        }
+      }
+    }
+    const std::size_t stretchesBefore = result.wholeStretches.size();
+    wholeOfPiece[index] = wholeSlitEdges(piece, shape.outline, shape.partnerEdge, params, index, result);
     const std::vector<bool>& whole = wholeOfPiece[index];
+    shape.seamOfEdge = piece.outlineSeam;
+    shape.wholeEdge = whole;
+    for (std::size_t stretch = stretchesBefore; stretch < result.wholeStretches.size(); ++stretch) {
+      shape.slivers.push_back(result.wholeStretches[stretch].sliver);
+    }
     for (OutlineChain& run : runs) {
       if (run.seam < 0) {
         ringChains.push_back(Chain{index, run.seam, std::move(run.edges)});

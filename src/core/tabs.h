@@ -53,6 +53,14 @@ struct TabParams {
   // Where a slit's two sides leave its closed end closer than this on the paper, the slit is not cut there
   // (see WholeStretch). 0 cuts every slit to its end.
   double wholeSlitOpening = 0.001;
+  // A slit that opens wider than wholeSlitOpening but too narrow for a tab beside it (a dart's wedge of 1 to
+  // about 9 mm: a tab needs its minimum width plus the clearance, and even then leaves a strip of waste as
+  // thin as the clearance to cut out) keeps the wedge's paper as a flap on one side and is cut along the
+  // other side only: the flap fills the gap up to this kerf short of the other side, so the two are one cut
+  // line on the paper yet never touch (Clipper measures no overlap), and when the dart is closed it slides
+  // under that side as a tapered glue flap (Tab::wedgeFill). Its narrow end needs no cut of its own, so it
+  // is kept however narrow; no wedge needs a loose strip. 0 makes no flaps (such wedges get glue strips).
+  double wedgeKerf = 0.0002;
 };
 
 // One tab, in its piece's own 2D frame. It hangs on a run of consecutive outline edges (a ring tab may begin
@@ -66,6 +74,7 @@ struct Tab {
   Polygon2 fold;            // the fold polyline on the outline
   Vec2 foldFrom = Vec2::Zero(), foldTo = Vec2::Zero();
   bool clipped = false;     // cut back where it would have overlapped its piece or another tab
+  bool wedgeFill = false;   // fills a slit's wedge up to its other side (see TabParams::wedgeKerf)
 };
 
 // A loose strip of paper glued under both sides of a stretch of seam that has no tab, in the frame of the

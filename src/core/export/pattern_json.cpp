@@ -43,6 +43,8 @@ nlohmann::json patternJson(const Pattern& pattern) {
     for (const PlacedTab& tab : piece.tabs) {
       tabs.push_back({{"edge", tab.outlineEdge}, {"edges", tab.edges}, {"seam", tab.seam}, {"polygon", points(tab.polygon)},
                       {"fold", points(tab.fold)}});
+      // A slit's wedge kept as a flap on one side, cut along the other side only.
+      if (tab.wedgeFill) tabs.back()["wedge_fill"] = true;
     }
     // DESIGN.md's pattern.json has no place for loose parts, so a glue strip is listed as a tab of the piece
     // whose edges it follows, flagged "glue_strip", with its own sheet (it is packed like a piece, possibly on
