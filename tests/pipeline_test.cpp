@@ -108,3 +108,58 @@ TEST(Pipeline, FilesAreMadeOneAtATimeByName) {
     EXPECT_NE(missing.error().message.find("no output file"), std::string::npos) << missing.error().message;
   }
 }
+
+// The pieces stage is given the room the packer keeps for a piece with its tabs (pieceRoomOnSheet), so a
+// smooth model printed straight on Letter, whose largest pieces the pieces stage sized to the whole sheet, no
+// longer fails with "piece A23 (176 × 248 mm with its tabs) does not fit the sheet's usable 196 × 247 mm".
+TEST(Pipeline, EveryPieceFitsADirectPrintedSheet) {
+  SKY_REQUIRE_TESTDATA();
+  auto bytes = skytest::readFile(skytest::testdataPath("good/trimesh/Duck.glb"));
+  ASSERT_TRUE(bytes.has_value());
+  sky::Pipeline pipeline;
+  pipeline.setModel("Duck.glb", *bytes);
+  sky::DesignParams params;
+  params.sheet = sky::PaperSize{"letter", 215.9, 279.4};
+  params.page = sky::PaperSize{"letter", 215.9, 279.4};
+  auto design = pipeline.run(params);
+  ASSERT_TRUE(design.ok()) << design.error().message;
+  const sky::Pattern& pattern = (*design)->pattern;
+  ASSERT_EQ(pattern.printMode, "direct");
+
+  sky::LayoutParams layout;
+  layout.sheetWidth = 0.2159;
+  layout.sheetHeight = 0.2794;
+  layout.sheetMargin = params.materials.sheetMarginMm / 1000;
+  layout.pageWidth = 0.2159;
+  layout.pageHeight = 0.2794;
+  layout.tabWidth = params.tabMm / 1000;
+  auto usable = sky::usableSheetArea(layout);
+  auto room = sky::pieceRoomOnSheet(layout);
+  ASSERT_TRUE(usable.ok() && room.ok());
+  // Margins all round and the page's legend at the bottom; then the ring tabs (1.8 × 8 mm) and a 2 mm cell.
+  EXPECT_NEAR(usable->second.y() - usable->first.y(), 0.2794 - 2 * layout.sheetMargin - layout.footerHeight, 1e-12);
+  EXPECT_NEAR(room->x(), 0.2159 - 2 * layout.sheetMargin - 2 * 0.0144 - 0.002, 1e-12);
+  EXPECT_NEAR(room->y(), 0.2794 - 2 * layout.sheetMargin - layout.footerHeight - 2 * 0.0144 - 0.002, 1e-12);
+
+  // Each piece as the pieces stage made it fits the room; each piece as printed, with its tabs, the sheet.
+  double tallest = 0;
+  for (const sky::Piece& piece : (*design)->pieces.pieces.pieces) {
+    sky::Vec2 low = sky::Vec2::Constant(1e300), high = sky::Vec2::Constant(-1e300);
+    for (const sky::Vec2& p : piece.positions2d) low = low.cwiseMin(p), high = high.cwiseMax(p);
+    EXPECT_LE(high.x() - low.x(), room->x() + 1e-9) << piece.name;
+    EXPECT_LE(high.y() - low.y(), room->y() + 1e-9) << piece.name;
+    tallest = std::max(tallest, high.y() - low.y());
+  }
+  EXPECT_GT(tallest, 0.8 * room->y()) << "the largest pieces use the room (the sheet limits them)";
+  for (const sky::PatternPiece& piece : pattern.pieces) {
+    std::vector<sky::Polygon2> shapes{piece.outlinePolygon()};
+    for (const sky::PlacedTab& tab : piece.tabs) shapes.push_back(tab.polygon);
+    for (const sky::Polygon2& shape : shapes)
+      for (const sky::Vec2& p : shape) {
+        EXPECT_GE(p.x(), usable->first.x() - 1e-9) << piece.id;
+        EXPECT_GE(p.y(), usable->first.y() - 1e-9) << piece.id;
+        EXPECT_LE(p.x(), usable->second.x() + 1e-9) << piece.id;
+        EXPECT_LE(p.y(), usable->second.y() + 1e-9) << piece.id;
+      }
+  }
+}

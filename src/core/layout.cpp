@@ -439,6 +439,22 @@ TabParams tabParamsOf(const LayoutParams& params) {
   return tabParams;
 }
 
+Result<std::pair<Vec2, Vec2>> usableSheetArea(const LayoutParams& params) {
+  auto mode = printModeOf(params);
+  if (!mode) return mode.error();
+  const double legend = *mode == "direct" ? params.footerHeight : 0;
+  return std::pair<Vec2, Vec2>{Vec2(params.sheetMargin, params.sheetMargin),
+                               Vec2(params.sheetWidth - params.sheetMargin, params.sheetHeight - params.sheetMargin - legend)};
+}
+
+Result<Vec2> pieceRoomOnSheet(const LayoutParams& params) {
+  auto area = usableSheetArea(params);
+  if (!area) return area.error();
+  const TabParams tabs = tabParamsOf(params);
+  const double widestTab = std::max(tabs.tabWidth, tabs.ringTabWidth);
+  return Vec2(area->second - area->first - Vec2::Constant(2 * widestTab + params.cellSize));
+}
+
 // Inputs: the pieces and the layout parameters. Output: the pattern's sheets, no pages yet. Method: tabs,
 // then the rest (below).
 Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params) {
@@ -461,9 +477,9 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
     return badArgument("the sheet (" + millimetreText(params.sheetWidth) + " × " + millimetreText(params.sheetHeight) +
                        " mm) is smaller than its margins; use a larger sheet or smaller margins");
   }
+  auto usable = usableSheetArea(params);
+  if (!usable) return usable.error();
   auto mode = printModeOf(params);
-  if (!mode) return mode.error();
-  const bool direct = *mode == "direct";
 
   // Pack in the mirrored frame (x, -y): what the packer rotates is what the sheet shows.
   std::vector<PackItem> items;
@@ -483,9 +499,8 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
     items.push_back({"glue strip of seam " + std::to_string(strip.seam), {strip.polygon}, true});
   }
   PackParams packParams;
-  packParams.usableMin = Vec2(params.sheetMargin, params.sheetMargin);
-  packParams.usableMax = Vec2(params.sheetWidth - params.sheetMargin,
-                              params.sheetHeight - params.sheetMargin - (direct ? params.footerHeight : 0));
+  packParams.usableMin = usable->first;
+  packParams.usableMax = usable->second;
   packParams.cellSize = params.cellSize;
   packParams.spacing = params.pieceSpacing;
   auto packing = packOnSheets(items, packParams);

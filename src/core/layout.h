@@ -7,6 +7,7 @@
 // strips (for seams where no tab fits) are packed like pieces and drawn with them.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/pieces.h"
@@ -161,6 +162,13 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const LayoutParams& params 
 Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabs, const LayoutParams& params);
 // The tab sizes layoutSheets uses: the seam tab width, and ring tabs 1.8 times as wide (at least 12 mm).
 TabParams tabParamsOf(const LayoutParams& params);
+// The rectangle (min, max corners, sheet coordinates, metres) that pieces with their tabs are packed into:
+// inside the margins and, printed direct, above the page's legend. Error: an unknown print mode.
+Result<std::pair<Vec2, Vec2>> usableSheetArea(const LayoutParams& params);
+// The room (width, height) a piece's own outline may take so that, with its widest tabs all round, it packs
+// into usableSheetArea: that less two ring tabs and one packing cell each way (a piece's raster can be a cell
+// larger than the piece). The pieces stage sizes pieces to it, so every piece it makes fits.
+Result<Vec2> pieceRoomOnSheet(const LayoutParams& params);
 // paginatePattern: the pages for sheets laid out with the same print mode (an error otherwise).
 Result<Pattern> paginatePattern(Pattern sheets, const LayoutParams& params = {});
 // "direct" or "tiled": auto is direct when the sheet fits the page (either way round).

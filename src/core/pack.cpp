@@ -568,7 +568,8 @@ Result<PackResult> packOnce(const std::vector<PackItem>& items, std::vector<Item
                            millimetreText((upright.height - 2 * halo) * params.cellSize) +
                            " mm with its tabs) does not fit the sheet's usable " + millimetreText(usable.x()) +
                            " × " + millimetreText(usable.y()) +
-                           " mm in any rotation; use a larger sheet or more, smaller pieces");
+                           " mm in any rotation; use a larger sheet (Sheet in the Pattern panel, --sheet), narrower tabs (Tab "
+                           "width, --tab-mm) or a template printed in tiles (Print: tiled, --print tiled)");
       }
     }
     sheets[sheet].place(*raster, position.column, position.row);

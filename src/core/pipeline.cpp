@@ -208,16 +208,30 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
   stripParams.mode = *mode;
   stripParams.tolerance = params.toleranceMm / 1000;
   stripParams.pieceBudget = params.pieces;
-  stripParams.sheetWidth = sheet.widthMm / 1000;
-  stripParams.sheetHeight = sheet.heightMm / 1000;
-  stripParams.sheetMargin = params.materials.sheetMarginMm / 1000;
-  // Room for the widest tab layout adds: the ring tabs, max(1.8 × tab, 12 mm) (layout.cpp), so that every
-  // piece fits its sheet with its tabs.
-  stripParams.tabWidth = std::max(1.8 * params.tabMm, 12.0) / 1000;
+  // The pattern's parameters: the pieces are sized to the room the packer will give them.
+  LayoutParams layoutParams;
+  layoutParams.sheetWidth = sheet.widthMm / 1000;
+  layoutParams.sheetHeight = sheet.heightMm / 1000;
+  layoutParams.sheetMargin = params.materials.sheetMarginMm / 1000;
+  layoutParams.printMode = params.printMode;
+  layoutParams.pageWidth = params.page.widthMm / 1000;
+  layoutParams.pageHeight = params.page.heightMm / 1000;
+  layoutParams.tabWidth = params.tabMm / 1000;
+  layoutParams.modelName = name_;
+  auto printMode = printModeOf(layoutParams);
+  if (!printMode) return printMode.error();
+  // Each piece's outline fits the room layout keeps for it with its tabs (inside the margins, above a direct
+  // page's legend, less the widest tabs and a packing cell): the pieces stage's whole sheet, margins and
+  // tabs already taken off.
+  auto pieceRoom = pieceRoomOnSheet(layoutParams);
+  if (!pieceRoom) return pieceRoom.error();
+  stripParams.sheetWidth = pieceRoom->x();
+  stripParams.sheetHeight = pieceRoom->y();
+  stripParams.sheetMargin = 0;
+  stripParams.tabWidth = 0;
   stripParams.featureAngle = params.fairing.featureAngle;
   if (auto error = stage("pieces", 0.25,
-                         nlohmann::json{all["tolerance"], all["pieces"], all["strips"], sheet.widthMm, sheet.heightMm,
-                                        all["tabMm"]}.dump(),
+                         nlohmann::json{all["tolerance"], all["pieces"], all["strips"], pieceRoom->x(), pieceRoom->y()}.dump(),
                          pieces_, [&]() {
                            return developablePieces(scaled(fairing_.value->surface, scale), fairing_.value->opening,
                                                     fairing_.value->featureEdge, stripParams);
@@ -238,19 +252,8 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
   design->builtFlight = *builtFlight_.value;
 
   // The printable pattern: tabs, labels, folds, sheets and pages.
-  LayoutParams layoutParams;
-  layoutParams.sheetWidth = sheet.widthMm / 1000;
-  layoutParams.sheetHeight = sheet.heightMm / 1000;
-  layoutParams.sheetMargin = params.materials.sheetMarginMm / 1000;
-  layoutParams.printMode = params.printMode;
-  layoutParams.pageWidth = params.page.widthMm / 1000;
-  layoutParams.pageHeight = params.page.heightMm / 1000;
-  layoutParams.tabWidth = params.tabMm / 1000;
-  layoutParams.modelName = name_;
   // Packing depends on the page only through the print mode (direct sheets keep room for the legend), so a
   // new page size that keeps the mode re-runs the pages alone.
-  auto printMode = printModeOf(layoutParams);
-  if (!printMode) return printMode.error();
   if (auto error = stage("layout", 0.04,
                          nlohmann::json{sheet.widthMm, sheet.heightMm, params.materials.sheetMarginMm, *printMode,
                                         all["tabMm"]}.dump(),
