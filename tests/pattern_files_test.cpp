@@ -215,15 +215,51 @@ TEST(PatternFiles, GlueStripOfASlitInEveryFile) {
   removeUnlessKept(written);
 }
 
-// The real pieces of a mesh with many slits (the pieces stage leaves penguin's wide pieces joined to
-// themselves along their bands): every seam gets a tab or a glue strip, and nothing overlaps in pattern.json.
-TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
-  SKY_REQUIRE_TESTDATA();
-  const std::string path = skytest::testdataPath("good/odedstein-meshes/penguin.obj");
+namespace {
+
+double distanceToEdge(const Vec2& point, const Vec2& a, const Vec2& b) {
+  const Vec2 along = b - a;
+  const double t = along.squaredNorm() > 0 ? std::clamp((point - a).dot(along) / along.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (point - (a + t * along)).norm();
+}
+
+// Every seam number printed on a piece has a cut edge of its seam beside it: one no farther than the number
+// is placed from its edge (2.5 mm plus half its height), not a stretch left whole.
+void expectSeamNumbersBesideCutEdges(const sky::TabsResult& tabs, const sky::Pattern& pattern) {
+  std::set<std::pair<int, int>> whole;  // (piece, outline edge)
+  for (const auto& stretch : tabs.wholeStretches) {
+    for (int edge : stretch.edges) whole.insert({stretch.piece, edge});
+  }
+  int numbers = 0;
+  for (const auto& placed : pattern.pieces) {
+    const sky::Polygon2 outline = placed.outlinePolygon();
+    const int count = static_cast<int>(outline.size());
+    for (const auto& label : placed.labels) {
+      if (label.kind != sky::LabelKind::Seam) continue;
+      ++numbers;
+      double nearestCut = 1e300, nearestWhole = 1e300;
+      for (int edge = 0; edge < count; ++edge) {
+        if (placed.outlineSeam[edge] != label.seam) continue;
+        double& nearest = whole.count({placed.piece, edge}) ? nearestWhole : nearestCut;
+        nearest = std::min(nearest, distanceToEdge(label.position, outline[edge], outline[(edge + 1) % count]));
+      }
+      EXPECT_LE(nearestCut, 0.0025 + label.height / 2 + 1e-6)
+          << "seam " << label.seam << " printed on " << placed.id << " with no cut edge of it beside (the nearest "
+          << nearestCut * 1000 << " mm away; a stretch left whole " << nearestWhole * 1000 << " mm)";
+    }
+  }
+  EXPECT_GT(numbers, 0);
+}
+
+// The real pieces of a mesh (the pieces stage leaves wide pieces joined to themselves along their bands, so
+// there are many slits): every seam gets a tab or a glue strip, edge by edge; seam numbers only beside cut
+// edges; nothing overlaps on the sheets.
+void expectRealMeshGlued(const std::string& file) {
+  const std::string path = skytest::testdataPath(file);
   sky::Pipeline pipeline;
   auto bytes = skytest::readFile(path);
   ASSERT_TRUE(bytes.has_value()) << path;
-  pipeline.setModel("penguin.obj", std::move(*bytes));
+  pipeline.setModel(path.substr(path.rfind('/') + 1), std::move(*bytes));
   auto design = pipeline.run(sky::DesignParams{});
   ASSERT_TRUE(design.ok()) << design.error().message;
   const PieceSet& set = (*design)->pieces.pieces;
@@ -243,6 +279,7 @@ TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
   // seam (a slit cut in several chains once left 14-35 mm stretches bare, whose partners the two-colouring
   // had put on the same side).
   expectEverySeamGlued(set, *tabs, sky::tabParamsOf(sky::LayoutParams{}), true);
+  expectSeamNumbersBesideCutEdges(*tabs, pattern);
   std::set<int> whole;
   for (const auto& stretch : tabs->wholeStretches) whole.insert(stretch.seam);
   std::set<int> cut(tabs->seamIds.begin(), tabs->seamIds.end());
@@ -265,10 +302,39 @@ TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
     EXPECT_LT(sky::intersectionArea({strip.polygon}, onSheet[strip.sheet]), 1e-12) << "strip of seam " << strip.seam;
     onSheet[strip.sheet].push_back(strip.polygon);
   }
-  std::printf("penguin: %zu pieces, %d seams (%d with tabs, %d with glue strips only), %d seam tabs, %zu glue strips, %d sheets; "
-              "%d slits left whole, %.1f m uncut\n",
-              set.pieces.size(), pattern.seamCount, pattern.seamsWithTabs, pattern.seamsWithGlueStripsOnly,
-              pattern.seamTabCount, pattern.glueStrips.size(), pattern.sheetCount, pattern.seamsLeftWhole, pattern.wholeSlitLength);
+  double stripLength = 0;
+  for (const auto& strip : pattern.glueStrips) stripLength += strip.length;
+  int flaps = 0;
+  for (const auto& piece : pattern.pieces) {
+    for (const auto& tab : piece.tabs) flaps += tab.wedgeFill ? 1 : 0;
+  }
+  std::printf("%s: %zu pieces, %d seams (%d with tabs, %d with glue strips only), %d seam tabs (%d wedge flaps), %zu glue "
+              "strips (%.2f m), %d sheets; %d slits left whole, %.1f m uncut\n",
+              file.c_str(), set.pieces.size(), pattern.seamCount, pattern.seamsWithTabs, pattern.seamsWithGlueStripsOnly,
+              pattern.seamTabCount, flaps, pattern.glueStrips.size(), stripLength, pattern.sheetCount, pattern.seamsLeftWhole,
+              pattern.wholeSlitLength);
+}
+
+}  // namespace
+
+TEST(PatternFiles, EverySeamOfPenguinIsGlued) {
+  SKY_REQUIRE_TESTDATA();
+  expectRealMeshGlued("good/odedstein-meshes/penguin.obj");
+}
+
+TEST(PatternFiles, EverySeamOfSpotIsGlued) {
+  SKY_REQUIRE_TESTDATA();
+  expectRealMeshGlued("good/odedstein-meshes/spot.obj");
+}
+
+TEST(PatternFiles, EverySeamOfKoalaIsGlued) {
+  SKY_REQUIRE_TESTDATA();
+  expectRealMeshGlued("good/odedstein-meshes/koala.obj");
+}
+
+TEST(PatternFiles, EverySeamOfDuckIsGlued) {
+  SKY_REQUIRE_TESTDATA();
+  expectRealMeshGlued("good/trimesh/Duck.glb");
 }
 
 TEST(PatternFiles, GlueStripPrintedDirectOnA4) {

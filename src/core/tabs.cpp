@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -1297,12 +1298,40 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
     }
     result.tabPieceOfSeam.push_back(carrier);
     // Glue strips on the bare stretches: all of them when the seam has no tab, else the longer ones.
+    // A short bare stretch goes without a strip only if it is short on the lantern too: stretches that meet
+    // end to end in 3D (across the mouth of a dart of the piece, which interrupts the seam on the paper but
+    // not on the lantern) count as one.
+    std::vector<double> bareLength(bare.size(), 0);
+    std::vector<int> group(bare.size());
+    {
+      auto pointKey = [&](int piece, int slot) {
+        const Piece& owner = pieces.pieces[piece];
+        const Vec3& point = owner.positions3d.size() == owner.positions2d.size() ? owner.positions3d[owner.outline[slot]]
+                                                                                   : Vec3(owner.positions2d[owner.outline[slot]].x(), owner.positions2d[owner.outline[slot]].y(), piece);
+        return std::array<long long, 3>{std::llround(point.x() * 1e7), std::llround(point.y() * 1e7), std::llround(point.z() * 1e7)};
+      };
+      std::map<std::array<long long, 3>, int> stretchAtPoint;
+      std::function<int(int)> root = [&](int index) { return group[index] == index ? index : group[index] = root(group[index]); };
+      for (std::size_t index = 0; index < bare.size(); ++index) {
+        group[index] = static_cast<int>(index);
+        const Polygon2& outline = geometry[bare[index].piece].outline;
+        const int count = static_cast<int>(outline.size());
+        for (int edge : bare[index].edges) bareLength[index] += (outline[(edge + 1) % count] - outline[edge]).norm();
+        for (int slot : {bare[index].edges.front(), (bare[index].edges.back() + 1) % count}) {
+          auto found = stretchAtPoint.emplace(pointKey(bare[index].piece, slot), static_cast<int>(index));
+          if (!found.second) group[root(static_cast<int>(index))] = root(found.first->second);
+        }
+      }
+      std::vector<double> total(bare.size(), 0);
+      for (std::size_t index = 0; index < bare.size(); ++index) total[root(static_cast<int>(index))] += bareLength[index];
+      for (std::size_t index = 0; index < bare.size(); ++index) bareLength[index] = total[root(static_cast<int>(index))];
+    }
     int strips = 0;
-    for (const BareStretch& stretch : bare) {
+    for (std::size_t index = 0; index < bare.size(); ++index) {
+      const BareStretch& stretch = bare[index];
       const Polygon2& outline = geometry[stretch.piece].outline;
       const int count = static_cast<int>(outline.size());
-      double length = 0;
-      for (int edge : stretch.edges) length += (outline[(edge + 1) % count] - outline[edge]).norm();
+      const double length = bareLength[index];
       if (carrier >= 0 && length < params.minimumBareLength) continue;
       // Next to the paper left whole (an uncut stretch of a slit, or its closed end) a short stretch needs
       // no glue of its own: it is held at one end by the whole paper and at the other by the seam's glue.
@@ -1315,7 +1344,10 @@ Result<TabsResult> glueTabs(const PieceSet& pieces, const TabParams& params) {
                  (piece.positions3d[piece.outline[first]] - piece.positions3d[piece.outline[(second + 1) % count]]).norm() <=
                      1e-9 * (1 + piece.positions3d[piece.outline[second]].norm());
         };
-        if (whole[before] || whole[after] || closedEndAt(before, stretch.edges.front()) ||
+        // (Paper left whole on another seam, a dart beside this one, holds nothing of this seam.)
+        const bool wholeBefore = whole[before] && piece.outlineSeam[before] == seamId;
+        const bool wholeAfter = whole[after] && piece.outlineSeam[after] == seamId;
+        if (wholeBefore || wholeAfter || closedEndAt(before, stretch.edges.front()) ||
             closedEndAt(stretch.edges.back(), after)) {
           continue;
         }
