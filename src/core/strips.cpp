@@ -1209,12 +1209,13 @@ struct Inputs {
 
 // Builds strips and pieces for one set of levels and measures them.
 // `measureBand` (may be null: all) limits the distance measurement to the bands flagged, and without pieces
-// also the strips built, unless `buildAll`; `keepPart` (may be null) is passed to buildStrips. A band flagged
-// in `splitIfAbove` (may be null) is measured only until its error passes the split threshold: it will be
-// split, and its exact error is not needed (its measures are not kept).
+// also the strips built, unless `buildAll`; `keepPart` (may be null) is passed to buildStrips. A band with a
+// positive `settleAt` (may be null) is measured only until its error passes that value: what is decided for
+// it (split it into the most parts, or keep its parts above the tolerance) is decided then, and its exact
+// error is not needed (it is measured again where it is).
 Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces,
                   const std::vector<char>* measureBand = nullptr, const std::vector<char>* keepPart = nullptr,
-                  bool buildAll = false, const std::vector<char>* splitIfAbove = nullptr) {
+                  bool buildAll = false, const std::vector<double>* settleAt = nullptr) {
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
@@ -1250,7 +1251,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   // The distance from a point of the surface (in `band`) to the developable triangles, kept per band and
   // per strip (the strip of the nearest triangle).
   auto settled = [&](int band) {
-    return splitIfAbove && (*splitIfAbove)[band] && attempt.bandError[band] > in.splitAbove;
+    return settleAt && (*settleAt)[band] > 0 && attempt.bandError[band] > (*settleAt)[band];
+  };
+  // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
+  // both surfaces exactly, so nothing to measure there.
+  auto onLevel = [&](int u, int v) {
+    const double value = refined.value[u];
+    return value == refined.value[v] && std::binary_search(field.levels.begin(), field.levels.end(), value);
   };
   auto measureSurfacePoint = [&](const Vec3& p, int band) {
     if (settled(band)) return;
@@ -1282,11 +1289,16 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       const Triangle& tri = refined.triangles[t];
       const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
       auto measure = [&](const Vec3& p) { measureSurfacePoint(p, band); };
-      measure((a + b + c) / 3);
+      // A triangle no level cut is one of the input's, whose centroid was measured above.
+      const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
+                         refined.parentVertex[tri[2]] >= 0;
+      if (!uncut) measure((a + b + c) / 3);
       for (int k = 0; k < 3; ++k) {
         // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
         // or a level, both on the pieces too).
         if (tri[k] > tri[(k + 1) % 3]) continue;
+        // An edge along a level (or the ring, the first level) is a strip border: on the pieces exactly.
+        if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
         const Vec3& from = positions[tri[k]];
         const Vec3& to = positions[tri[(k + 1) % 3]];
         for (double f : {0.25, 0.5, 0.75}) measure(from + f * (to - from));
@@ -1319,8 +1331,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     };
     measure((a + b + c) / 3);
     for (int k = 0; k < 3; ++k) {
-      // Each inner edge once (a strip's border edges lie on the surface: levels, region borders, the ring).
+      // Each inner edge once; a strip's border edges along a level or the ring lie on the surface.
       if (tri[k] > tri[(k + 1) % 3]) continue;
+      if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
       const Vec3& from = positions[tri[k]];
       const Vec3& to = positions[tri[(k + 1) % 3]];
       const double quarter = 0.25 * (to - from).norm();
@@ -2146,11 +2159,13 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       return field.levels[k + 1] - field.levels[k] > std::max(1e-6 * span, 2 * narrowest);
     };
     for (int round = 0; round <= params.maxRefinements; ++round) {
-      // Before the last round, a band that can still be split needs measuring only until it must be.
-      std::vector<char> splitIfAbove(measure.size(), 0);
-      if (round < params.maxRefinements)
-        for (size_t k = 0; k < measure.size(); ++k) splitIfAbove[k] = splittable(k);
-      attempt = buildOnce(inputs, field, params, false, &measure, nullptr, false, &splitIfAbove);
+      // A band needs measuring only until its fate is known: before the last round, one that can still be split
+      // until it must be split; one that cannot, until it is above the tolerance (its parts above it keep the
+      // surface's triangles, and it is measured again with every strip built, below).
+      std::vector<double> settleAt(measure.size(), 0);
+      for (size_t k = 0; k < measure.size(); ++k)
+        settleAt[k] = splittable(k) && round < params.maxRefinements ? 0.9 * tolerance : tolerance;
+      attempt = buildOnce(inputs, field, params, false, &measure, nullptr, false, &settleAt);
       if (!attempt.ok) return attempt.error;
       if (knownError.size() == measure.size())
         for (size_t k = 0; k < measure.size(); ++k)
@@ -2207,7 +2222,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     }
     // The last round measured every band of the levels kept (or carried its measures): the pieces are made
     // once without measuring again (the strips are the same: building is deterministic).
-    const Attempt measured = std::move(attempt);
+    Attempt measured = std::move(attempt);
     double measuredHausdorff = 0, measuredSquares = 0;
     long measuredCount = 0;
     for (size_t k = 0; k < measured.bandError.size(); ++k) {
@@ -2239,6 +2254,20 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       // Every strip is built, so each sample finds its nearest strip wherever it lies.
       Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true);
       if (!full.ok) return full.error;
+      // The bad bands' measures of the refinement may have stopped early (settleAt): they are replaced by
+      // these, taken whole with every strip built.
+      measuredHausdorff = measuredSquares = 0;
+      measuredCount = 0;
+      for (int k = 0; k < bandCount; ++k) {
+        if (badBand[k]) {
+          measured.bandError[k] = full.bandError[k];
+          measured.bandSquares[k] = full.bandSquares[k];
+          measured.bandSamples[k] = full.bandSamples[k];
+        }
+        measuredHausdorff = std::max(measuredHausdorff, measured.bandError[k]);
+        measuredSquares += measured.bandSquares[k];
+        measuredCount += measured.bandSamples[k];
+      }
       std::vector<char> keepPart;
       std::vector<char> changedBand(bandCount, 0);
       for (size_t k = 0; k < full.stripError.size(); ++k)
