@@ -211,15 +211,77 @@ TEST(Cut, HandleIsReportedAsSuch) {
   ASSERT_FALSE(cut.ok());
   EXPECT_EQ(cut.error().kind, sky::Error::Kind::CannotBuild);
   EXPECT_NE(cut.error().message.find("handle"), std::string::npos) << cut.error().message;
+  // It says what the planes leave.
+  EXPECT_NE(cut.error().message.find("2 openings from 2%"), std::string::npos) << cut.error().message;
   EXPECT_EQ(sky::countCut(flat, 0.5, sky::CutParams{}).openings, 2);
-  // A standing ring keeps its handle under any cut below the hole; the lowest good cut is above it.
+}
+
+// A standing ring keeps its handle under any cut below the hole: one round opening, and the handle is a tube
+// of paper like the rest, so the lowest plane keeps it (the search used to refuse handles and cut above the
+// hole at 70%, throwing away the ring's whole lower half; a kitten lost all but its head for its tail loop).
+TEST(Cut, AutomaticCutKeepsAHandle) {
   sky::Mesh standing = standingTorus(0.15, 64, 24);
   auto low = sky::countCut(standing, 0.1, sky::CutParams{});
   EXPECT_EQ(low.openings, 1);
   EXPECT_EQ(low.genus, 1);
-  auto above = sky::cutOpen(standing, sky::CutParams{});
-  ASSERT_TRUE(above.ok()) << above.error().message;
-  EXPECT_GT(above->heightFraction, 0.7);  // the hole reaches 0.5 + (0.35 − 0.15)
+  EXPECT_TRUE(low.good());
+  auto cut = sky::cutOpen(standing, sky::CutParams{});
+  ASSERT_TRUE(cut.ok()) << cut.error().message;
+  EXPECT_DOUBLE_EQ(cut->heightFraction, 0.02);
+  EXPECT_EQ(cut->handles, 1);
+  bool noted = false;
+  for (const std::string& warning : cut->warnings) noted = noted || warning.find("keeps a handle") != std::string::npos;
+  EXPECT_TRUE(noted);
+  // An explicit cut through the handle's lower half is fine too.
+  sky::CutParams at20;
+  at20.heightFraction = 0.2;
+  EXPECT_TRUE(sky::cutOpen(standing, at20).ok());
+}
+
+// A ball with three holes round its middle: the automatic cut must go above them, and says so — in the
+// planes it tried (each with its refusal) and in a note with the holes' height and what to do.
+TEST(Cut, AutomaticCutSaysWhyLowerPlanesWereRefused) {
+  sky::Mesh sphere = icosphere(0.5, 4);
+  std::vector<int> keep;
+  for (int t = 0; t < sphere.triangleCount(); ++t) {
+    sky::Vec3 centre = sky::Vec3::Zero();
+    for (int v : sphere.triangles[t]) centre += sphere.positions[v] / 3;
+    bool inHole = false;
+    for (int hole = 0; hole < 3; ++hole) {
+      const double angle = 2 * M_PI * hole / 3;
+      const sky::Vec3 middle(0.5 * std::cos(angle), 0.5 * std::sin(angle), 0.5);
+      inHole = inHole || (centre - middle).norm() < 0.12;
+    }
+    if (!inHole) keep.push_back(t);
+  }
+  sky::Mesh holed = sky::subMesh(sphere, keep);
+  auto count = sky::countCut(holed, 0.3, sky::CutParams{});
+  ASSERT_EQ(count.holesAbove, 3);
+  auto cut = sky::cutOpen(holed, sky::CutParams{});
+  ASSERT_TRUE(cut.ok()) << cut.error().message;
+  // The holes reach 0.5 + 0.12 at most; the cut is just above them.
+  EXPECT_GT(cut->heightFraction, 0.55);
+  EXPECT_LT(cut->heightFraction, 0.65);
+  ASSERT_EQ(cut->triedRefusals.size(), cut->tried.size());
+  int refused = 0;
+  for (std::size_t i = 0; i < cut->tried.size(); ++i) {
+    if (cut->tried[i].first >= cut->heightFraction - 1e-12) continue;
+    ++refused;
+    // Below the holes all three are above the plane; through them, the plane runs into one or two.
+    const bool below = cut->tried[i].first < 0.35;
+    EXPECT_NE(cut->triedRefusals[i].find(below ? "3 holes of the model above the plane" : "of the model above the plane"),
+              std::string::npos) << cut->tried[i].first << ": " << cut->triedRefusals[i];
+  }
+  EXPECT_GT(refused, 40);
+  ASSERT_FALSE(cut->warnings.empty());
+  const std::string& note = cut->warnings[0];
+  EXPECT_NE(note.find("lower planes leave 3 holes of the model above the plane (up to 6"), std::string::npos) << note;
+  EXPECT_NE(note.find("from 2% to 6"), std::string::npos) << note;
+  EXPECT_NE(note.find("close the model's holes"), std::string::npos) << note;
+  // A low automatic cut (a ball: 2%) needs no explanation.
+  auto whole = sky::cutOpen(sphere, sky::CutParams{});
+  ASSERT_TRUE(whole.ok());
+  EXPECT_TRUE(whole->warnings.empty()) << whole->warnings.front();
 }
 
 TEST(Cut, HoleAboveThePlaneIsAnErrorThatSaysWhere) {

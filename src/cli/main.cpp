@@ -3,6 +3,7 @@
 // Exit codes (DESIGN.md): 0 done, 2 bad arguments, 3 input unreadable or invalid, 4 valid input that cannot
 // become a lantern; on 2, 3 and 4 one line on stderr starting "error: ".
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -143,7 +144,10 @@ int runDesign(const std::string& input, const std::string& outDir, const sky::De
   }
   if (!quiet) {
     const sky::Design& d = **design;
-    std::printf("%s: cut at %.0f%%%s, ring diameter %.0f mm\n", d.modelName.c_str(), d.cut.heightFraction * 100,
+    // A half percent as the cut's notes give it (the search rounds to half percents).
+    const double cutPercent = d.cut.heightFraction * 100;
+    const bool whole = std::abs(cutPercent - std::round(cutPercent)) < 1e-6;
+    std::printf("%s: cut at %.*f%%%s, ring diameter %.0f mm\n", d.modelName.c_str(), whole ? 0 : 1, cutPercent,
                 d.cut.automatic ? " (auto)" : "", 2 * d.ring.radius * d.flight.scale * 1000);
     std::printf("%s\n", d.flight.verdict.c_str());
     for (const std::string& warning : d.warnings) std::printf("note: %s\n", warning.c_str());

@@ -367,6 +367,8 @@ std::string percent(double fraction) {
 }
 
 const double kLowest = 0.02, kHighest = 0.95, kStep = 0.01;
+// An automatic cut this high says why no lower plane would do (it cuts away a tenth of the model or more).
+const double kExplainAbove = 0.1;
 
 // The count the search uses: the boundary loops first (on a quadruped every height through the legs has
 // several openings, and the loops alone say so), the whole count only where they leave one clean opening.
@@ -376,13 +378,19 @@ CutCount searchCount(const CutContext& context, double fraction) {
   return countWith(context, fraction);
 }
 
+// A plane looked at by the search, with what it left.
+struct Tried {
+  double fraction;
+  CutCount count;
+};
+
 // The lowest good height in [from, kHighest]: scan in 1% steps, then bisect the last step to the boundary
 // and round up to a clean half percent when that is still good.
-std::optional<double> lowestGood(const CutContext& context, double from, std::vector<std::pair<double, int>>& tried) {
+std::optional<double> lowestGood(const CutContext& context, double from, std::vector<Tried>& tried) {
   double previous = -1;
   for (double f = from; f <= kHighest + 1e-9; f += kStep) {
     CutCount count = searchCount(context, f);
-    tried.push_back({f, count.openings});
+    tried.push_back({f, count});
     if (!count.good()) {
       previous = f;
       continue;
@@ -416,30 +424,91 @@ int inputGenus(const Mesh& mesh, const EdgeTopology& topology) {
   return static_cast<int>(std::max(0L, (2L * components - loops - euler) / 2));
 }
 
-std::string describe(const CutCount& count) {
-  std::ostringstream out;
-  std::vector<std::string> parts;
-  if (count.openings != 1)
-    parts.push_back(std::to_string(count.openings) + (count.openings == 1 ? " opening" : " openings"));
-  if (count.components != 1) parts.push_back(std::to_string(count.components) + " separate parts");
-  if (count.holesAbove > 0)
-    parts.push_back(std::to_string(count.holesAbove) + (count.holesAbove == 1 ? " hole" : " holes") +
-                    " of the model above the plane (up to " + percent(count.holeTop) + " of the height)");
-  if (count.genus > 0) parts.push_back(count.genus == 1 ? "a handle" : std::to_string(count.genus) + " handles");
-  if (count.pinches > 0 && parts.empty()) parts.push_back("openings that touch at a point");
-  for (size_t i = 0; i < parts.size(); ++i) out << (i == 0 ? "" : i + 1 == parts.size() ? " and " : ", ") << parts[i];
-  return out.str();
+std::string holesText(int holes, double top) {
+  return std::to_string(holes) + (holes == 1 ? " hole" : " holes") + " of the model above the plane (up to " +
+         percent(top) + " of the height)";
 }
 
-Error noPlaneWorks(const CutContext& context, const std::string& prefix) {
-  int genus = inputGenus(context.mesh, edgeTopology(context.mesh));
+// What one plane's refusal is about, for grouping planes: holes decide the advice, so they come first.
+enum class Refusal { None, Holes, Openings, Parts, Pinch };
+Refusal refusalOf(const CutCount& count) {
+  if (count.good()) return Refusal::None;
+  if (count.holesAbove > 0) return Refusal::Holes;
+  if (count.openings != 1) return Refusal::Openings;
+  if (count.components > 1) return Refusal::Parts;
+  return Refusal::Pinch;
+}
+
+std::string range(const char* one, const char* many, int low, int high) {
+  return (low == high ? std::to_string(low) : std::to_string(low) + " to " + std::to_string(high)) +
+         (high == 1 ? one : many);
+}
+
+// In: the planes looked at, in scan order. Out: their refusals by kind, each with the heights it covers
+// ("2 to 4 openings from 2% to 33%; 3 holes of the model above the plane (up to 69% of the height) from 2%
+// to 69%"), and whether holes were among them. Planes at `below` or higher are left out.
+std::string summarizeRefusals(const std::vector<Tried>& tried, double below, bool* holes = nullptr) {
+  struct Group {
+    Refusal kind;
+    double from, to;
+    int low, high;
+    double top;
+  };
+  std::vector<Group> groups;
+  for (const Tried& plane : tried) {
+    const Refusal kind = refusalOf(plane.count);
+    if (kind == Refusal::None || plane.fraction >= below - 1e-12) continue;
+    const int number = kind == Refusal::Holes ? plane.count.holesAbove
+                       : kind == Refusal::Openings ? plane.count.openings
+                       : plane.count.components;
+    auto group = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.kind == kind; });
+    if (group == groups.end()) {
+      groups.push_back({kind, plane.fraction, plane.fraction, number, number, plane.count.holeTop});
+      continue;
+    }
+    group->from = std::min(group->from, plane.fraction);
+    group->to = std::max(group->to, plane.fraction);
+    group->low = std::min(group->low, number);
+    group->high = std::max(group->high, number);
+    group->top = std::max(group->top, plane.count.holeTop);
+  }
+  std::string text;
+  for (const Group& group : groups) {
+    if (!text.empty()) text += "; ";
+    switch (group.kind) {
+      case Refusal::Holes: text += holesText(group.high, group.top); break;
+      case Refusal::Openings: text += range(" opening", " openings", group.low, group.high); break;
+      case Refusal::Parts: text += range(" part", " separate parts", group.low, group.high); break;
+      default: text += "openings that touch at a point"; break;
+    }
+    text += group.from == group.to ? " at " + percent(group.from)
+                                   : " from " + percent(group.from) + " to " + percent(group.to);
+    if (holes && group.kind == Refusal::Holes) *holes = true;
+  }
+  return text;
+}
+
+const char* kCloseHoles =
+    "close the model's holes (e.g. MeshLab: Filters > Remeshing, Simplification and Reconstruction > Close "
+    "Holes) to cut lower";
+
+Error noPlaneWorks(const CutContext& context, const std::string& prefix, const std::vector<Tried>& tried) {
+  bool holes = false;
+  const std::string refusals = summarizeRefusals(tried, 2, &holes);
+  std::string message = prefix + "no cut from " + percent(kLowest) + " to " + percent(kHighest) +
+                        " leaves exactly one opening and one connected part" +
+                        (refusals.empty() ? "" : " (the planes leave " + refusals + ")");
+  const int genus = inputGenus(context.mesh, edgeTopology(context.mesh));
   if (genus > 0)
-    return cannotBuild(prefix + "the model has " + (genus == 1 ? "a handle" : std::to_string(genus) + " handles") +
-                       " (a hole through it, genus " + std::to_string(genus) +
-                       "): no cut leaves a single opening on a shape without handles; use a model without holes "
-                       "through it");
-  return cannotBuild(prefix + "no cut from " + percent(kLowest) + " to " + percent(kHighest) +
-                     " leaves exactly one opening and one connected part; try another up axis");
+    message += "; the model has " + std::string(genus == 1 ? "a handle" : std::to_string(genus) + " handles") +
+               " (a hole through it, genus " + std::to_string(genus) +
+               ") that the planes cut through: try another up axis (a ring stood on its edge keeps its hole above "
+               "the cut)";
+  else if (holes)
+    message += std::string("; ") + kCloseHoles;
+  else
+    message += "; try another up axis";
+  return cannotBuild(message);
 }
 
 // Clips the mesh at the plane and keeps the part above; `openingEdges` receives the directed boundary edges
@@ -557,6 +626,21 @@ void measureOpening(CutResult& result) {
 
 }  // namespace
 
+std::string describeRefusal(const CutCount& count) {
+  if (count.good()) return "";
+  std::ostringstream out;
+  std::vector<std::string> parts;
+  // No opening on the plane but holes above: the plane runs through a hole, which takes the opening in.
+  if (count.openings != 1 && !(count.openings == 0 && count.holesAbove > 0))
+    parts.push_back(std::to_string(count.openings) + (count.openings == 1 ? " opening" : " openings"));
+  // The boundary-only count leaves the parts at 0: only more than one is news.
+  if (count.components > 1) parts.push_back(std::to_string(count.components) + " separate parts");
+  if (count.holesAbove > 0) parts.push_back(holesText(count.holesAbove, count.holeTop));
+  if (count.pinches > 0 && parts.empty()) parts.push_back("openings that touch at a point");
+  for (size_t i = 0; i < parts.size(); ++i) out << (i == 0 ? "" : i + 1 == parts.size() ? " and " : ", ") << parts[i];
+  return out.str();
+}
+
 CutCount countCut(const Mesh& lanternFrame, double heightFraction, const CutParams& tilt) {
   CutContext context(lanternFrame, tilt);
   return countWith(context, heightFraction);
@@ -567,12 +651,12 @@ Result<CutResult> cutOpen(const Mesh& lanternFrame, const CutParams& params) {
   if (!(std::abs(params.tiltDegrees) <= 45))
     return badArgument("the cut may tilt by at most 45 degrees (asked for " + std::to_string(params.tiltDegrees) + ")");
   CutContext context(lanternFrame, params);
-  std::vector<std::pair<double, int>> tried;
+  std::vector<Tried> tried;
   double fraction;
   bool automatic = !params.heightFraction.has_value();
   if (automatic) {
     auto found = lowestGood(context, kLowest, tried);
-    if (!found) return noPlaneWorks(context, "automatic cut: ");
+    if (!found) return noPlaneWorks(context, "automatic cut: ", tried);
     fraction = *found;
   } else {
     fraction = *params.heightFraction;
@@ -580,21 +664,40 @@ Result<CutResult> cutOpen(const Mesh& lanternFrame, const CutParams& params) {
       return badArgument("the cut height must be a fraction of the model's height between 0 and 1 (got " +
                          std::to_string(fraction) + ")");
     CutCount count = countWith(context, fraction);
-    tried.push_back({fraction, count.openings});
+    tried.push_back({fraction, count});
     if (!count.good()) {
-      std::string prefix = "the cut at " + percent(fraction) + " leaves " + describe(count);
+      std::string prefix = "the cut at " + percent(fraction) + " leaves " + describeRefusal(count);
+      if (count.holesAbove > 0) prefix += " (" + std::string(kCloseHoles) + ")";
       auto above = lowestGood(context, std::ceil(fraction * 100 - 1e-9) / 100, tried);
       if (above) return cannotBuild(prefix + "; try a height of " + percent(*above) + " or more");
       auto below = highestGoodBelow(context, fraction);
       if (below) return cannotBuild(prefix + "; try a height of " + percent(*below));
-      return noPlaneWorks(context, prefix + "; ");
+      return noPlaneWorks(context, prefix + "; ", tried);
     }
   }
 
   std::vector<std::array<int, 2>> openingEdges;
   CutResult result = buildCut(context, fraction, openingEdges);
   result.automatic = automatic;
-  result.tried = std::move(tried);
+  for (const Tried& plane : tried) {
+    result.tried.push_back({plane.fraction, plane.count.openings});
+    result.triedRefusals.push_back(describeRefusal(plane.count));
+  }
+  result.handles = countWith(context, fraction).genus;
+  // Why the automatic cut is not lower, when that costs a good part of the model.
+  if (automatic && fraction >= kExplainAbove) {
+    bool holes = false;
+    const std::string refusals = summarizeRefusals(tried, fraction, &holes);
+    if (!refusals.empty())
+      result.warnings.push_back("the automatic cut is at " + percent(fraction) + " because lower planes leave " +
+                                refusals + (holes ? "; " + std::string(kCloseHoles) : "") +
+                                " (or choose the height: Cut in the Cut panel, --cut on the command line)");
+  }
+  if (result.handles > 0)
+    result.warnings.push_back("the part above the cut keeps " +
+                              std::string(result.handles == 1 ? "a handle" : std::to_string(result.handles) + " handles") +
+                              " (a hole through the model, like a tail looping back): its paper tube is made and "
+                              "glued like the rest");
   // The counts decided the height; the opening is now chained from the edges the clipping made.
   std::vector<int> next(result.surface.vertexCount(), -1);
   for (const auto& [a, b] : openingEdges) next[a] = b;

@@ -3,7 +3,8 @@
 // plane with exactly one opening (its boundary loop on the plane), or an error that says what the plane left
 // and which height works. Method: Lin et al. 2014 §3 (the user cuts the model open with a plane); crossing
 // triangles are clipped exactly on the plane after snapping near-plane vertices onto it (no slivers); the
-// automatic height is the lowest plane from 2% up that leaves one opening, one part and no handle.
+// automatic height is the lowest plane from 2% up that leaves one opening and one part. A handle (a kitten's
+// tail loop) is kept: it is a tube of paper like the rest, and refusing it would cut away all below it.
 #pragma once
 #include <optional>
 #include <string>
@@ -27,6 +28,8 @@ struct CutResult {
   double heightFraction = 0;   // where the plane crosses the lantern's axis, fraction of the height
   bool automatic = false;
   std::vector<std::pair<double, int>> tried;  // (fraction, openings) looked at while choosing or suggesting
+  std::vector<std::string> triedRefusals;     // per entry of `tried`: what refused that plane ("" if none)
+  int handles = 0;                            // of the part kept (genus)
   Vec3 planeNormal = Vec3::UnitZ();           // points into the kept part
   double planeOffset = 0;                     // the plane is planeNormal·x = planeOffset
   int removedTriangles = 0;                   // input triangles entirely below the plane
@@ -43,10 +46,14 @@ struct CutCount {
   int holesAbove = 0;      // boundary loops (holes of the input) reaching above the plane
   double holeTop = 0;      // highest point of those holes, fraction of the height
   int components = 0;      // connected parts above the plane
-  int genus = 0;           // handles of the part above (a torus knot keeps one at every height)
+  int genus = 0;           // handles of the part above (a kitten's tail loop): allowed, reported
   int pinches = 0;         // boundary points where two loops touch (the plane just grazes a saddle)
-  bool good() const { return openings == 1 && holesAbove == 0 && components == 1 && genus == 0 && pinches == 0; }
+  bool good() const { return openings == 1 && holesAbove == 0 && components == 1 && pinches == 0; }
 };
+
+// What refuses a plane, in words ("3 openings", "2 holes of the model above the plane (up to 69% of the
+// height)"); empty when the count is good.
+std::string describeRefusal(const CutCount& count);
 
 // In: a lantern-frame mesh, a height fraction and the tilt. Out: the counts for that plane.
 CutCount countCut(const Mesh& lanternFrame, double heightFraction, const CutParams& tilt);

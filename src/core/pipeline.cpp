@@ -281,6 +281,11 @@ nlohmann::json reportJson(const Design& design) {
   report["up_axis"] = design.upAxis;
   report["working_resolution"] = toJson(design.prepared);
   report["cut"] = toJson(design.cut);
+  // Beside each plane the search looked at, what refused it (cut.h); and the handles the kept part has.
+  nlohmann::json& tried = report["cut"]["tried"];
+  for (std::size_t i = 0; i < design.cut.triedRefusals.size() && i < tried.size(); ++i)
+    if (!design.cut.triedRefusals[i].empty()) tried[i]["refused"] = design.cut.triedRefusals[i];
+  report["cut"]["handles"] = design.cut.handles;
   nlohmann::json ring = toJson(design.ring);
   double s = design.flight.scale;
   ring["final_size"] = {{"centre_mm", {design.ring.centre.x() * s * 1000, design.ring.centre.y() * s * 1000,
