@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numeric>
 #include <string>
 
@@ -510,7 +511,8 @@ bool bestOnSheet(Finder& finder, const SheetGrid& sheet, const std::vector<Raste
 // edge and only worth it when it saves a sheet); failing that, a new sheet.
 Result<PackResult> packOnce(const std::vector<PackItem>& items, std::vector<ItemRasters>& rasters,
                             const std::vector<double>& itemArea, const std::vector<std::size_t>& order,
-                            const PackParams& params, int gridWidth, int gridHeight, int halo, const Vec2& gridOrigin) {
+                            const PackParams& params, int gridWidth, int gridHeight, int halo, const Vec2& gridOrigin,
+                            int sheetLimit = 1 << 30) {
   const Vec2 usable = params.usableMax - params.usableMin;
   PackResult result;
   result.placements.resize(items.size());
@@ -554,6 +556,8 @@ Result<PackResult> packOnce(const std::vector<PackItem>& items, std::vector<Item
       }
     }
     if (!raster) {
+      // Another order already packed into as few sheets: this one cannot do better.
+      if (static_cast<int>(sheets.size()) >= sheetLimit) return cannotBuild("no fewer sheets");
       if (static_cast<int>(sheets.size()) >= params.maximumSheets) {
         return cannotBuild("the pieces need more than " + std::to_string(params.maximumSheets) +
                            " sheets; use a larger sheet or a smaller lantern");
@@ -626,15 +630,41 @@ Result<PackResult> packOnSheets(const std::vector<PackItem>& items, const PackPa
     }
     for (const auto& polygon : items[index].polygons) itemArea[index] += std::abs(signedArea(polygon));
   }
-  // Largest first by the smallest box the item fits in, not by its own area: a long curved band has little
-  // area but needs an emptier sheet than its area says (on penguin's 264 pieces, area order took 40 sheets
-  // of tissue, box order 36).
-  std::vector<std::size_t> order(items.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return boxArea[a] > boxArea[b]; });
-  // (A second rule, lowest bottom edge first, packed penguin and spot into as many or more sheets at twice
+  // Largest first, in three senses, and the packing with the fewest sheets kept (the first on a tie):
+  // - by the smallest box the item fits in, not by its own area: a long curved band has little area but
+  //   needs an emptier sheet than its area says (on penguin's 264 pieces, area order took 40 sheets of
+  //   tissue, box order 36);
+  // - by the longer side of that box: the bands as long as the sheet go first, each opening a sheet, and
+  //   the rest fill round them (Duck 28 -> 27 sheets, koala 30 -> 28, penguin 30 -> 32);
+  // - by the geometric mean of its area and its box's: between the two (spot 33 -> 32).
+  // No one order wins on every mesh; the rasters are shared, so each more order costs only its placements.
+  // (A placement rule, lowest bottom edge first, packed penguin and spot into as many or more sheets at twice
   // the time, so scan order alone is used.)
-  return packOnce(items, rasters, itemArea, order, params, gridWidth, gridHeight, halo, gridOrigin);
+  std::vector<double> longSide(items.size(), 0);
+  for (std::size_t index = 0; index < items.size(); ++index) {
+    double shortest = 1e300;
+    for (const Raster& raster : rasters[index].coarse) shortest = std::min(shortest, double(std::max(raster.width, raster.height)));
+    longSide[index] = shortest;
+  }
+  const std::vector<std::function<double(std::size_t)>> sizes = {
+      [&](std::size_t index) { return boxArea[index]; },
+      [&](std::size_t index) { return longSide[index]; },
+      [&](std::size_t index) { return std::sqrt(itemArea[index] * boxArea[index]); },
+  };
+  Result<PackResult> best = badArgument("no packing");
+  for (const auto& size : sizes) {
+    std::vector<std::size_t> order(items.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
+    const int limit = best ? best->sheetCount - 1 : 1 << 30;
+    auto packed = packOnce(items, rasters, itemArea, order, params, gridWidth, gridHeight, halo, gridOrigin, limit);
+    if (!packed) {
+      if (!best && limit == (1 << 30)) best = packed;  // the error of the first order, unless another order packs
+      continue;
+    }
+    if (!best || packed->sheetCount < best->sheetCount) best = std::move(packed);
+  }
+  return best;
 }
 
 }  // namespace sky

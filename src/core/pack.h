@@ -8,7 +8,9 @@
 // Sheets are rows of 64-bit words with a dilation pyramid per row (level k marks cells within 2^k of an
 // occupied one): one candidate row is tested against all columns at once, two shifted words per item span,
 // and rows that cannot hold the item's widest spans are skipped from a per-row longest-free-run table.
-// Items go largest bounding box first; each goes on the first sheet that takes it in a quarter turn, in the
+// Items go largest first (three orders are packed: by bounding box, by its longer side, by the mean of box and
+// area; the fewest sheets win, an order stopping as soon as it cannot win); each goes on the first sheet that
+// takes it in a quarter turn, in the
 // one that puts it highest up (then leftmost); only when no open sheet does are the in-between angles tried
 // (rasterized then, once), and only then is a sheet added. Rasters are drawn into bitmaps; a quarter turn of
 // an angle already drawn is its cells transposed.
