@@ -117,10 +117,14 @@ json flightJson(const Design& design) {
 // The array table of the encoding: name, element type and the bytes.
 struct Array {
   std::string name;
-  std::string type;  // "f32" | "i32"
+  std::string type;  // "f32" | "i32" | "u8"
   const void* data;
   std::size_t count;
+  std::size_t elementSize = 4;
 };
+
+// Every array starts on a 4-byte boundary, so the page can view f32 and i32 arrays in place.
+std::size_t paddedSize(const Array& array) { return (array.count * array.elementSize + 3) / 4 * 4; }
 
 template <class T>
 bool readArray(const json& table, const std::vector<std::uint8_t>& bytes, std::size_t base, const char* name,
@@ -137,6 +141,45 @@ bool readArray(const json& table, const std::vector<std::uint8_t>& bytes, std::s
 
 }  // namespace
 
+std::vector<float> pieceBorderEnds(const SceneMesh& mesh, const std::vector<std::int32_t>& pieceOfTriangle) {
+  struct HalfEdge {
+    std::uint64_t key;
+    int piece;
+  };
+  std::vector<HalfEdge> halfEdges;
+  halfEdges.reserve(mesh.triangles.size());
+  for (int t = 0; t < mesh.triangleCount(); ++t) {
+    const int piece = t < static_cast<int>(pieceOfTriangle.size()) ? pieceOfTriangle[t] : -1;
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t a = static_cast<std::uint32_t>(mesh.triangles[3 * t + k]);
+      std::uint32_t b = static_cast<std::uint32_t>(mesh.triangles[3 * t + (k + 1) % 3]);
+      if (a > b) std::swap(a, b);
+      halfEdges.push_back({(std::uint64_t{a} << 32) | b, piece});
+    }
+  }
+  std::sort(halfEdges.begin(), halfEdges.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+  std::vector<float> ends;
+  for (size_t first = 0; first < halfEdges.size();) {
+    size_t last = first + 1;
+    bool border = false;
+    while (last < halfEdges.size() && halfEdges[last].key == halfEdges[first].key) {
+      if (halfEdges[last].piece != halfEdges[first].piece && halfEdges[last].piece >= 0 && halfEdges[first].piece >= 0)
+        border = true;
+      ++last;
+    }
+    if (last - first == 1) border = true;
+    const std::uint32_t from = static_cast<std::uint32_t>(halfEdges[first].key >> 32);
+    const std::uint32_t to = static_cast<std::uint32_t>(halfEdges[first].key & 0xffffffffu);
+    if (border && std::max(from, to) < static_cast<std::uint32_t>(mesh.vertexCount())) {
+      for (const std::uint32_t vertex : {from, to})
+        ends.insert(ends.end(), {mesh.positions[3 * vertex], mesh.positions[3 * vertex + 1], mesh.positions[3 * vertex + 2],
+                                 0.12f, 0.1f, 0.1f});
+    }
+    first = last;
+  }
+  return ends;
+}
+
 DesignScene sceneOfDesign(const Design& design) {
   DesignScene scene;
   const double scale = design.flight.scale > 0 ? design.flight.scale : 1.0;
@@ -151,6 +194,7 @@ DesignScene sceneOfDesign(const Design& design) {
   }
   scene.developable = sceneMesh(design.pieces.developable, scale);
   scene.pieceOfTriangle.assign(design.pieces.pieceOfTriangle.begin(), design.pieces.pieceOfTriangle.end());
+  scene.seamEnds = pieceBorderEnds(scene.developable, scene.pieceOfTriangle);
 
   const PieceSet& set = design.pieces.pieces;
   for (const Piece& piece : set.pieces) {
@@ -247,10 +291,18 @@ std::vector<std::uint8_t> encodeScene(const DesignScene& scene) {
     pieces.push_back({{"name", piece.name}, {"area_m2", piece.areaM2}, {"size_mm", {piece.widthMm, piece.heightMm}},
                       {"sheet", piece.sheet}});
   header["pieces"] = pieces;
-  json labels = json::array();
-  for (const SceneLabel& label : scene.labels)
-    labels.push_back({label.text, label.sheet, label.x, label.y, label.height, label.directionX, label.directionY});
-  header["labels"] = labels;
+  // The labels as arrays: their texts one after another (UTF-8), where each ends, its sheet, and its place
+  // (x, y, height, direction x, direction y).
+  std::string labelText;
+  std::vector<std::int32_t> labelTextEnd, labelSheet;
+  std::vector<float> labelPlace;
+  labelTextEnd.reserve(scene.labels.size());
+  for (const SceneLabel& label : scene.labels) {
+    labelText += label.text;
+    labelTextEnd.push_back(static_cast<std::int32_t>(labelText.size()));
+    labelSheet.push_back(label.sheet);
+    labelPlace.insert(labelPlace.end(), {label.x, label.y, label.height, label.directionX, label.directionY});
+  }
   header["flat_mm"] = {scene.flatWidthMm, scene.flatHeightMm};
 
   const std::vector<Array> arrays = {
@@ -272,12 +324,17 @@ std::vector<std::uint8_t> encodeScene(const DesignScene& scene) {
       {"flatTriangles", "f32", scene.flatTriangles.data(), scene.flatTriangles.size()},
       {"flatPiece", "i32", scene.flatPiece.data(), scene.flatPiece.size()},
       {"patternSegments", "f32", scene.patternSegments.data(), scene.patternSegments.size()},
+      {"seamEnds", "f32", scene.seamEnds.data(), scene.seamEnds.size()},
+      {"labelTextEnd", "i32", labelTextEnd.data(), labelTextEnd.size()},
+      {"labelSheet", "i32", labelSheet.data(), labelSheet.size()},
+      {"labelPlace", "f32", labelPlace.data(), labelPlace.size()},
+      {"labelText", "u8", labelText.data(), labelText.size(), 1},
   };
   json table = json::object();
   std::size_t offset = 0;
   for (const Array& array : arrays) {
     table[array.name] = {{"type", array.type}, {"offset", offset}, {"count", array.count}};
-    offset += array.count * 4;  // both element types are 4 bytes: every array stays 4-byte aligned
+    offset += paddedSize(array);
   }
   header["arrays"] = table;
   std::string text = header.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -288,8 +345,8 @@ std::vector<std::uint8_t> encodeScene(const DesignScene& scene) {
   std::memcpy(bytes.data() + 4, text.data(), text.size());
   std::size_t at = 4 + text.size();
   for (const Array& array : arrays) {
-    if (array.count) std::memcpy(bytes.data() + at, array.data, array.count * 4);
-    at += array.count * 4;
+    if (array.count) std::memcpy(bytes.data() + at, array.data, array.count * array.elementSize);
+    at += paddedSize(array);
   }
   return bytes;
 }
@@ -321,11 +378,32 @@ Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
                   readArray(table, bytes, base, "paperPieceStart", scene.paperPieceStart) &&
                   readArray(table, bytes, base, "flatTriangles", scene.flatTriangles) &&
                   readArray(table, bytes, base, "flatPiece", scene.flatPiece) &&
-                  readArray(table, bytes, base, "patternSegments", scene.patternSegments);
-  if (!ok) return broken;
-  // Read through references and then dropped from the header: the labels of a large design are thousands of
-  // JSON values, and the page's thread decodes this while the design is shown (a copy of them cost more
-  // than all the arrays).
+                  readArray(table, bytes, base, "patternSegments", scene.patternSegments) &&
+                  readArray(table, bytes, base, "seamEnds", scene.seamEnds);
+  std::vector<std::int32_t> labelTextEnd, labelSheet;
+  std::vector<float> labelPlace;
+  std::vector<std::uint8_t> labelText;
+  if (!ok || !readArray(table, bytes, base, "labelTextEnd", labelTextEnd) ||
+      !readArray(table, bytes, base, "labelSheet", labelSheet) || !readArray(table, bytes, base, "labelPlace", labelPlace) ||
+      !readArray(table, bytes, base, "labelText", labelText))
+    return broken;
+  if (labelSheet.size() != labelTextEnd.size() || labelPlace.size() != 5 * labelTextEnd.size()) return broken;
+  scene.labels.resize(labelTextEnd.size());
+  for (size_t l = 0, start = 0; l < labelTextEnd.size(); ++l) {
+    const size_t end = static_cast<size_t>(labelTextEnd[l]);
+    if (end < start || end > labelText.size()) return broken;
+    SceneLabel& label = scene.labels[l];
+    label.text.assign(reinterpret_cast<const char*>(labelText.data()) + start, end - start);
+    label.sheet = labelSheet[l];
+    label.x = labelPlace[5 * l];
+    label.y = labelPlace[5 * l + 1];
+    label.height = labelPlace[5 * l + 2];
+    label.directionX = labelPlace[5 * l + 3];
+    label.directionY = labelPlace[5 * l + 4];
+    start = end;
+  }
+  // Read through a reference and then dropped from the header (the page's thread decodes this while the
+  // design is shown: a copy costs more than the arrays).
   static const json none = json::array();
   const auto listOf = [&](const char* key) -> const json& {
     const auto found = scene.header.find(key);
@@ -342,23 +420,10 @@ Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes) {
     info.sheet = piece.value("sheet", -1);
     scene.pieces.push_back(info);
   }
-  const json& labels = listOf("labels");
-  scene.labels.reserve(labels.size());
-  for (const json& label : labels) {
-    if (!label.is_array() || label.size() < 5) return broken;
-    SceneLabel read{label[0].get<std::string>(), label[1].get<int>(), label[2].get<float>(), label[3].get<float>(),
-                    label[4].get<float>()};
-    if (label.size() >= 7) {
-      read.directionX = label[5].get<float>();
-      read.directionY = label[6].get<float>();
-    }
-    scene.labels.push_back(read);
-  }
   if (scene.header.contains("flat_mm")) {
     scene.flatWidthMm = scene.header["flat_mm"][0].get<float>();
     scene.flatHeightMm = scene.header["flat_mm"][1].get<float>();
   }
-  scene.header.erase("labels");
   scene.header.erase("pieces");
   scene.header.erase("arrays");
   return scene;

@@ -2,7 +2,8 @@
 // from a sky::Design and sends it to the page as one byte buffer; the UI module (src/app) reads it back.
 // In: a Design. Out: a DesignScene — every mesh in the lantern frame (up +Z, height 1), the pieces with their
 // colours' ids, the flattened pieces and the pattern as 2D line segments in millimetres, the flight curve —
-// and its encoding: a little-endian u32 header length, a JSON header, then 4-byte aligned typed arrays.
+// and its encoding: a little-endian u32 header length, a JSON header, then 4-byte aligned typed arrays (the
+// labels among them, so that decoding is copying: the page's thread decodes a design while it is shown).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -51,6 +52,9 @@ struct DesignScene {
   std::vector<float> distanceMm;  // per optimized vertex: how far it moved, mm at the final size
   SceneMesh developable;   // the paper pieces, divided by the scale so they sit on the other meshes
   std::vector<std::int32_t> pieceOfTriangle;
+  // The piece borders of `developable` as line ends (x y z r g b, two per edge): edges with one triangle or
+  // with triangles of two pieces. Made in the worker, so the page's thread only copies them to the GPU.
+  std::vector<float> seamEnds;
   // The laid-out pieces as built: each vertex on the lantern (divided by the scale, like `developable`) and
   // where it is printed on its sheet (mm, y down), so the printed pattern can be drawn onto the lantern.
   SceneMesh paper;
@@ -69,6 +73,10 @@ struct DesignScene {
 
 // Builds the scene of a design (any stage it did not reach is left empty).
 DesignScene sceneOfDesign(const Design& design);
+
+// The piece borders of `mesh` (see DesignScene::seamEnds): edges sorted by their vertex pair, a run of equal
+// pairs being one edge, a border when it has one triangle or triangles of two pieces.
+std::vector<float> pieceBorderEnds(const SceneMesh& mesh, const std::vector<std::int32_t>& pieceOfTriangle);
 
 std::vector<std::uint8_t> encodeScene(const DesignScene& scene);
 Result<DesignScene> decodeScene(const std::vector<std::uint8_t>& bytes);

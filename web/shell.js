@@ -40,6 +40,7 @@
     lanternPrinted = false;
   }
   function onLanternPrinted() {
+    askForFiles();
     lanternPrinted = true;
     timings.lanternPrintedMs = performance.now();
     if (!timings.firstPrintedMs) timings.firstPrintedMs = timings.lanternPrintedMs;
@@ -292,7 +293,7 @@
     endFiles(null);  // an earlier design's files, still being made, are no longer wanted
     if (request.withFiles) {
       shownFiles = new Map();
-      filesPending = request;
+      filesWanted(request);
     } else {
       // The background design of the precomputed sample, made visible: its files are the precomputed ones.
       request.deferred.resolve(shownReport);
@@ -302,6 +303,21 @@
     job.error = null;
     publishState(false);
     finishJob();
+  }
+
+  // The worker makes the files of the design on screen when asked: once its lantern is printed (the frames
+  // that print it then have the processor to themselves), when someone waits for them, or after a few
+  // seconds (a hidden page draws no frames).
+  let filesAskedFor = null;
+  function askForFiles() {
+    const request = filesPending;
+    if (!request || typeof request.id !== 'number' || filesAskedFor === request || !worker) return;
+    filesAskedFor = request;
+    worker.postMessage({ type: 'make-files', id: request.id });
+  }
+  function filesWanted(request) {
+    filesPending = request;
+    setTimeout(() => { if (filesPending === request) askForFiles(); }, 4000);
   }
 
   // The files of the design on screen arrived (error null) or will not: its promise and every waiter end.
@@ -320,6 +336,7 @@
   // A promise that resolves when the design on screen has its output files (at once when it has them).
   function filesReady() {
     if (!filesPending) return Promise.resolve();
+    askForFiles();
     return new Promise((resolve, reject) => filesWaiters.push((error) => (error ? reject(error) : resolve())));
   }
 
@@ -516,6 +533,7 @@
   function exportedFile(format) {
     if (format === 'project') return projectFileOf();
     if (shownFiles.size === 0 && filesPending) {
+      askForFiles();
       throw new Error('the files of this design are still being made; try again in a moment (run() and load() ' +
         'resolve once they are ready, and so does skylantern.filesReady())');
     }
@@ -554,8 +572,28 @@
   }
 
   // ---- the app module ----
+  // Its WebAssembly is fetched and compiled from the start, while the app's script still loads (the script
+  // would otherwise fetch it only once it runs); index.html preloads both.
+  const appWasm = (WebAssembly.compileStreaming
+    ? WebAssembly.compileStreaming(fetch('skylantern_app.wasm'))
+    : Promise.reject(new Error('no streaming compile'))
+  ).catch(() => fetch('skylantern_app.wasm').then((response) => {
+    if (!response.ok) throw new Error('skylantern_app.wasm: HTTP ' + response.status);
+    return response.arrayBuffer();
+  }).then((bytes) => WebAssembly.compile(bytes)));
+  appWasm.then(() => { timings.appWasmCompiledMs = performance.now(); }, () => {});
   window.Module = {
     canvas,
+    instantiateWasm(imports, receive) {
+      appWasm.then((module) => WebAssembly.instantiate(module, imports).then((instance) => receive(instance, module)))
+        .catch((error) => {
+          const text = 'The app could not start: ' + error.message + '. Reload the page; if it stays, build the web app ' +
+            '(scripts/build web) and serve build/web.';
+          showFatal(text);
+          rejectReady(new Error(text));
+        });
+      return {};  // the exports arrive through receive()
+    },
     print: (text) => console.log(text),
     printErr: (text) => console.warn(text),
     onSkylanternEvent(event) {

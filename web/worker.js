@@ -4,9 +4,11 @@
 // again), each with `files: false` when the page needs no output files of it. Messages out: {id, type:
 // 'progress', stage, fraction}, then {id, type: 'done', report, scene, fileNames} or {id, type: 'failed',
 // error, kind, stage, modelKept}; after 'done', {id, type: 'files', files: [{name, bytes}]} once every output
-// file is made (or {id, type: 'files-failed', error}). The files are made one per task after the design is
-// sent, so the page shows the design at once, and a newer job that arrives meanwhile goes first (the files
-// of a design that is no longer the last are never finished). The page cancels a job by ending this worker.
+// file is made (or {id, type: 'files-failed', error}). The files are made one per task once the page asks
+// for them ({type: 'make-files', id}: it does when the design is on screen and printed, or when someone
+// wants them), so that the page shows the design at once and its first frames do not share the processor
+// with the PDF; a newer job that arrives meanwhile goes first (the files of a design that is no longer the
+// last are never finished). The page cancels a job by ending this worker.
 'use strict';
 
 importScripts('skylantern_core.js');
@@ -14,6 +16,7 @@ importScripts('skylantern_core.js');
 let session = null;
 const waiting = [];
 let lastDesignId = null;  // the job whose design the session holds (the one file() exports)
+let filesWanted = null;   // {id, names}: the files of the last design, made once the page asks for them
 
 createSkylanternCore({
   print: (text) => console.log(text),
@@ -43,7 +46,14 @@ function handle(job) {
   lastDesignId = job.id;
   postMessage({ id: job.id, type: 'done', file: answer.file, report: answer.report, scene: answer.scene,
     fileNames: answer.fileNames, milliseconds }, [answer.scene.buffer]);
-  if (job.files !== false) setTimeout(() => makeFiles(job.id, answer.fileNames, [], performance.now()), 0);
+  filesWanted = job.files !== false ? { id: job.id, names: answer.fileNames } : null;
+}
+
+function startFiles(id) {
+  if (!filesWanted || filesWanted.id !== id || id !== lastDesignId) return;
+  const names = filesWanted.names;
+  filesWanted = null;
+  setTimeout(() => makeFiles(id, names, [], performance.now()), 0);
 }
 
 // The next file of design `id`, then the rest in later tasks; abandoned when a newer design was made.
@@ -64,6 +74,7 @@ function makeFiles(id, names, made, started) {
 }
 
 onmessage = (event) => {
-  if (session) handle(event.data);
+  if (event.data.type === 'make-files') startFiles(event.data.id);
+  else if (session) handle(event.data);
   else waiting.push(event.data);
 };

@@ -361,6 +361,9 @@ void printOnly(AppState& state) {
 
 void frame(void* userData) {
   AppState& state = *static_cast<AppState*>(userData);
+  const double now = emscripten_get_now();
+  if (state.lastFrameMs > 0) state.lantern.paceSlices(now - state.lastFrameMs);
+  state.lastFrameMs = now;
   glfwPollEvents();
   if (matchCanvasToPage(state)) wake(state);
   const bool pictureWanted = state.framesToDraw > 0 || emscripten_get_now() <= state.drawUntilMs;
@@ -398,7 +401,8 @@ void frame(void* userData) {
   trace.panels["Frame"] = {{"rows", {{"last ms", cost.lastMs}, {"longest ms", cost.longestMs},
                                      {"longest part", cost.longestPart}, {"longest part ms", cost.longestPartMs},
                                      {"show design ms", cost.showDesignMs},
-                                     {"longest show design ms", cost.longestShowDesignMs}, {"drawn", cost.drawn}}}};
+                                     {"longest show design ms", cost.longestShowDesignMs}, {"drawn", cost.drawn},
+                                     {"print pace", state.lantern.pace()}}}};
   // Auto-sized windows settle over a few frames after a panel opens or closes: the app draws on until the
   // column stops moving, or what it shows (and where a click lands) would be a layout ImGui has left.
   std::string layout;
@@ -490,7 +494,14 @@ int main() {
   // The state outlives main: the browser calls frame() after main returns.
   AppState* state = new AppState;
   state->profileGpu = EM_ASM_INT({ return window.skyProfileGpu ? 1 : 0; }) != 0;
-  state->window = glfwCreateWindow(1280, 800, "skylantern", nullptr, nullptr);
+  // Created at the size the page gives the canvas: resizing a WebGL canvas reallocates its drawing buffer,
+  // which the first frame would otherwise wait for (twice, a width and a height).
+  double cssWidth = 0.0, cssHeight = 0.0;
+  emscripten_get_element_css_size(kCanvas, &cssWidth, &cssHeight);
+  const double ratio = std::max(emscripten_get_device_pixel_ratio(), 0.5);
+  const int width = cssWidth > 1.0 ? static_cast<int>(std::lround(cssWidth * ratio)) : 1280;
+  const int height = cssHeight > 1.0 ? static_cast<int>(std::lround(cssHeight * ratio)) : 800;
+  state->window = glfwCreateWindow(width, height, "skylantern", nullptr, nullptr);
   if (!state->window) {
     sky::web::notifyPage("error:this browser offers no WebGL2, which the 3D view needs");
     return 1;

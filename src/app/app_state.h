@@ -123,6 +123,7 @@ struct AppState {
   bool profileGpu = false;       // each frame part waits for the GPU and is logged (see finishGpuWork)
   float statusHeight = 30.0f;    // the status line's height in the last frame (it wraps on narrow screens)
   float errorBoxBottom = 0.0f;   // the error box's bottom edge in this frame, 0 when there is none
+  double lastFrameMs = 0;        // when the last frame began (emscripten_get_now), to pace the print
   int framesToDraw = 0;          // the app draws while either is left (see wake)
   double drawUntilMs = 0;
 };

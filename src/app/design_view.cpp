@@ -28,46 +28,8 @@ Result<ShownDesign> shownDesign(std::vector<std::uint8_t> sceneBytes, const std:
     }
   }
 
-  // Piece borders: edges with one triangle (the ring, or a seam where the pieces do not share vertices) or
-  // with triangles of two different pieces. The edges are sorted by their vertex pair (a flat sort, not a
-  // map: this runs on the page's thread while a design is shown) and runs of equal pairs are one edge.
-  const web::SceneMesh& paper = shown.scene.developable;
-  const std::vector<std::int32_t>& pieceOf = shown.scene.pieceOfTriangle;
-  struct HalfEdge {
-    std::uint64_t key;
-    int piece;
-  };
-  std::vector<HalfEdge> halfEdges;
-  halfEdges.reserve(paper.triangles.size());
-  for (int t = 0; t < paper.triangleCount(); ++t) {
-    const int piece = t < static_cast<int>(pieceOf.size()) ? pieceOf[t] : -1;
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = static_cast<std::uint32_t>(paper.triangles[3 * t + k]);
-      std::uint32_t b = static_cast<std::uint32_t>(paper.triangles[3 * t + (k + 1) % 3]);
-      if (a > b) std::swap(a, b);
-      halfEdges.push_back({(std::uint64_t{a} << 32) | b, piece});
-    }
-  }
-  std::sort(halfEdges.begin(), halfEdges.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-  for (size_t first = 0; first < halfEdges.size();) {
-    size_t last = first + 1;
-    bool border = false;
-    while (last < halfEdges.size() && halfEdges[last].key == halfEdges[first].key) {
-      if (halfEdges[last].piece != halfEdges[first].piece && halfEdges[last].piece >= 0 && halfEdges[first].piece >= 0)
-        border = true;
-      ++last;
-    }
-    if (last - first == 1) border = true;
-    const std::uint32_t from = static_cast<std::uint32_t>(halfEdges[first].key >> 32);
-    const std::uint32_t to = static_cast<std::uint32_t>(halfEdges[first].key & 0xffffffffu);
-    if (border && std::max(from, to) < static_cast<std::uint32_t>(paper.vertexCount())) {
-      for (const std::uint32_t vertex : {from, to}) {
-        shown.seamEnds.insert(shown.seamEnds.end(), {paper.positions[3 * vertex], paper.positions[3 * vertex + 1],
-                                                     paper.positions[3 * vertex + 2], 0.12f, 0.1f, 0.1f});
-      }
-    }
-    first = last;
-  }
+  // The piece borders come made by the worker (web::pieceBorderEnds).
+  shown.seamEnds = std::move(shown.scene.seamEnds);
   return shown;
 }
 

@@ -1,5 +1,6 @@
-// The design on screen: the scene the worker made (wasm_bindings/design_scene.h), its report, and what the
-// views derive from it once — the seam lines of the pieces, the colours of pieces and distances, picking.
+// The design on screen: the scene the worker made (wasm_bindings/design_scene.h, with the seam lines of the
+// pieces made there too), its report, and what the views derive from it — the colours of pieces and
+// distances, picking.
 // In: the scene bytes and the report JSON text from the page. Out: a ShownDesign, or an error in words.
 #pragma once
 #include <Eigen/Core>
@@ -16,7 +17,7 @@ struct ShownDesign {
   std::string fileName;
   web::DesignScene scene;
   nlohmann::json report;       // what skylantern.report() returns
-  std::vector<float> seamEnds; // LineRenderer ends (x y z r g b) along every piece border of `developable`
+  std::vector<float> seamEnds; // LineRenderer ends (x y z r g b) along every piece border of `developable` (the worker's)
   Eigen::Vector3f boxMin = Eigen::Vector3f::Zero(), boxMax = Eigen::Vector3f::Ones();  // of the input mesh
 };
 

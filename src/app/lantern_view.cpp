@@ -64,10 +64,13 @@ uniform float lit;
 uniform sampler2D pattern;
 out vec4 fragmentColour;
 void main() {
-  vec3 normal = normalize(worldNormal);
   vec3 toEye = normalize(eye - worldPosition);
   bool inside = !gl_FrontFacing;
-  if (inside) normal = -normal;
+  // Paper is flat between folds: its vertices are shared within a piece (an indexed mesh, a third of the
+  // vertices to shade) and each face's normal comes from the position's screen derivatives, which face the
+  // eye on either side. The bamboo ring keeps its smooth normals.
+  vec3 normal = bamboo > 0.5 ? normalize(inside ? -worldNormal : worldNormal)
+                             : normalize(cross(dFdx(worldPosition), dFdy(worldPosition)));
   vec3 ink = bamboo > 0.5 ? vec3(1.0) : texture(pattern, atlasCoordinate).rgb;
   vec3 base = bamboo > 0.5 ? vec3(0.62, 0.47, 0.26) : paperColour * ink;
   vec3 ambient = mix(vec3(0.32, 0.27, 0.24), vec3(0.50, 0.56, 0.72), 0.5 + 0.5 * normal.z);
@@ -86,27 +89,6 @@ void main() {
     colour = 0.12 * day + through;
   }
   fragmentColour = vec4(min(colour, vec3(1.0)), 1.0);
-}
-)";
-
-// A mip level from the level above it: each texel the mean of its 2 x 2 block (the last row or column of an
-// odd size repeats). The source's base level is the level above, so texelFetch's level 0 is that level.
-const char* kMipVertexShader = R"(#version 300 es
-void main() {
-  vec2 corner = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
-  gl_Position = vec4(corner, 0.0, 1.0);
-}
-)";
-
-const char* kMipFragmentShader = R"(#version 300 es
-precision highp float;
-uniform sampler2D source;
-out vec4 fragmentColour;
-void main() {
-  ivec2 last = textureSize(source, 0) - 1;
-  ivec2 at = 2 * ivec2(gl_FragCoord.xy);
-  fragmentColour = 0.25 * (texelFetch(source, min(at, last), 0) + texelFetch(source, min(at + ivec2(1, 0), last), 0) +
-                           texelFetch(source, min(at + ivec2(0, 1), last), 0) + texelFetch(source, min(at + ivec2(1, 1), last), 0));
 }
 )";
 
@@ -132,8 +114,10 @@ void addVertex(std::vector<float>& vertices, const Eigen::Vector3f& position, co
                                    material});
 }
 
-// The bamboo ring: a tube around the ring's circle, thin against the lantern.
-void addRing(std::vector<float>& vertices, const Eigen::Vector3f& centre, const Eigen::Vector3f& axis, float radius) {
+// The bamboo ring: a tube around the ring's circle, thin against the lantern, as an indexed grid of
+// (around + 1) x (across + 1) vertices appended to `vertices` and `indices`.
+void addRing(std::vector<float>& vertices, std::vector<std::uint32_t>& indices, const Eigen::Vector3f& centre,
+             const Eigen::Vector3f& axis, float radius) {
   if (radius <= 0.0f || axis.norm() < 0.5f) return;
   const Eigen::Vector3f normal = axis.normalized();
   Eigen::Vector3f u = normal.cross(std::abs(normal.z()) < 0.9f ? Eigen::Vector3f::UnitZ() : Eigen::Vector3f::UnitX());
@@ -141,22 +125,20 @@ void addRing(std::vector<float>& vertices, const Eigen::Vector3f& centre, const 
   const Eigen::Vector3f v = normal.cross(u);
   const float tube = std::max(0.006f, 0.025f * radius);
   const int around = 96, across = 8;
-  auto point = [&](int i, int j, Eigen::Vector3f& outward) {
-    const float angle = 2.0f * static_cast<float>(M_PI) * i / around;
-    const float tubeAngle = 2.0f * static_cast<float>(M_PI) * j / across;
-    const Eigen::Vector3f radial = std::cos(angle) * u + std::sin(angle) * v;
-    outward = std::cos(tubeAngle) * radial + std::sin(tubeAngle) * normal;
-    return Eigen::Vector3f(centre + radius * radial + tube * outward);
-  };
-  for (int i = 0; i < around; ++i) {
-    for (int j = 0; j < across; ++j) {
-      Eigen::Vector3f n00, n10, n11, n01;
-      const Eigen::Vector3f p00 = point(i, j, n00), p10 = point(i + 1, j, n10), p11 = point(i + 1, j + 1, n11),
-                            p01 = point(i, j + 1, n01);
-      for (const auto& [p, n] : {std::pair{p00, n00}, {p10, n10}, {p11, n11}, {p00, n00}, {p11, n11}, {p01, n01}})
-        addVertex(vertices, p, n, 0.0f, 0.0f, 1.0f);
+  const std::uint32_t first = static_cast<std::uint32_t>(vertices.size() / kFloatsPerVertex);
+  for (int i = 0; i <= around; ++i) {
+    for (int j = 0; j <= across; ++j) {
+      const float angle = 2.0f * static_cast<float>(M_PI) * i / around;
+      const float tubeAngle = 2.0f * static_cast<float>(M_PI) * j / across;
+      const Eigen::Vector3f radial = std::cos(angle) * u + std::sin(angle) * v;
+      const Eigen::Vector3f outward = std::cos(tubeAngle) * radial + std::sin(tubeAngle) * normal;
+      addVertex(vertices, centre + radius * radial + tube * outward, outward, 0.0f, 0.0f, 1.0f);
     }
   }
+  const auto at = [&](int i, int j) { return first + static_cast<std::uint32_t>(i * (across + 1) + j); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < across; ++j)
+      indices.insert(indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
 }
 
 }  // namespace
@@ -165,30 +147,34 @@ LanternRenderer::~LanternRenderer() {
   if (framebuffer_) glDeleteFramebuffers(1, &framebuffer_);
   if (texture_) glDeleteTextures(1, &texture_);
   if (blankTexture_) glDeleteTextures(1, &blankTexture_);
+  if (mipFramebuffer_) glDeleteFramebuffers(1, &mipFramebuffer_);
+  if (sliceFence_) glDeleteSync(sliceFence_);
   if (vertexBuffer_) glDeleteBuffers(1, &vertexBuffer_);
+  if (indexBuffer_) glDeleteBuffers(1, &indexBuffer_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
-  if (emptyVertexArray_) glDeleteVertexArrays(1, &emptyVertexArray_);
   if (program_) glDeleteProgram(program_);
-  if (mipProgram_) glDeleteProgram(mipProgram_);
 }
 
 bool LanternRenderer::create(std::string& message) {
   program_ = linkProgram(kVertexShader, kFragmentShader, "lantern shader program", message);
   if (!program_) return false;
-  mipProgram_ = linkProgram(kMipVertexShader, kMipFragmentShader, "mip level program", message);
-  if (!mipProgram_) return false;
   viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
   eyeLocation_ = glGetUniformLocation(program_, "eye");
   paperLocation_ = glGetUniformLocation(program_, "paperColour");
   litLocation_ = glGetUniformLocation(program_, "lit");
   flameLocation_ = glGetUniformLocation(program_, "flame");
   patternLocation_ = glGetUniformLocation(program_, "pattern");
-  mipSourceLocation_ = glGetUniformLocation(mipProgram_, "source");
+  // Asked once: a glGet that the browser does not cache waits for the GPU process to catch up, which on a
+  // software renderer is the whole of the previous frame's drawing.
+  GLint largest = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
+  largestTexture_ = std::max(static_cast<int>(largest), 2048);  // WebGL 2 guarantees 2048
   glGenVertexArrays(1, &vertexArray_);
-  glGenVertexArrays(1, &emptyVertexArray_);
   glGenBuffers(1, &vertexBuffer_);
+  glGenBuffers(1, &indexBuffer_);
   glBindVertexArray(vertexArray_);
   glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer_);  // part of the vertex array's state
   const GLsizei stride = kFloatsPerVertex * sizeof(float);
   const int sizes[] = {3, 3, 2, 1};
   int offset = 0;
@@ -201,19 +187,24 @@ bool LanternRenderer::create(std::string& message) {
   glBindVertexArray(0);
   glGenTextures(1, &blankTexture_);
   glGenFramebuffers(1, &framebuffer_);
+  glGenFramebuffers(1, &mipFramebuffer_);
   warmUp();
   return true;
 }
 
-// A software renderer (SwiftShader) compiles a program's code at its first draw, which would otherwise fall
-// in the frame that first shows a lantern. One pixel drawn now, with the atlas's sampler state (the blank
-// texture keeps it, so the lantern is drawn the same way before and after its print), lets the GPU process
-// compile while the page fetches and decodes the design; the mip program likewise.
+// A software renderer (SwiftShader) compiles the code of each combination of program and state (down to the
+// sampler's filter and mip levels) when it is first drawn, which would otherwise fall in the frame that
+// first shows a lantern or its print. A triangle drawn now, with a blank texture that has the atlas's format,
+// filter and a mip chain (so the lantern is drawn the same way before and after its print), lets the GPU
+// process compile while the page fetches and decodes the design.
 void LanternRenderer::warmUp() {
-  const std::uint8_t white[4] = {255, 255, 255, 255};
+  constexpr int blankSize = 16, blankLevels = 5;
+  const std::vector<std::uint8_t> white(4 * blankSize * blankSize, 255);
   glBindTexture(GL_TEXTURE_2D, blankTexture_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
-  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexStorage2D(GL_TEXTURE_2D, blankLevels, GL_RGBA8, blankSize, blankSize);
+  for (int level = 0; level < blankLevels; ++level)
+    glTexSubImage2D(GL_TEXTURE_2D, level, 0, 0, blankSize >> level, blankSize >> level, GL_RGBA, GL_UNSIGNED_BYTE,
+                    white.data());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -222,9 +213,14 @@ void LanternRenderer::warmUp() {
   const Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
   for (const Eigen::Vector3f& corner : {Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(3, -1, 0), Eigen::Vector3f(-1, 3, 0)})
     addVertex(vertices, corner, normal, 0.5f, 0.5f, 0.0f);
+  const std::uint32_t indices[] = {0, 1, 2};
   glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
-  vertexCount_ = 3;
+  glBindVertexArray(vertexArray_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof indices, indices, GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  indexCount_ = 3;
+  paperIndexCount_ = 3;
   OrbitCamera camera;
   camera.target = Eigen::Vector3f::Zero();
   camera.distance = 2.0f;
@@ -232,25 +228,8 @@ void LanternRenderer::warmUp() {
   glViewport(0, 0, 1, 1);
   draw(camera, 1, 1, ViewStyle{}, false);
   draw(camera, 1, 1, ViewStyle{}, true);
-  vertexCount_ = 0;
-
-  // The mip program, drawing into a 1 x 1 texture from the blank one.
-  GLuint target = 0;
-  glGenTextures(1, &target);
-  glBindTexture(GL_TEXTURE_2D, target);
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 1, 1);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, blankTexture_);
-  glUseProgram(mipProgram_);
-  glUniform1i(mipSourceLocation_, 0);
-  glBindVertexArray(emptyVertexArray_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindVertexArray(0);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glDeleteTextures(1, &target);
+  indexCount_ = 0;
+  paperIndexCount_ = 0;
   glBindTexture(GL_TEXTURE_2D, 0);
 }
 
@@ -266,16 +245,13 @@ void LanternRenderer::allocateAtlas(int width, int height) {
     while (std::max(width >> atlasLevels_, height >> atlasLevels_) >= kSmallestMip) ++atlasLevels_;
     glBindTexture(GL_TEXTURE_2D, texture_);
     glTexStorage2D(GL_TEXTURE_2D, atlasLevels_, GL_RGBA8, width, height);
-  } else {
-    glBindTexture(GL_TEXTURE_2D, texture_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, atlasLevels_ - 1);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_2D, 0);
   }
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, atlasLevels_ - 1);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 void LanternRenderer::upload(const web::DesignScene& scene) {
@@ -287,6 +263,8 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
   const nlohmann::json& pattern = sectionOf("pattern");
   const int sheetCount = pattern.value("sheets", 0);
   printed_ = false;
+  if (sliceFence_) glDeleteSync(sliceFence_);
+  sliceFence_ = nullptr;
   tilesPrinted_ = 0;
   mipLevel_ = 0;
   mipRowsDone_ = 0;
@@ -375,9 +353,7 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
   }
 
   // As sharp as the largest texture allows, up to kMostPixelsPerMm.
-  GLint largest = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
-  const float limit = static_cast<float>(std::min(kLargestAtlas, std::max(largest, 256)));
+  const float limit = static_cast<float>(std::min(kLargestAtlas, largestTexture_));
   if (printable_ && !tiles_.empty() && usedWidth > 0 && usedHeight > 0) {
     pixelsPerMm_ = std::min({kMostPixelsPerMm, limit / usedWidth, limit / usedHeight});
     allocateAtlas(std::max(1, static_cast<int>(std::ceil(usedWidth * pixelsPerMm_))),
@@ -387,31 +363,34 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
     tiles_.clear();
   }
 
-  // The paper: unshared corners, so each face keeps its own normal (paper is flat between folds).
+  // The paper: its own vertices, shared by the triangles of a piece (each piece has its own copy of a corner
+  // it shares with another, since the two are printed in different places).
   std::vector<float> vertices;
-  vertices.reserve(paper.triangles.size() * kFloatsPerVertex + 96 * 8 * 6 * kFloatsPerVertex);
-  auto at = [&](int vertex) {
-    return Eigen::Vector3f(paper.positions[3 * vertex], paper.positions[3 * vertex + 1], paper.positions[3 * vertex + 2]);
-  };
+  vertices.reserve(static_cast<size_t>(vertexTotal + 97 * 9) * kFloatsPerVertex);
+  const Eigen::Vector3f noNormal = Eigen::Vector3f::Zero();  // the fragment shader takes the face's
+  for (int vertex = 0; vertex < vertexTotal; ++vertex) {
+    float u = 0.5f, v = 0.5f;
+    const int tileIndex = printable_ ? tileOfVertex[vertex] : -1;
+    if (tileIndex >= 0) {
+      const Tile& tile = tiles_[tileIndex];
+      const float xMm = tile.atlasX + scene.paperSheetMm[2 * vertex] - tile.minX;
+      const float yMm = tile.atlasY + scene.paperSheetMm[2 * vertex + 1] - tile.minY;
+      // The atlas is drawn y down (ImGui's screen) into a framebuffer whose rows go up.
+      u = xMm * pixelsPerMm_ / atlasWidth_;
+      v = 1.0f - yMm * pixelsPerMm_ / atlasHeight_;
+    }
+    const Eigen::Vector3f position(paper.positions[3 * vertex], paper.positions[3 * vertex + 1], paper.positions[3 * vertex + 2]);
+    addVertex(vertices, position, noNormal, u, v, 0.0f);
+  }
+  std::vector<std::uint32_t> indices;
+  indices.reserve(paper.triangles.size() + 96 * 8 * 6);
   for (int triangle = 0; triangle * 3 + 2 < static_cast<int>(paper.triangles.size()); ++triangle) {
     const std::int32_t* corner = &paper.triangles[3 * triangle];
     if (std::min({corner[0], corner[1], corner[2]}) < 0 || std::max({corner[0], corner[1], corner[2]}) >= vertexTotal) continue;
-    const Eigen::Vector3f normal = (at(corner[1]) - at(corner[0])).cross(at(corner[2]) - at(corner[0])).normalized();
-    for (int k = 0; k < 3; ++k) {
-      float u = 0.5f, v = 0.5f;
-      const int tileIndex = printable_ ? tileOfVertex[corner[k]] : -1;
-      if (tileIndex >= 0) {
-        const Tile& tile = tiles_[tileIndex];
-        const float xMm = tile.atlasX + scene.paperSheetMm[2 * corner[k]] - tile.minX;
-        const float yMm = tile.atlasY + scene.paperSheetMm[2 * corner[k] + 1] - tile.minY;
-        // The atlas is drawn y down (ImGui's screen) into a framebuffer whose rows go up.
-        u = xMm * pixelsPerMm_ / atlasWidth_;
-        v = 1.0f - yMm * pixelsPerMm_ / atlasHeight_;
-      }
-      addVertex(vertices, at(corner[k]), normal, u, v, 0.0f);
-    }
+    indices.insert(indices.end(), {static_cast<std::uint32_t>(corner[0]), static_cast<std::uint32_t>(corner[1]),
+                                   static_cast<std::uint32_t>(corner[2])});
   }
-  paperVertexCount_ = static_cast<int>(vertices.size() / kFloatsPerVertex);
+  paperIndexCount_ = static_cast<int>(indices.size());
 
   const nlohmann::json& ring = sectionOf("ring");
   Eigen::Vector3f centre = Eigen::Vector3f::Zero(), axis = Eigen::Vector3f::UnitZ();
@@ -426,17 +405,51 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
       for (int i = 0; i < 3; ++i) axis[i] = cut["normal"][i].get<float>();
     }
   }
-  if (paperVertexCount_ > 0) addRing(vertices, centre, axis, radius);
+  if (paperIndexCount_ > 0) addRing(vertices, indices, centre, axis, radius);
   // The fuel cell hangs at the ring's centre, a little inside; its flame burns just above it.
   flame_ = centre + 0.12f * axis.normalized();
 
   glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
-  vertexCount_ = static_cast<int>(vertices.size() / kFloatsPerVertex);
+  glBindVertexArray(vertexArray_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
+               GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  indexCount_ = static_cast<int>(indices.size());
+}
+
+void LanternRenderer::paceSlices(double frameIntervalMs) {
+  // Halve the slices while frames come late, grow them back while they come on time: the slowest frames are
+  // those that both draw the lantern and print, and their cost is the GPU's, which the page cannot time.
+  if (frameIntervalMs > 70.0) pace_ = std::max(0.1f, 0.5f * pace_);
+  else if (frameIntervalMs < 40.0) pace_ = std::min(1.0f, 1.25f * pace_);
+}
+
+// A slice's GPU work is not done when its commands are issued: a frame that only prints presents nothing,
+// so nothing waits for it, and the work of many such frames would pile up until the next frame that draws
+// the picture (whose canvas the browser reads back, waiting for all of it: half a second on SwiftShader).
+// Each slice is therefore fenced, and the next one waits until the GPU has finished it.
+bool LanternRenderer::sliceFinished() {
+  if (!sliceFence_) return true;
+  if (glClientWaitSync(sliceFence_, 0, 0) == GL_TIMEOUT_EXPIRED) return false;
+  glDeleteSync(sliceFence_);
+  sliceFence_ = nullptr;
+  return true;
+}
+
+void LanternRenderer::fenceSlice() {
+  if (sliceFence_) glDeleteSync(sliceFence_);
+  sliceFence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  glFlush();
 }
 
 bool LanternRenderer::printNextSlice(const web::DesignScene& scene) {
   if (!printing()) return false;
+  if (!sliceFinished()) return true;
+  if (mipLevel_ >= atlasLevels_ && tilesPrinted_ == static_cast<int>(tiles_.size())) {
+    printed_ = true;  // the whole chain is made and drawn: the lantern samples it from now on
+    return true;
+  }
   ++slicesDrawn_;
   if (tilesPrinted_ < static_cast<int>(tiles_.size())) {
     printTiles(scene);
@@ -444,18 +457,10 @@ bool LanternRenderer::printNextSlice(const web::DesignScene& scene) {
       mipLevel_ = 1;
       mipRowsDone_ = 0;
     }
-    if (mipLevel_ == 0 || atlasLevels_ > 1) return true;
   } else {
     reduceMipBand();
   }
-  if (mipLevel_ >= atlasLevels_) {
-    // The whole chain is made: the lantern samples every level of it from now on.
-    glBindTexture(GL_TEXTURE_2D, texture_);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, atlasLevels_ - 1);
-    glBindTexture(GL_TEXTURE_2D, 0);
-    printed_ = true;
-  }
+  fenceSlice();
   return true;
 }
 
@@ -478,7 +483,9 @@ void LanternRenderer::printTiles(const web::DesignScene& scene) {
     const Tile& tile = tiles_[tilesPrinted_];
     const float tilePixels = scale * scale * (tile.maxX - tile.minX + 2 * halfGap) * (tile.maxY - tile.minY + 2 * halfGap);
     const int tileSegments = static_cast<int>(tile.segments.size()) + 4 * static_cast<int>(tile.labels.size());
-    if (tilesPrinted_ > first && (pixels + tilePixels > kTilePixelsPerSlice || segments + tileSegments > kSegmentsPerSlice)) break;
+    if (tilesPrinted_ > first && (pixels + tilePixels > pace_ * kTilePixelsPerSlice ||
+                                  segments + tileSegments > pace_ * kSegmentsPerSlice))
+      break;
     pixels += tilePixels;
     segments += tileSegments;
     ++tilesPrinted_;
@@ -530,33 +537,27 @@ void LanternRenderer::printTiles(const web::DesignScene& scene) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-// The next band of rows of mip level mipLevel_, from level mipLevel_ - 1; on to the next level when the
-// band ends this one.
+// The next band of rows of mip level mipLevel_, from level mipLevel_ - 1 by a linear blit (a 2:1 linear
+// blit averages each 2 x 2 block); on to the next level when the band ends this one. A blit between two
+// levels of one texture needs no shader and leaves the texture's base and top levels alone (changing them
+// makes some drivers rebuild the texture's views), and the atlas is not sampled until its chain is complete.
 void LanternRenderer::reduceMipBand() {
   if (mipLevel_ < 1 || mipLevel_ >= atlasLevels_) return;
   const int levelWidth = std::max(1, atlasWidth_ >> mipLevel_), levelHeight = std::max(1, atlasHeight_ >> mipLevel_);
-  const int rows = std::max(1, std::min(levelHeight - mipRowsDone_, kMipPixelsPerSlice / levelWidth));
-  glBindTexture(GL_TEXTURE_2D, texture_);
-  // Sampling only the level above, while drawing into this one, is no feedback loop.
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, mipLevel_ - 1);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mipLevel_ - 1);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, mipLevel_);
-  glViewport(0, 0, levelWidth, levelHeight);
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(0, mipRowsDone_, levelWidth, rows);
-  glDisable(GL_BLEND);
-  glDisable(GL_DEPTH_TEST);
-  glUseProgram(mipProgram_);
-  glUniform1i(mipSourceLocation_, 0);
-  glActiveTexture(GL_TEXTURE0);
-  glBindVertexArray(emptyVertexArray_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindVertexArray(0);
+  const int sourceWidth = std::max(1, atlasWidth_ >> (mipLevel_ - 1)), sourceHeight = std::max(1, atlasHeight_ >> (mipLevel_ - 1));
+  const int rows = std::max(1, std::min(levelHeight - mipRowsDone_, static_cast<int>(pace_ * kMipPixelsPerSlice) / levelWidth));
+  const int sourceFirst = static_cast<int>(static_cast<long long>(mipRowsDone_) * sourceHeight / levelHeight);
+  const int sourceEnd = static_cast<int>(static_cast<long long>(mipRowsDone_ + rows) * sourceHeight / levelHeight);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, mipFramebuffer_);
+  glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, mipLevel_ - 1);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_);
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, mipLevel_);
   glDisable(GL_SCISSOR_TEST);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glBindTexture(GL_TEXTURE_2D, 0);
+  glBlitFramebuffer(0, sourceFirst, sourceWidth, sourceEnd, 0, mipRowsDone_, levelWidth, mipRowsDone_ + rows,
+                    GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   mipRowsDone_ += rows;
   if (mipRowsDone_ >= levelHeight) {
     ++mipLevel_;
@@ -566,7 +567,7 @@ void LanternRenderer::reduceMipBand() {
 
 void LanternRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight,
                            const ViewStyle& style, bool lit) const {
-  if (!program_ || vertexCount_ == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
+  if (!program_ || indexCount_ == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
   const float aspect = static_cast<float>(framebufferWidth) / static_cast<float>(framebufferHeight);
   const Eigen::Matrix4f viewProjection = camera.projection(aspect) * camera.view();
   const Eigen::Vector3f eye = camera.eye();
@@ -588,9 +589,9 @@ void LanternRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int 
   // the costly part of a software-rendered frame).
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  glDrawArrays(GL_TRIANGLES, 0, vertexCount_);
+  glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
   glCullFace(GL_FRONT);
-  glDrawArrays(GL_TRIANGLES, 0, vertexCount_);
+  glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
   glDisable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   glBindVertexArray(0);

@@ -39,11 +39,14 @@ class LanternRenderer {
   // False when there was nothing left to do.
   bool printNextSlice(const web::DesignScene& scene);
   bool printing() const { return printable_ && !printed_; }
+  // The time from the last frame to this one: the slices shrink while frames are late, and grow again.
+  void paceSlices(double frameIntervalMs);
+  float pace() const { return pace_; }
   // The atlas is complete and on the lantern.
   bool printed() const { return printed_; }
   // The print is tiled: the lantern shows the pieces' edges, not the pattern.
   bool tiledPrint() const { return tiledPrint_; }
-  bool hasPaper() const { return paperVertexCount_ > 0; }
+  bool hasPaper() const { return paperIndexCount_ > 0; }
   int tilesPrinted() const { return tilesPrinted_; }
   int tileCount() const { return static_cast<int>(tiles_.size()); }
   int slicesDrawn() const { return slicesDrawn_; }
@@ -58,19 +61,22 @@ class LanternRenderer {
   void allocateAtlas(int width, int height);
   void printTiles(const web::DesignScene& scene);
   void reduceMipBand();
+  bool sliceFinished();
+  void fenceSlice();
 
   GLuint program_ = 0;
-  GLuint mipProgram_ = 0;  // one mip level from the one above it (a 2 x 2 box of texels)
   GLuint vertexArray_ = 0;
   GLuint vertexBuffer_ = 0;
-  GLuint emptyVertexArray_ = 0;  // the mip pass makes its triangle from gl_VertexID
+  GLuint indexBuffer_ = 0;
   GLuint texture_ = 0;
   GLuint blankTexture_ = 0;  // one white texel: the lantern before its atlas is printed
-  GLuint framebuffer_ = 0;
+  GLuint framebuffer_ = 0;     // the atlas level drawn into
+  GLuint mipFramebuffer_ = 0;  // the level a mip level is made from
   GLint viewProjectionLocation_ = -1, eyeLocation_ = -1, paperLocation_ = -1, litLocation_ = -1,
-        flameLocation_ = -1, patternLocation_ = -1, mipSourceLocation_ = -1;
-  int paperVertexCount_ = 0;  // the ring's vertices follow the paper's in the buffer
-  int vertexCount_ = 0;
+        flameLocation_ = -1, patternLocation_ = -1;
+  int paperIndexCount_ = 0;  // the ring's triangles follow the paper's
+  int indexCount_ = 0;
+  int largestTexture_ = 2048;
   // A piece's rectangle on its sheet (mm), where it sits in the atlas (mm of atlas, before pixelsPerMm_),
   // and the pattern's segments and labels that fall in it (indices into the scene's).
   struct Tile {
@@ -90,6 +96,8 @@ class LanternRenderer {
   int mipLevel_ = 0;    // the level being made (1 …), 0 while tiles are printed
   int mipRowsDone_ = 0; // rows of that level made
   int slicesDrawn_ = 0;
+  GLsync sliceFence_ = nullptr;  // the last slice's commands, until the GPU has done them
+  float pace_ = 1.0f;   // the share of the slice budgets (kTilePixelsPerSlice, ...) a slice takes now
   Eigen::Vector3f flame_ = Eigen::Vector3f::Zero();
 };
 

@@ -4,6 +4,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
@@ -120,6 +121,15 @@ bool resetButton(PanelTrace& trace, const char* panel) {
   return traced(trace, panel, "Reset to defaults", pressed);
 }
 
+// Puts the next item of `width` pixels on the same line as the last one when it fits inside the window,
+// else on the next line: rows of buttons and legends wrap instead of running off the panel's edge.
+void sameLineIfRoom(float width) {
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width <= right) ImGui::SameLine();
+}
+
+float buttonWidth(const char* label) { return ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().FramePadding.x; }
+
 void wrappedColoured(const ImVec4& colour, const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, colour);
   ImGui::TextWrapped("%s", text.c_str());
@@ -183,15 +193,20 @@ void modelPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, 
   json& rows = traceWindow(trace, "Model");
   if (open) {
     if (traced(trace, "Model", "Open model...", ImGui::Button("Open model..."))) requests.openFile = true;
-    ImGui::SameLine();
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("A glTF, GLB, OBJ, STL, PLY or OFF model, or a saved .skylantern project");
-    ImGui::SameLine();
     ImGui::BeginDisabled(!state.design);
+    sameLineIfRoom(buttonWidth("Save project"));
     if (traced(trace, "Model", "Save project", ImGui::Button("Save project"))) requests.download = "project";
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("A .skylantern file with the model and every setting; open it to go on later");
-    ImGui::SameLine();
+    sameLineIfRoom(buttonWidth("Save report"));
     if (traced(trace, "Model", "Save report", ImGui::Button("Save report"))) requests.download = "report";
     ImGui::EndDisabled();
+    // The Up axis is the model's: it is chosen here, with the model, above the notes (which can be long).
+    std::string up = state.params.prepare.up;
+    if (combo(trace, "Model", "Up axis", "up", up, {"auto", "+z", "-z", "+y", "-y", "+x", "-x"})) {
+      state.params.prepare.up = up;
+      state.runRequested = true;
+    }
   }
   if (!state.design) {
     if (open) ImGui::TextWrapped("No model yet: open a glTF, GLB, OBJ, STL, PLY or OFF file, or drop one here.");
@@ -219,15 +234,22 @@ void modelPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests, 
   }
   if (table) ImGui::EndTable();
   if (open) {
+    // Notes on the model and its design, below the controls and the figures; folded when there are many.
     json warnings = state.design->report.value("warnings", json::array());
-    for (const json& warning : warnings)
-      if (warning.is_string()) wrappedColoured(kWarningColour, warning.get<std::string>());
-    if (!warnings.empty()) rows["warnings"] = warnings;
-    // The Up axis is the model's: it is chosen here, with the model.
-    std::string up = state.params.prepare.up;
-    if (combo(trace, "Model", "Up axis", "up", up, {"auto", "+z", "-z", "+y", "-y", "+x", "-x"})) {
-      state.params.prepare.up = up;
-      state.runRequested = true;
+    if (!warnings.empty()) {
+      rows["warnings"] = warnings;
+      ImGui::PushStyleColor(ImGuiCol_Text, kWarningColour);
+      ImGui::SetNextItemOpen(warnings.size() <= 2, ImGuiCond_Appearing);
+      const std::string title = std::to_string(warnings.size()) + (warnings.size() == 1 ? " note" : " notes") +
+                                " on this model###notes";
+      const bool shown = ImGui::TreeNode(title.c_str());
+      ImGui::PopStyleColor();
+      traced(trace, "Model", "notes", shown);
+      if (shown) {
+        for (const json& warning : warnings)
+          if (warning.is_string()) wrappedColoured(kWarningColour, warning.get<std::string>());
+        ImGui::TreePop();
+      }
     }
   }
   panels.end();
@@ -415,11 +437,11 @@ void flightPlot(const json& flight, json& rows) {
   draw->AddText(ImVec2(x(chosen) + 3, bottom + 1), IM_COL32(255, 255, 255, 255), format("%.2f m", chosen).c_str());
   ImGui::Dummy(ImVec2(width, height));
   ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(kLiftColour), "lift");
-  ImGui::SameLine();
+  sameLineIfRoom(ImGui::CalcTextSize("weight").x);
   ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(kWeightColour), "weight");
-  ImGui::SameLine();
+  sameLineIfRoom(ImGui::CalcTextSize("flyable range").x);
   ImGui::TextColored(ImVec4(0.5f, 0.85f, 0.5f, 1.0f), "flyable range");
-  ImGui::SameLine();
+  sameLineIfRoom(ImGui::CalcTextSize("| chosen height").x);
   ImGui::TextUnformatted("| chosen height");
   rows["plot points"] = std::to_string(curve.size());
 }
@@ -497,6 +519,44 @@ void patternPanel(AppState& state, ColumnPanels& panels, PanelTrace& trace) {
     return;
   }
   bool changed = false;
+  // How the pattern reaches the tissue, the one choice that changes the most for the person who builds it:
+  // a full-size template printed across many pages (the core's default: large sheets, fewest pieces), or
+  // the pieces printed straight onto printer-sized tissue (no template, but smaller sheets: more pieces).
+  const PaperSize& printerPaper = state.params.page;
+  std::string pageName = printerPaper.name;
+  for (char& c : pageName) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (pageName == "LETTER") pageName = "Letter";
+  const bool onPrinterPaper = state.params.sheet && state.params.sheet->name == printerPaper.name &&
+                              state.params.printMode != "tiled";
+  const int pages = pattern.value("pages", 0), sheetCount = pattern.value("sheets", 0);
+  ImGui::TextUnformatted("How to print");
+  if (traced(trace, "Pattern", "Template", ImGui::RadioButton("Template to cut large tissue from", !onPrinterPaper)) &&
+      onPrinterPaper) {
+    state.params.sheet.reset();
+    state.params.printMode = "auto";
+    changed = true;
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Each sheet of tissue is printed full size across several %s pages: tape them together, lay the "
+                      "tissue on top and cut along the lines. Fewest pieces and seams.", pageName.c_str());
+  const std::string direct = "Print straight on " + pageName + " tissue";
+  if (traced(trace, "Pattern", "Print on the page", ImGui::RadioButton(direct.c_str(), onPrinterPaper)) && !onPrinterPaper) {
+    state.params.sheet = printerPaper;
+    state.params.printMode = "direct";
+    changed = true;
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Feed %s tissue (or thin paper) through the printer: no template to tape, but every piece must "
+                      "fit the page, so there are more pieces and seams to glue.", pageName.c_str());
+  rows["printing"] = onPrinterPaper ? "on the page" : "template";
+  if (sheetCount > 0) {
+    const bool tiled = pattern.value("print_mode", std::string()) == "tiled";
+    hint(tiled ? (std::to_string(pages) + " " + pageName + " pages make " + std::to_string(sheetCount) +
+                  " full-size templates. To skip the template, print straight on " + pageName + " tissue (more pieces).")
+                     .c_str()
+               : (std::to_string(pages) + " pages, one per sheet of " + pageName + " tissue: print them on the tissue itself.")
+                     .c_str());
+  }
   std::string sheet = state.params.sheet ? state.params.sheet->name : "preset";
   if (combo(trace, "Pattern", "Sheet", "sheet", sheet, {"preset", "a4", "a3", "letter", "500x750", "600x900"})) {
     if (sheet == "preset") state.params.sheet.reset();
@@ -505,7 +565,10 @@ void patternPanel(AppState& state, ColumnPanels& panels, PanelTrace& trace) {
   }
   std::string page = state.params.page.name;
   if (combo(trace, "Pattern", "Page", "page", page, {"a4", "letter", "a3"})) {
-    if (Result<PaperSize> size = paperSizeFromName(page)) state.params.page = *size;
+    if (Result<PaperSize> size = paperSizeFromName(page)) {
+      state.params.page = *size;
+      if (onPrinterPaper) state.params.sheet = *size;  // printing on the page: the tissue is the page
+    }
     changed = true;
   }
   changed |= combo(trace, "Pattern", "Print", "print", state.params.printMode, {"auto", "direct", "tiled"});
@@ -554,14 +617,14 @@ void exportPanel(AppState& state, ColumnPanels& panels, PanelRequests& requests,
   };
   button("Everything (.zip)", "zip", "Every file below in one zip");
   button("PDF", "pdf", "pattern.pdf: the assembly guide and the pages to print at 100%");
-  ImGui::SameLine();
+  sameLineIfRoom(buttonWidth("DXF"));
   button("DXF", "dxf", "pattern.dxf: cut and fold lines for a cutting machine");
-  ImGui::SameLine();
+  sameLineIfRoom(buttonWidth("pattern.json"));
   button("pattern.json", "pattern", "pattern.json: every piece in 2D and 3D, with its tabs");
   button("Lantern OBJ", "obj", "lantern.obj: the paper pieces in 3D, one object per piece (mm)");
-  ImGui::SameLine();
+  sameLineIfRoom(buttonWidth("Optimized OBJ"));
   button("Optimized OBJ", "optimized-obj", "optimized.obj: the optimized surface (mm)");
-  ImGui::SameLine();
+  sameLineIfRoom(buttonWidth("report.json"));
   button("report.json", "report", "report.json: every measure of the design");
   const int sheets = state.design ? section(state.design, "pattern").value("sheets", 0) : 0;
   if (sheets > 0) {
@@ -838,7 +901,10 @@ void drawStatusLine(AppState& state, PanelRequests& requests, PanelTrace& trace)
       const bool tiled = pattern.value("print_mode", std::string()) == "tiled";
       line = shown + ": " + physics.value("verdict", std::string("designed")) + ". " +
              std::to_string(state.design->scene.pieces.size()) + " pieces on " + std::to_string(sheets) + " sheets" +
-             (tiled ? " (a template of " + std::to_string(pages) + " printed pages)" : "") + ". Next: " +
+             (tiled ? " (a template of " + std::to_string(pages) + " printed pages; Pattern can print straight on "
+                          "printer-sized tissue instead)"
+                    : "") +
+             ". Next: " +
              nextStep(state.activePanel);
       if (!physics.value("flies", true)) line = shown + ": " + physics.value("verdict", std::string()) + ".";
     } else {

@@ -19,7 +19,7 @@ async function framesDuring(page, action, argument) {
     let last = 0;
     let recording = true;
     const watch = (now) => {
-      if (last) gaps.push({ ms: now - last, stage: window.skylantern.state().stage, busy: window.skylantern.busy() });
+      if (last) gaps.push({ at: now, ms: now - last, stage: window.skylantern.state().stage, busy: window.skylantern.busy() });
       last = now;
       if (recording) requestAnimationFrame(watch);
     };
@@ -31,6 +31,10 @@ async function framesDuring(page, action, argument) {
     recording = false;
     const whileDesigning = gaps.filter((gap) => gap.busy).map((gap) => gap.ms).sort((a, b) => a - b);
     const longest = gaps.reduce((best, gap) => (gap.ms > best.ms ? gap : best), { ms: 0 });
+    // After the design arrived: the frame that ends the message showing it, and those that upload and
+    // print its lantern (the gap that ends first after the design was shown, and every later one).
+    const shownAt = window.skylantern.timings.lastDesignShownMs || Infinity;
+    const afterShown = gaps.filter((gap) => gap.at >= shownAt && !gap.busy).map((gap) => gap.ms);
     return {
       outcome,
       ms: ended - started,
@@ -40,6 +44,8 @@ async function framesDuring(page, action, argument) {
       longestWhileDesigningMs: whileDesigning.length ? whileDesigning[whileDesigning.length - 1] : 0,
       medianWhileDesigningMs: whileDesigning.length ? whileDesigning[Math.floor(whileDesigning.length / 2)] : 0,
       over100MsWhileDesigning: whileDesigning.filter((ms) => ms > 100).length,
+      longestAfterShownMs: afterShown.length ? Math.max(...afterShown) : 0,
+      over100MsAfterShown: afterShown.filter((ms) => ms > 100).length,
       frameCost: window.skylantern.panels().Frame?.rows,
       timings: { ...window.skylantern.timings },
     };
@@ -72,7 +78,8 @@ describe('the page\'s figures', () => {
     // ready waits for the files too: exportFile answers at once.
     const pdf = await page.evaluate(() => new TextDecoder().decode(window.skylantern.exportFile('pdf').slice(0, 5)));
     assert.equal(pdf, '%PDF-');
-    figures.startup = { appScriptMs: timings.appScriptMs, designFetchedMs: timings.designFetchedMs,
+    figures.startup = { appScriptMs: timings.appScriptMs, appWasmCompiledMs: timings.appWasmCompiledMs,
+      designFetchedMs: timings.designFetchedMs,
       uiReadyMs: timings.uiReadyMs, firstLanternMs: timings.firstLanternMs, lanternDrawnMs: timings.lanternDrawnMs,
       lanternPrintedMs: timings.firstPrintedMs, readyMs: timings.sampleDesignedMs,
       longestFrameMs: timings.longestFrameMs };
@@ -98,10 +105,12 @@ describe('the page\'s figures', () => {
       figures[name] = { changeToViewMs: timings.lastViewMs, changeToFilesMs: timings.lastFilesMs,
         workerMs: timings.lastDesignMs, longestFrameWhileDesigningMs: result.longestWhileDesigningMs,
         medianFrameWhileDesigningMs: result.medianWhileDesigningMs, framesOver100Ms: result.over100MsWhileDesigning,
+        longestFrameAfterShownMs: result.longestAfterShownMs, framesOver100MsAfterShown: result.over100MsAfterShown,
         longestFrameMs: result.longestMs, longestFrameStage: result.longestStage, appFrameCost: result.frameCost };
       t.diagnostic(`${name}: view ${Math.round(timings.lastViewMs)} ms, files ${Math.round(timings.lastFilesMs)} ms after ` +
         `the change; frames while designing: longest ${Math.round(result.longestWhileDesigningMs)} ms, median ` +
-        `${Math.round(result.medianWhileDesigningMs)} ms, ${result.over100MsWhileDesigning} over 100 ms; longest overall ` +
+        `${Math.round(result.medianWhileDesigningMs)} ms, ${result.over100MsWhileDesigning} over 100 ms; after it was shown: ` +
+        `longest ${Math.round(result.longestAfterShownMs)} ms, ${result.over100MsAfterShown} over 100 ms; longest overall ` +
         `${Math.round(result.longestMs)} ms (${result.longestStage})`);
     }
     await screenshot(page, 'timing-changed.png');
@@ -139,12 +148,14 @@ describe('the page\'s figures', () => {
       printedAfterShownMs: timings.lanternPrintedMs - timings.lastDesignShownMs,
       pieces: report.approximation.pieces, sheets: report.pattern.sheets,
       longestFrameWhileDesigningMs: result.longestWhileDesigningMs, medianFrameWhileDesigningMs: result.medianWhileDesigningMs,
-      framesOver100Ms: result.over100MsWhileDesigning, longestFrameMs: result.longestMs, longestFrameStage: result.longestStage,
-      appFrameCost: result.frameCost };
+      framesOver100Ms: result.over100MsWhileDesigning, longestFrameAfterShownMs: result.longestAfterShownMs,
+      framesOver100MsAfterShown: result.over100MsAfterShown, longestFrameMs: result.longestMs,
+      longestFrameStage: result.longestStage, appFrameCost: result.frameCost };
     t.diagnostic(`spot.obj: shown ${Math.round(timings.lastViewMs)} ms, files ${Math.round(timings.lastFilesMs)} ms after ` +
       `it was chosen (${report.approximation.pieces} pieces on ${report.pattern.sheets} sheets); frames while designing: ` +
       `longest ${Math.round(result.longestWhileDesigningMs)} ms, median ${Math.round(result.medianWhileDesigningMs)} ms, ` +
-      `${result.over100MsWhileDesigning} over 100 ms; printed ${Math.round(figures.spot.printedAfterShownMs)} ms after shown; ` +
+      `${result.over100MsWhileDesigning} over 100 ms; after it was shown: longest ${Math.round(result.longestAfterShownMs)} ms, ` +
+      `${result.over100MsAfterShown} over 100 ms; printed ${Math.round(figures.spot.printedAfterShownMs)} ms after shown; ` +
       `longest frame overall ${Math.round(result.longestMs)} ms (${result.longestStage})`);
     await waitForIdle(page);
     // The assembled lantern, printed (Export is the panel open after start-up), then lit.
