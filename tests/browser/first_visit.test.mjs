@@ -7,9 +7,32 @@ import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { centreOf, noTestdata, outputDir, screenshot, settle, startApp, testdata } from './harness.mjs';
+import { centreOf, noTestdata, outputDir, screenshot, settle, startApp, testdata, waitForIdle, waitForStage } from './harness.mjs';
 
 const viewport = { width: 1366, height: 768 };
+
+// A widget the panel drew lies inside the panel's rectangle: on screen, not scrolled away or cut off.
+function assertInside(panel, widget, what) {
+  const [left, top, width, height] = panel.rect;
+  const [x, y, w, h] = panel.widgets[widget];
+  assert.ok(x >= left && y >= top && x + w <= left + width + 0.5 && y + h <= top + height + 0.5,
+    `${what}: ${widget} at [${[x, y, w, h].map(Math.round)}] is outside its panel [${panel.rect.map(Math.round)}]`);
+}
+
+// What a first visitor sees in each panel must fit it: the Up choice above the model's notes, the buttons
+// and the Flight legend inside the panel's edge, the print choice in Pattern.
+async function checkPanelLayout(panels, name, what) {
+  const now = await panels();
+  if (name === 'Model') {
+    assertInside(now.Model, 'Up axis', what);
+    assertInside(now.Model, 'Save report', what);
+  } else if (name === 'Pattern') {
+    assertInside(now.Pattern, 'Template', what);
+    assertInside(now.Pattern, 'Print on the page', what);
+  } else if (name === 'Export') {
+    for (const button of ['PDF', 'DXF', 'pattern.json', 'Lantern OBJ', 'Optimized OBJ', 'report.json']) assertInside(now.Export, button, what);
+  }
+}
 
 describe('a first visit', { skip: noTestdata }, () => {
   let app;
@@ -69,6 +92,7 @@ describe('a first visit', { skip: noTestdata }, () => {
         for (let frame = 0; frame < 3; ++frame) await settle(page);
       }
       await screenshot(page, `first-visit-${4 + index}-${name.toLowerCase()}.png`);
+      await checkPanelLayout(panels, name, `at ${viewport.width}x${viewport.height}`);
       const line = (await panels()).Status.rows.line;
       t.diagnostic(`${name}: ${line}`);
       // The status line leads on: the next panel, and on the last one the PDF.
@@ -88,5 +112,55 @@ describe('a first visit', { skip: noTestdata }, () => {
     status = (await panels()).Status.rows.line;
     t.diagnostic(`downloaded ${download.suggestedFilename()} (${bytes.length} bytes); status: ${status}`);
     await screenshot(page, 'first-visit-11-downloaded.png');
+  });
+});
+
+// The same panels on a projector (1920 x 1080), spot.obj designed: screenshots projector-*.png.
+describe('on a projector', { skip: noTestdata }, () => {
+  let app;
+  let page;
+  const projector = { width: 1920, height: 1080 };
+  const panels = () => page.evaluate(() => window.skylantern.panels());
+
+  before(async () => {
+    app = await startApp();
+    page = await (await app.browser.newContext({ viewport: projector, deviceScaleFactor: 1 })).newPage();
+  });
+
+  after(async () => {
+    await app?.close();
+  });
+
+  test('spot.obj\'s panels fit a 1920 x 1080 screen', { timeout: 400000 }, async () => {
+    await page.goto(app.baseUrl);
+    await page.evaluate(() => window.skylantern.ready);
+    await page.setInputFiles('#file-input', path.join(testdata, 'good/odedstein-meshes/spot.obj'));
+    assert.equal((await waitForStage(page, 'spot.obj', 300000)).stage, 'done');
+    for (const name of ['Model', 'Flight', 'Pattern', 'Export']) {
+      let rect = null;
+      for (let attempt = 0; attempt < 20; ++attempt) {
+        await settle(page);
+        const next = (await panels())[name].widgets.header;
+        if (rect && next.every((value, index) => value === rect[index])) break;
+        rect = next;
+      }
+      await page.mouse.click(...centreOf(rect));
+      for (let frame = 0; frame < 4; ++frame) await settle(page);
+      assert.equal((await panels()).active.rows.panel, ['Model', 'Cut', 'Shape', 'Pieces', 'Flight', 'Pattern', 'Export'].indexOf(name));
+      await screenshot(page, `projector-${name.toLowerCase()}.png`);
+      await checkPanelLayout(panels, name, 'at 1920x1080');
+      if (name === 'Pattern') {
+        // The other way to print: straight on A4 tissue, a direct print on A4 sheets.
+        assert.equal((await panels()).Pattern.rows.printing, 'template');
+        await page.mouse.click(...centreOf((await panels()).Pattern.widgets['Print on the page']));
+        await page.waitForFunction(() => window.skylantern.busy(), null, { timeout: 10000, polling: 50 });
+        await waitForIdle(page, 300000);
+        const report = await page.evaluate(() => window.skylantern.report());
+        assert.equal(report.pattern.print_mode, 'direct');
+        assert.equal((await page.evaluate(() => window.skylantern.params())).sheet, 'a4');
+        assert.equal((await panels()).Pattern.rows.printing, 'on the page');
+        await screenshot(page, 'projector-pattern-direct.png');
+      }
+    }
   });
 });
