@@ -380,5 +380,10 @@ TEST(PatternFiles, WedgeFlapOfASlitInEveryFile) {
   // The cut line goes round the piece and the flap: one loop in the SVG's cut layer per piece.
   const std::string svg = fileText(written.directory + "/sheet-1.svg");
   EXPECT_EQ(svg.find(">glue strip</text>"), std::string::npos);
+  // The guide says what to do with it.
+  if (std::system("command -v pdftotext >/dev/null 2>&1") == 0) {
+    std::system(("pdftotext " + written.directory + "/pattern.pdf " + written.directory + "/pattern.txt").c_str());
+    EXPECT_NE(fileText(written.directory + "/pattern.txt").find("1 narrow slit (darts)"), std::string::npos);
+  }
   removeUnlessKept(written);
 }

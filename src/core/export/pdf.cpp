@@ -291,6 +291,16 @@ void drawGuide(HPDF_Doc pdf, HPDF_Font font, const Pattern& pattern, const Guide
   body("Cut out every piece with its grey tabs. Fold the dash-dot lines (and every tab) away from you, the "
        "dashed lines towards you. Glue the pieces in this order, each tab under the piece that carries the "
        "same seam number: " + order + ". Finish with the tabs along the opening, folded around the ring.");
+  int wedgeFlaps = 0;
+  for (const PatternPiece& piece : pattern.pieces) {
+    for (const PlacedTab& tab : piece.tabs) wedgeFlaps += tab.wedgeFill ? 1 : 0;
+  }
+  if (wedgeFlaps > 0) {
+    body(std::to_string(wedgeFlaps) + " narrow slit" + (wedgeFlaps == 1 ? "" : "s") +
+         " (darts) keep their own paper as a grey flap on one side: cut only along the solid line on the other "
+         "side, up to where the paper is left whole. When you close the dart, slide the flap under that side "
+         "until its cut edge lies on the flap's dash-dot line, and glue it there; do not fold the flap back.");
+  }
   if (!pattern.glueStrips.empty()) {
     std::set<int> seams;
     for (const PatternGlueStrip& strip : pattern.glueStrips) seams.insert(strip.seam);
