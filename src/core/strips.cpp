@@ -735,6 +735,14 @@ std::vector<Vec2> convexHull(std::vector<Vec2> points) {
 
 // The rotation that fits `points` on the sheet with the most room; returns false when none fits.
 bool fitOnSheet(const std::vector<Vec2>& points, const Sheet& sheet, double* bestAngle) {
+  if (!bestAngle && !points.empty()) {
+    // Whether it fits at all: most joins are of works far smaller than the sheet, which fit as they lie.
+    Eigen::AlignedBox2d box;
+    for (const Vec2& p : points) box.extend(p);
+    const Vec2 size = box.sizes();
+    if ((size.x() <= sheet.width && size.y() <= sheet.height) || (size.y() <= sheet.width && size.x() <= sheet.height))
+      return true;
+  }
   std::vector<Vec2> hull = convexHull(points);
   std::vector<double> angles;
   for (int k = 0; k < 90; ++k) angles.push_back(k * kPi / 90);
