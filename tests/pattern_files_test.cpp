@@ -302,6 +302,18 @@ void expectRealMeshGlued(const std::string& file) {
     EXPECT_LT(sky::intersectionArea({strip.polygon}, onSheet[strip.sheet]), 1e-12) << "strip of seam " << strip.seam;
     onSheet[strip.sheet].push_back(strip.polygon);
   }
+  // No speck of a cut line: every loop the scissors follow is at least 1 mm across.
+  for (const auto& piece : pattern.pieces) {
+    for (const auto& loop : piece.cut) {
+      ASSERT_GE(loop.size(), 3u) << piece.id;
+      Vec2 low = loop.front(), high = loop.front();
+      for (const Vec2& point : loop) {
+        low = low.cwiseMin(point);
+        high = high.cwiseMax(point);
+      }
+      EXPECT_GE((high - low).norm(), 0.001) << piece.id << " has a cut loop " << (high - low).norm() * 1000 << " mm across";
+    }
+  }
   double stripLength = 0;
   for (const auto& strip : pattern.glueStrips) stripLength += strip.length;
   int flaps = 0;

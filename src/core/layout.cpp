@@ -573,6 +573,21 @@ Result<Pattern> layoutSheets(const PieceSet& pieces, const TabsResult& tabResult
         parts.push_back(std::move(sliver));
       }
       placed.cut = polygonUnion(parts);
+      // Where flaps and the paper left whole meet at a slit's branches the union leaves specks of holes, a few
+      // tenths of a millimetre across: no one can cut them, and paper that narrow is left whole anyway
+      // (TabParams::wholeSlitOpening). The slots a flap leaves along a cut between two bridges are longer.
+      placed.cut.erase(std::remove_if(placed.cut.begin(), placed.cut.end(),
+                                      [](const Polygon2& loop) {
+                                        if (loop.size() < 3) return true;  // what Clipper's cleaning left of a speck
+                                        if (signedArea(loop) >= 0) return false;
+                                        Vec2 low = loop.front(), high = loop.front();
+                                        for (const Vec2& point : loop) {
+                                          low = low.cwiseMin(point);
+                                          high = high.cwiseMax(point);
+                                        }
+                                        return (high - low).norm() < 0.001;
+                                      }),
+                       placed.cut.end());
       for (Polygon2& line : placed.cut) line = simplifiedLoop(line, params.cutTolerance);
     }
     for (FoldLine fold : pieceFolds(piece, params.foldThresholdDegrees)) {
