@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
 #include <string>
 
+#include "core/export/obj.h"
 #include "core/pipeline.h"
 #include "support/test_support.h"
 
@@ -23,6 +27,89 @@ sky::Pipeline classicPipeline() {
   sky::Pipeline pipeline;
   pipeline.setModel("classic.obj", bytes ? *bytes : std::vector<std::uint8_t>{});
   return pipeline;
+}
+
+// A torus lying flat (its axis along z, resting on z = 0), `around` × `roundTube` quads split in two.
+sky::Mesh flatTorus(double major, double tube, int around, int roundTube) {
+  sky::Mesh mesh;
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < roundTube; ++j) {
+      const double u = 2 * M_PI * i / around, v = 2 * M_PI * j / roundTube;
+      mesh.positions.emplace_back((major + tube * std::cos(v)) * std::cos(u), (major + tube * std::cos(v)) * std::sin(u),
+                                  tube + tube * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return (i % around) * roundTube + (j % roundTube); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < roundTube; ++j) {
+      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return mesh;
+}
+
+// A closed disc lying flat: radius 50, thickness 3 (a coin, in mm), `sides` round its rim.
+sky::Mesh coin(int sides) {
+  sky::Mesh mesh;
+  for (double z : {0.0, 3.0}) {
+    mesh.positions.emplace_back(0, 0, z);
+    for (int i = 0; i < sides; ++i)
+      mesh.positions.emplace_back(50 * std::cos(2 * M_PI * i / sides), 50 * std::sin(2 * M_PI * i / sides), z);
+  }
+  const int top = sides + 1;
+  for (int i = 0; i < sides; ++i) {
+    const int a = 1 + i, b = 1 + (i + 1) % sides;
+    mesh.triangles.push_back({0, b, a});
+    mesh.triangles.push_back({top, top + a, top + b});
+    mesh.triangles.push_back({a, b, top + b});
+    mesh.triangles.push_back({a, top + b, top + a});
+  }
+  return mesh;
+}
+
+// The boundary of a union of unit cubes (outward quads split in two).
+sky::Mesh voxels(const std::set<std::array<int, 3>>& filled) {
+  sky::Mesh mesh;
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](const std::array<int, 3>& p) {
+    auto [it, added] = index.emplace(p, mesh.vertexCount());
+    if (added) mesh.positions.emplace_back(p[0], p[1], p[2]);
+    return it->second;
+  };
+  for (const auto& cell : filled)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sign : {-1, 1}) {
+        auto neighbour = cell;
+        neighbour[axis] += sign;
+        if (filled.count(neighbour)) continue;
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        std::array<int, 3> base = cell;
+        if (sign > 0) base[axis] += 1;
+        std::array<std::array<int, 3>, 4> corners{base, base, base, base};
+        corners[1][u] += 1;
+        corners[2][u] += 1, corners[2][v] += 1;
+        corners[3][v] += 1;
+        if (sign < 0) std::swap(corners[1], corners[3]);
+        int q[4];
+        for (int k = 0; k < 4; ++k) q[k] = vertex(corners[k]);
+        mesh.triangles.push_back({q[0], q[1], q[2]});
+        mesh.triangles.push_back({q[0], q[2], q[3]});
+      }
+  return mesh;
+}
+
+std::vector<std::uint8_t> objBytes(const sky::Mesh& mesh) {
+  const std::string text = sky::writeObj(mesh, "shape");
+  return {text.begin(), text.end()};
+}
+
+sky::Result<std::shared_ptr<const sky::Design>> designOf(const sky::Mesh& mesh, const sky::DesignParams& params) {
+  sky::Pipeline pipeline;
+  pipeline.setModel("shape.obj", objBytes(mesh));
+  return pipeline.run(params);
+}
+
+bool anyContains(const std::vector<std::string>& notes, const std::string& text) {
+  return std::any_of(notes.begin(), notes.end(), [&](const std::string& note) { return note.find(text) != std::string::npos; });
 }
 
 }  // namespace
@@ -162,4 +249,68 @@ TEST(Pipeline, EveryPieceFitsADirectPrintedSheet) {
         EXPECT_LE(p.y(), usable->second.y() + 1e-9) << piece.id;
       }
   }
+}
+
+// A model that stands clearly one way is not tipped over when no cut works that way up. A coin lying flat
+// (the cut above 2% is a flat sliver) was stood on its edge: a 5.8 m lantern of 567 pieces that cannot fly.
+// Now it is refused, with the reason and what the other axes would give.
+TEST(Pipeline, AFlatCoinIsNotStoodOnItsEdge) {
+  auto design = designOf(coin(48), sky::DesignParams{});
+  ASSERT_FALSE(design.ok()) << "designed standing on " << (*design)->upAxis;
+  const std::string& message = design.error().message;
+  EXPECT_EQ(design.error().kind, sky::Error::Kind::CannotBuild);
+  EXPECT_NE(message.find("no cut works with the guessed up axis +z: the part above the cut at 2% is a flat sliver"),
+            std::string::npos) << message;
+  EXPECT_NE(message.find("not turned onto another axis"), std::string::npos) << message;
+  EXPECT_NE(message.find("Up in the Model panel, --up on the command line"), std::string::npos) << message;
+  EXPECT_NE(message.find("+y"), std::string::npos) << message;  // standing on its edge is left to the user
+}
+
+// A torus lying flat: every horizontal plane leaves two openings (round the hole and outside). It was stood on
+// its rim and cut at 78% above the hole, a wedge; now it is refused and the message says which axes work. With
+// the axis given, a standing ring is cut at 2% and keeps its hole, and no note says the axis was guessed.
+TEST(Pipeline, AFlatTorusIsRefusedUntilTheUserStandsItUp) {
+  const sky::Mesh torus = flatTorus(1.0, 0.4, 10, 5);
+  auto guessed = designOf(torus, sky::DesignParams{});
+  ASSERT_FALSE(guessed.ok()) << "designed standing on " << (*guessed)->upAxis;
+  const std::string& message = guessed.error().message;
+  EXPECT_NE(message.find("guessed up axis +z: no cut from 2% to 95% leaves exactly one opening"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("2 openings from 2% to 95%"), std::string::npos) << message;
+  EXPECT_NE(message.find("with +y, -y, +x or -x the automatic cut is at 2%"), std::string::npos) << message;
+
+  sky::DesignParams standing;
+  standing.prepare.up = "+y";
+  auto design = designOf(torus, standing);
+  ASSERT_TRUE(design.ok()) << design.error().message;
+  EXPECT_EQ((*design)->upAxis, "+y");
+  EXPECT_DOUBLE_EQ((*design)->cut.heightFraction, 0.02);
+  EXPECT_EQ((*design)->cut.handles, 1);
+  EXPECT_FALSE(anyContains((*design)->warnings, "up axis guessed")) << "the user gave the axis";
+  EXPECT_FALSE(anyContains((*design)->intake.report.warnings, "up axis guessed"));
+  const nlohmann::json report = sky::reportJson(**design);
+  for (const auto& warning : report["warnings"]) EXPECT_EQ(warning.get<std::string>().find("up axis guessed"), std::string::npos);
+  for (const auto& warning : report["input"]["warnings"])
+    EXPECT_EQ(warning.get<std::string>().find("up axis guessed"), std::string::npos);
+}
+
+// A block with a square tunnel through it stands as well on every face, so its guess is only the .obj habit
+// (+y), along the tunnel: every plane leaves two openings. Such a guess gives way, with a note, to the axis
+// whose cut keeps the most: +z, cut at 2% with the tunnel kept as a handle.
+TEST(Pipeline, AnArbitraryGuessGivesWayToTheAxisThatKeepsTheMost) {
+  std::set<std::array<int, 3>> cells;
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 3; ++y)
+      for (int z = 0; z < 3; ++z)
+        if (!(x == 1 && z == 1)) cells.insert({x, y, z});
+  auto design = designOf(voxels(cells), sky::DesignParams{});
+  ASSERT_TRUE(design.ok()) << design.error().message;
+  EXPECT_EQ((*design)->intake.report.upGuess, "+y");
+  EXPECT_EQ((*design)->intake.report.upGuessBasis, "convention");
+  EXPECT_EQ((*design)->upAxis, "+z");
+  EXPECT_DOUBLE_EQ((*design)->cut.heightFraction, 0.02);
+  EXPECT_EQ((*design)->cut.handles, 1);
+  EXPECT_TRUE(anyContains((*design)->warnings, "no cut works with the guessed up axis +y")) << "said, not silent";
+  EXPECT_TRUE(anyContains((*design)->warnings, "so it stands on +z"));
+  EXPECT_FALSE(anyContains((*design)->warnings, "up axis guessed as +y")) << "the guess was not kept";
 }

@@ -242,7 +242,8 @@ double standingScore(const Mesh& mesh, const Vec3& centre, const Direction& up, 
 }
 
 std::string guessUp(const Mesh& mesh, const std::string& format, bool closed, const BoundingBox& box,
-                    std::vector<std::string>& warnings) {
+                    std::vector<std::string>& warnings, std::string& basis) {
+  basis = "file";
   if (format == "gltf" || format == "glb") return "+y";  // the glTF specification: +Y is up
   // Centre of mass: of the solid when closed, of the surface otherwise.
   Vec3 centre = Vec3::Zero();
@@ -260,8 +261,10 @@ std::string guessUp(const Mesh& mesh, const std::string& format, bool closed, co
   const std::string convention = format == "stl" ? "+z" : "+y";
   const Direction* best = nullptr;
   double bestScore = -std::numeric_limits<double>::infinity(), conventionScore = bestScore;
-  for (const Direction& direction : kDirections) {
-    const double score = standingScore(mesh, centre, direction, box);
+  double scores[6];
+  for (int d = 0; d < 6; ++d) {
+    const Direction& direction = kDirections[d];
+    const double score = scores[d] = standingScore(mesh, centre, direction, box);
     if (direction.name == convention) conventionScore = score;
     if (score > bestScore) {
       bestScore = score;
@@ -270,7 +273,13 @@ std::string guessUp(const Mesh& mesh, const std::string& format, bool closed, co
   }
   // Within 10% of the best, the convention wins (a cube stands equally on every face).
   const bool shapeDecides = best && bestScore > 0 && (best->name == convention || conventionScore < 0.9 * bestScore);
-  if (!shapeDecides) {
+  // The shape decided only if no other axis stands within those 10% (a cube's +y wins its tie by habit; a
+  // capsule's two ends tie, but on one axis).
+  double otherAxis = -std::numeric_limits<double>::infinity();
+  for (int d = 0; d < 6 && best; ++d)
+    if (kDirections[d].axis != best->axis) otherAxis = std::max(otherAxis, scores[d]);
+  basis = shapeDecides && otherAxis < 0.9 * bestScore ? "shape" : "convention";
+  if (!shapeDecides || (basis == "convention" && best->name == convention)) {
     warnings.push_back("up axis guessed as " + convention + ": the usual one for ." + format +
                        " files (the shape does not stand clearly on one side); choose another up axis (Up in the Model panel, --up on the command line) if it "
                        "lies on its side");
@@ -608,7 +617,9 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
   report.box = boundingBox(mesh);
   report.area = surfaceArea(mesh);
   report.volume = signedVolume(mesh);
-  report.upGuess = guessUp(mesh, raw.format, report.closed && orientable, report.box, report.warnings);
+  const std::size_t warningsBeforeGuess = report.warnings.size();
+  report.upGuess = guessUp(mesh, raw.format, report.closed && orientable, report.box, report.warnings, report.upGuessBasis);
+  if (report.warnings.size() > warningsBeforeGuess) report.upGuessNote = report.warnings.back();
 
   if (report.weldedAway > 0 && report.weldedAway * 10 > usedCount)
     report.warnings.push_back(std::to_string(report.weldedAway) + " vertices were duplicates (split at texture or "
@@ -661,6 +672,7 @@ nlohmann::json toJson(const IntakeReport& report) {
   json["bounding_box"] = {{"min", vector(report.box.min)}, {"max", vector(report.box.max)}, {"size", vector(report.box.extent())}};
   json["units"] = "file";
   json["up_guess"] = report.upGuess;
+  json["up_guess_from"] = report.upGuessBasis;
   json["volume"] = report.volume;
   json["area"] = report.area;
   json["warnings"] = report.warnings;

@@ -40,6 +40,11 @@ struct IntakeReport {
   int trianglesFlipped = 0;
   BoundingBox box;      // of the output mesh, in file units
   std::string upGuess;  // "+y", "+z", ... (glTF: +y by the specification; otherwise a guess from the shape)
+  std::string upGuessNote;  // the warning that says how it was guessed (also in `warnings`; "" for glTF)
+  // What decided the guess: "file" (glTF: +y by the specification), "shape" (it stands clearly on that side,
+  // better than on any other axis) or "convention" (it stands about as well on another axis: the format's habit
+  // or a near tie decided).
+  std::string upGuessBasis;
   double volume = 0, area = 0;  // of the output mesh, file units (volume meaningful when closed)
   std::vector<std::string> warnings;
 };

@@ -84,6 +84,75 @@ GuideInfo guideOf(const Design& design) {
   return guide;
 }
 
+// The first clause of an error message (up to its advice), without the "automatic cut: " prefix.
+std::string reasonOf(const Error& error) {
+  std::string reason = error.message;
+  const std::string prefix = "automatic cut: ";
+  if (reason.compare(0, prefix.size(), prefix) == 0) reason.erase(0, prefix.size());
+  const std::size_t advice = reason.find(';');
+  return advice == std::string::npos ? reason : reason.substr(0, advice);
+}
+
+// What the automatic cut gives on one axis: its height, or nothing.
+struct AxisOutcome {
+  std::string axis;
+  std::optional<double> cutHeight;
+};
+
+// In: the intake's mesh, the parameters and the axis that failed. Out: the other five axes, each with the
+// height of its cut (or none). Method: the prepare and cut stages on each (only when the guess failed).
+std::vector<AxisOutcome> otherAxes(const Mesh& model, const DesignParams& params, const std::string& failed) {
+  std::vector<AxisOutcome> outcomes;
+  for (const char* axis : {"+z", "-z", "+y", "-y", "+x", "-x"}) {
+    if (axis == failed) continue;
+    PrepareParams prepareParams = params.prepare;
+    prepareParams.up = axis;
+    auto prepared = prepareMesh(model, prepareParams);
+    auto cut = prepared ? cutOpen(prepared->mesh, params.cut) : Result<CutResult>(prepared.error());
+    outcomes.push_back({axis, cut ? std::optional<double>(cut->heightFraction) : std::nullopt});
+  }
+  return outcomes;
+}
+
+// The axis whose cut keeps the most of the model (the lowest), if any works; the first such in order.
+const AxisOutcome* lowestCut(const std::vector<AxisOutcome>& outcomes) {
+  const AxisOutcome* best = nullptr;
+  for (const AxisOutcome& outcome : outcomes)
+    if (outcome.cutHeight && (!best || *outcome.cutHeight < *best->cutHeight - 1e-9)) best = &outcome;
+  return best;
+}
+
+std::string percentText(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g%%", 100 * fraction);
+  return text;
+}
+
+// In: the guessed axis, why it failed, the other axes' outcomes. Out: the error for the user: that reason, and
+// for the other axes where their cut would be or that none works, grouped by outcome.
+Error guessedAxisFails(const std::string& guess, const Error& why, const std::vector<AxisOutcome>& outcomes) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  for (const AxisOutcome& outcome : outcomes) {
+    const std::string key = outcome.cutHeight ? percentText(*outcome.cutHeight) : "";
+    auto same = std::find_if(groups.begin(), groups.end(), [&](const auto& group) { return group.first == key; });
+    if (same == groups.end()) same = groups.insert(groups.end(), {key, {}});
+    same->second.push_back(outcome.axis);
+  }
+  auto listed = [](const std::vector<std::string>& axes) {
+    std::string text;
+    for (std::size_t i = 0; i < axes.size(); ++i) text += (i == 0 ? "" : i + 1 == axes.size() ? " or " : ", ") + axes[i];
+    return text;
+  };
+  std::string message = "no cut works with the guessed up axis " + guess + ": " + reasonOf(why) +
+                        "; the model was not turned onto another axis: choose the up axis (Up in the Model panel, "
+                        "--up on the command line)";
+  for (const auto& [height, axes] : groups)
+    if (!height.empty()) message += "; with " + listed(axes) + " the automatic cut is at " + height;
+  for (const auto& [height, axes] : groups)
+    if (height.empty()) message += "; no cut works with " + listed(axes) + " either";
+  return cannotBuild(message);
+}
+
 }  // namespace
 
 void Pipeline::setModel(std::string name, std::vector<std::uint8_t> bytes, SidecarLoader sidecars) {
@@ -133,39 +202,50 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
                          }))
     return *error;
   design->intake = *intake_.value;
-  // With up = auto the intake's guess comes first; when no cut works along it (a knot standing on its side),
-  // the other axes are tried in turn, and the report says which was used.
-  std::vector<std::string> axes{params.prepare.up};
-  if (params.prepare.up == "auto") {
-    axes = {design->intake.report.upGuess};
-    for (const char* axis : {"+z", "+y", "-z", "-y", "+x", "-x"})
-      if (axis != axes.front()) axes.push_back(axis);
-  }
+  // The up axis: the user's, or with auto the intake's guess. A model that stands clearly on one side (or a
+  // glTF, +y by its specification) is not tipped over when no cut works that way up: a coin lying flat stood
+  // on its edge made a 5.8 m lantern that cannot fly, a flat torus a wedge cut at 78%. The error then says why
+  // and what each other axis would give, and the user chooses. Only a guess the shape did not decide (a knot:
+  // the format's habit) gives way, with a note, to the axis whose automatic cut keeps the most of the model.
+  // A user who gave the axis is not told it was guessed.
+  const IntakeReport& intakeReport = intake_.value->report;
+  const bool upGuessed = params.prepare.up == "auto";
+  auto dropGuessNote = [&]() {
+    std::vector<std::string>& notes = design->intake.report.warnings;
+    notes.erase(std::remove(notes.begin(), notes.end(), intakeReport.upGuessNote), notes.end());
+  };
+  if (!upGuessed) dropGuessNote();
   const std::string keyBeforeShape = key;
   const size_t timingsBeforeShape = design->timings.size();
   const double fractionBeforeShape = fraction;
-  std::optional<Error> firstError;
-  std::string axisNote;
-  for (size_t i = 0; i < axes.size(); ++i) {
+  auto prepareAndCut = [&](const std::string& up) {
     key = keyBeforeShape;
     design->timings.resize(timingsBeforeShape);
     fraction = fractionBeforeShape;
     PrepareParams prepareParams = params.prepare;
-    prepareParams.up = axes[i];
+    prepareParams.up = up;
     auto error = stage("prepare", 0.15, nlohmann::json{prepareParams.up, all["resolution"]}.dump(), prepared_,
                        [&]() { return prepareMesh(intake_.value->mesh, prepareParams); });
     if (!error)
       error = stage("cut", 0.1, nlohmann::json{all["cut"], all["tilt"]}.dump(), cut_,
                     [&]() { return cutOpen(prepared_.value->mesh, params.cut); });
-    if (!error) {
-      design->upAxis = axes[i];
-      if (i > 0)
-        axisNote = ("no cut works with the guessed up axis " + axes.front() + ", so the model stands on " +
-                                   axes[i] + " (choose another up axis: Up in the Model panel, --up on the command line)");
-      break;
-    }
-    if (!firstError) firstError = error;
-    if (error->kind != Error::Kind::CannotBuild || i + 1 == axes.size()) return *firstError;
+    return error;
+  };
+  design->upAxis = upGuessed ? intakeReport.upGuess : params.prepare.up;
+  std::string axisNote;
+  if (auto error = prepareAndCut(design->upAxis)) {
+    const bool automaticCut = !params.cut.heightFraction;
+    if (!upGuessed || error->kind != Error::Kind::CannotBuild || !automaticCut) return *error;
+    const std::vector<AxisOutcome> outcomes = otherAxes(intake_.value->mesh, params, design->upAxis);
+    const AxisOutcome* best = lowestCut(outcomes);
+    if (intakeReport.upGuessBasis != "convention" || !best) return guessedAxisFails(design->upAxis, *error, outcomes);
+    axisNote = "no cut works with the guessed up axis " + design->upAxis + " (" + reasonOf(*error) +
+               "), and the model does not stand clearly on one side, so it stands on " + best->axis +
+               ", where the automatic cut (at " + percentText(*best->cutHeight) +
+               ") keeps the most of it; choose another up axis (Up in the Model panel, --up on the command line)";
+    design->upAxis = best->axis;
+    dropGuessNote();  // the note above says what was guessed and why it was not kept
+    if (auto again = prepareAndCut(design->upAxis)) return *again;
   }
   design->prepared = *prepared_.value;
   design->cut = *cut_.value;
