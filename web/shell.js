@@ -585,7 +585,14 @@
   window.Module = {
     canvas,
     instantiateWasm(imports, receive) {
-      appWasm.then((module) => WebAssembly.instantiate(module, imports).then((instance) => receive(instance, module)))
+      // On a first visit the app starts once the sample's design is in (or after at most a second and a half):
+      // its start and first frames hold the page's thread for a second on a software renderer, and the design's
+      // bytes, though downloaded, reach the page only through that thread.
+      const designIn = prefetched
+        ? Promise.race([prefetched.catch(() => null), new Promise((resolve) => setTimeout(resolve, 1500))])
+        : Promise.resolve();
+      Promise.all([appWasm, designIn])
+        .then(([module]) => WebAssembly.instantiate(module, imports).then((instance) => receive(instance, module)))
         .catch((error) => {
           const text = 'The app could not start: ' + error.message + '. Reload the page; if it stays, build the web app ' +
             '(scripts/build web) and serve build/web.';
@@ -704,9 +711,35 @@
       'browser, so the sample is shown with your parameters. Open ' + model.name + ' again to go on with it.';
   }
 
+  // The precomputed design of a sample on screen, its files to follow: {model, files}, or null.
+  async function showSample(sample) {
+    const design = await (sample === sampleName && prefetched ? prefetched : precomputedDesign(sample));
+    // The files (megabytes to fetch and unpack) and the worker (a module to compile) wait until the lantern's
+    // print is in, so that neither takes the page's thread or the processor from the frames that make it.
+    const printedThenFrame = () => whenPrinted().then(afterTwoFrames);
+    const files = printedThenFrame().then(() => precomputedFiles(sample));
+    if (!design || current || !showPrecomputed(sample, design, files)) return null;
+    timings.firstLanternMs = performance.now();
+    afterTwoFrames().then(() => { timings.lanternDrawnMs = performance.now(); });
+    return { model: { sample }, files };
+  }
+
+  function afterTwoFrames() {
+    return new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve)));
+  }
+
   async function start() {
     defaultParams = params();
     const address = keeping.parseQuery(location.search);
+    // A plain address shows the sample at once: the last session comes from IndexedDB, which a busy browser
+    // answers in seconds, and it decides what follows (the sample stays, or the restored model is designed
+    // while the sample is on screen).
+    let early = null;
+    if (address.empty && prefetched) {
+      const waiting = {};
+      const first = await Promise.race([sessionLoading, new Promise((resolve) => setTimeout(() => resolve(waiting), 300))]);
+      if (first === waiting) early = await showSample(sampleName);
+    }
     const session = await sessionLoading;
     let model = { sample: sampleName };
     const notes = [];
@@ -743,19 +776,13 @@
     if (notes.length) showNotice(notes.join(' '));
     const name = model.sample || model.name;
     if (model.sample && JSON.stringify(params()) === JSON.stringify(defaultParams)) {
-      const design = await (model.sample === sampleName && prefetched ? prefetched : precomputedDesign(model.sample));
-      const afterTwoFrames = () => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve)));
-      // The files (10 MB to fetch and unpack) and the worker (a module to compile) wait until the lantern's
-      // print is in, so that neither takes the page's thread or the processor from the frames that make it.
-      const printedThenFrame = () => whenPrinted().then(afterTwoFrames);
-      const files = printedThenFrame().then(() => precomputedFiles(model.sample));
-      if (design && !current && showPrecomputed(model.sample, design, files)) {
-        timings.firstLanternMs = performance.now();
-        afterTwoFrames().then(() => { timings.lanternDrawnMs = performance.now(); });
+      const shown = early && early.model.sample === model.sample ? early : await showSample(model.sample);
+      if (shown) {
+        model = shown.model;
         acceptModel(model);
         announceReady(filesReady());
         // The worker designs it again in the background, so that a change re-runs only what it invalidates.
-        files.then(() => {
+        shown.files.then(() => {
           if (!current && !queued && acceptedModel === model) designModel(name, model, true).catch(() => {});
         });
         return;
@@ -854,6 +881,7 @@
   const prefetched = location.search ? null : precomputedDesign(sampleName);
   // The last session, read from IndexedDB while the app's module loads (start() needs it at once).
   const sessionLoading = keeping.loadSession();
+  sessionLoading.then(() => { timings.sessionLoadedMs = performance.now(); }, () => {});
   if (location.search) startWorker();
   const script = document.createElement('script');
   script.src = 'skylantern_app.js';
