@@ -151,6 +151,9 @@ int runDesign(const std::string& input, const std::string& outDir, const sky::De
                 d.cut.automatic ? " (auto)" : "", 2 * d.ring.radius * d.flight.scale * 1000);
     std::printf("%s\n", d.flight.verdict.c_str());
     for (const std::string& warning : d.warnings) std::printf("note: %s\n", warning.c_str());
+    // The pieces stage's own notes (a piece budget it could not meet, parts kept as the model's triangles)
+    // are in report.json's approximation; a person reading the terminal needs them as much.
+    for (const std::string& note : d.pieces.notes) std::printf("note: %s\n", note.c_str());
     std::printf("wrote %zu files to %s\n", files->size(), outDir.c_str());
   }
   return Done;
