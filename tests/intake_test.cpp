@@ -115,17 +115,18 @@ TEST(Intake, WeldsATriangleSoup) {
 }
 
 TEST(Intake, WeldToleranceIsRelativeToSize) {
-  // Gaps of 1e-4 of the size: kept apart at the default tolerance, welded at 1e-3; the same at any scale.
+  // Gaps of 1e-2 of the size (a hundredth of an edge): kept apart at the default tolerance (1e-3 of the mean
+  // edge), welded at 2e-2; the same at any scale.
   for (double scale : {1e-3, 1.0, 1e4}) {
     Mesh separate = soup(cube(Vec3::Zero(), scale));
-    for (std::size_t v = 0; v < separate.positions.size(); v += 2) separate.positions[v].y() += 1e-4 * scale;
+    for (std::size_t v = 0; v < separate.positions.size(); v += 2) separate.positions[v].y() += 1e-2 * scale;
     sky::IntakeParams all;
     all.keepLargestComponent = false;
     const sky::IntakeReport apart = mustIntake(raw(separate), all).report;
     EXPECT_GT(apart.vertices, 8) << scale;
     EXPECT_GT(apart.components, 1) << scale;
     sky::IntakeParams loose;
-    loose.weldTolerance = 1e-3;
+    loose.weldTolerance = 2e-2;
     EXPECT_EQ(mustIntake(raw(separate), loose).report.vertices, 8) << scale;
   }
   // Exact welding only merges equal coordinates (and -0 with +0).
@@ -135,6 +136,41 @@ TEST(Intake, WeldToleranceIsRelativeToSize) {
   sky::IntakeParams exact;
   exact.weldTolerance = 0;
   EXPECT_EQ(mustIntake(raw(signedZero), exact).report.vertices, 8);
+}
+
+// A ball made of patches whose shared rims were written 1e-5 of its size apart (the Newell teapot's data:
+// 1.28438 against 1.28437): the default tolerance, relative to the mean edge, closes the cracks; relative to
+// the diagonal (1e-6 of it, as before) it left them open, and the seams became non-manifold fans and holes.
+TEST(Intake, ClosesCracksOfATenThousandthOfTheSize) {
+  const int rows = 12, columns = 24;
+  Mesh patches;
+  // Each of the four quarter patches (by longitude) has its own vertices; a patch's rim is shifted by 1e-5.
+  for (int quarter = 0; quarter < 4; ++quarter) {
+    const int first = patches.vertexCount();
+    const int width = columns / 4 + 1;
+    for (int i = 0; i <= rows; ++i)
+      for (int j = 0; j < width; ++j) {
+        const double theta = kPi * i / rows, phi = 2 * kPi * (quarter * (width - 1) + j) / columns;
+        Vec3 p(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+        if (j == 0 || i == 0 || i == rows) p += Vec3(1e-5, -1e-5, 1e-5) * (quarter % 2 ? 1 : -1);
+        patches.positions.push_back(p);
+      }
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j + 1 < width; ++j) {
+        const int a = first + i * width + j, b = a + 1, c = a + width, d = c + 1;
+        if (i > 0) patches.triangles.push_back({a, c, b});
+        if (i + 1 < rows) patches.triangles.push_back({b, c, d});
+      }
+  }
+  const sky::IntakeReport report = mustIntake(raw(patches)).report;
+  EXPECT_TRUE(report.closed) << report.boundaryEdges << " boundary edges";
+  EXPECT_TRUE(report.manifold) << report.nonManifoldVertices << " non-manifold vertices";
+  EXPECT_EQ(report.components, 1);
+  EXPECT_EQ(report.genus, 0);
+  EXPECT_FALSE(sky::checkDesignable(report).has_value());
+  sky::IntakeParams diagonalScale;  // 1e-6 of the diagonal, the old default, in the new unit
+  diagonalScale.weldTolerance = 1e-6 * 2 * std::sqrt(3.0) / 0.25;
+  EXPECT_FALSE(mustIntake(raw(patches), diagonalScale).report.closed);
 }
 
 TEST(Intake, DropsDegenerateAndDuplicateFaces) {
@@ -258,6 +294,16 @@ TEST(Intake, NonManifoldEdgesAndVertices) {
   EXPECT_EQ(report.nonManifoldEdges, 0);
   EXPECT_FALSE(report.manifold);
   EXPECT_EQ(report.genus, -1);
+  // The refusal says where the vertex is, in the model's units: the shared corner (1, 1, 1).
+  ASSERT_EQ(report.nonManifoldVertexPositions.size(), 1u);
+  EXPECT_EQ(report.nonManifoldVertexPositions[0], Vec3(1, 1, 1));
+  sky::IntakeReport joined = report;
+  joined.components = 1;
+  joined.keptComponentTriangles = joined.triangles;
+  auto where = sky::checkDesignable(joined);
+  ASSERT_TRUE(where.has_value());
+  EXPECT_NE(where->message.find("(non-manifold at (1, 1, 1))"), std::string::npos) << where->message;
+  EXPECT_NE(refusal->message.find("at (0, 0, 0.5)"), std::string::npos) << refusal->message;  // the fin's edge
 }
 
 TEST(Intake, MobiusStripIsNotOrientable) {

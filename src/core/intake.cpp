@@ -4,12 +4,29 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numeric>
 
 namespace sky {
 namespace {
+
+// How many places of a kind (non-manifold vertices, edges) the report names.
+constexpr std::size_t kPlacesNamed = 3;
+
+// " at (x, y, z)" or " at (…), (…) and 2 more", in file units with 6 significant digits.
+std::string placesText(const std::vector<Vec3>& places, int count) {
+  std::string text;
+  for (std::size_t i = 0; i < places.size(); ++i) {
+    char point[96];
+    std::snprintf(point, sizeof point, "(%.6g, %.6g, %.6g)", places[i].x(), places[i].y(), places[i].z());
+    text += (i == 0 ? " at " : i + 1 == places.size() && static_cast<int>(places.size()) == count ? " and " : ", ") +
+            std::string(point);
+  }
+  if (count > static_cast<int>(places.size())) text += " and " + std::to_string(count - static_cast<int>(places.size())) + " more";
+  return text;
+}
 
 // ---- welding ----
 
@@ -341,8 +358,19 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
   if (!(diagonal > 0))
     return invalidInput("every face of the model collapses to a single point; there is no surface to build from");
 
-  // Weld, then drop faces that collapsed, have no area, or repeat another face.
-  const double tolerance = params.weldTolerance * diagonal;
+  // Weld, then drop faces that collapsed, have no area, or repeat another face. The tolerance follows the
+  // mesh's own scale of detail, its mean edge length, not its size: the Newell teapot's patches meet 1e-5
+  // apart (8e-7 of its diagonal, 1.3e-5 of its mean edge), a crack a diagonal-relative 1e-6 left open; real
+  // detail lies an edge length apart, a thousand times the default tolerance.
+  double edgeSum = 0;
+  for (const Triangle& f : input.triangles)
+    for (int k = 0; k < 3; ++k) edgeSum += (input.positions[f[k]] - input.positions[f[(k + 1) % 3]]).norm();
+  const double meanEdge = edgeSum / (3.0 * input.triangleCount());
+  const double tolerance = params.weldTolerance * meanEdge;
+  report.weldDistance = tolerance;
+  // Faces flatter than this are dropped (a diagonal-relative 1e-6 as before: a larger weld tolerance must not
+  // turn thin but real triangles into holes).
+  const double flatHeight = std::min(tolerance, 1e-6 * diagonal);
   const std::vector<int> representative = weldVertices(input.positions, used, inputBox.min, tolerance);
   std::vector<Triangle> kept;
   kept.reserve(input.triangles.size());
@@ -355,7 +383,7 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
     const Vec3 &a = input.positions[w[0]], &b = input.positions[w[1]], &c = input.positions[w[2]];
     const double twiceArea = (b - a).cross(c - a).norm();
     const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    if (!(twiceArea > tolerance * longest) || twiceArea == 0) {  // its height is below the weld tolerance
+    if (!(twiceArea > flatHeight * longest) || twiceArea == 0) {  // its height is below flatHeight
       ++report.degenerateDropped;
       continue;
     }
@@ -528,6 +556,8 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
     if (valence > 2) {
       ++report.nonManifoldEdges;
       onNonManifoldEdge[a] = onNonManifoldEdge[b] = 1;
+      if (report.nonManifoldEdgePositions.size() < kPlacesNamed)
+        report.nonManifoldEdgePositions.push_back(0.5 * (mesh.positions[a] + mesh.positions[b]));
     }
     if (valence == 2) {  // join the corners of the two faces at each end of the edge into one fan
       const int other = topology.halfedgesByEdge[topology.edgeStart[e] + 1];
@@ -547,7 +577,10 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
   for (int c = 0; c < 3 * triangleCount; ++c)
     if (findRoot(corners, c) == c) ++fans[mesh.triangles[c / 3][c % 3]];
   for (std::size_t v = 0; v < fans.size(); ++v)
-    if (fans[v] > 1 && !onNonManifoldEdge[v]) ++report.nonManifoldVertices;
+    if (fans[v] > 1 && !onNonManifoldEdge[v]) {
+      ++report.nonManifoldVertices;
+      if (report.nonManifoldVertexPositions.size() < kPlacesNamed) report.nonManifoldVertexPositions.push_back(mesh.positions[v]);
+    }
 
   // Boundary loops: walks along boundary edges (either direction, so that a non-orientable strip's single
   // boundary counts once); a vertex where two loops touch may join them into one walk or two.
@@ -654,6 +687,7 @@ nlohmann::json toJson(const IntakeReport& report) {
   json["vertices"] = report.vertices;
   json["triangles"] = report.triangles;
   json["welded_away"] = report.weldedAway;
+  json["weld_distance"] = report.weldDistance;
   json["degenerate_dropped"] = report.degenerateDropped;
   json["duplicate_faces_dropped"] = report.duplicateFacesDropped;
   json["unused_vertices"] = report.unusedVertices;
@@ -663,6 +697,11 @@ nlohmann::json toJson(const IntakeReport& report) {
   json["boundary_loops"] = report.boundaryLoops;
   json["non_manifold_edges"] = report.nonManifoldEdges;
   json["non_manifold_vertices"] = report.nonManifoldVertices;
+  nlohmann::json vertexPlaces = nlohmann::json::array(), edgePlaces = nlohmann::json::array();
+  for (const Vec3& p : report.nonManifoldVertexPositions) vertexPlaces.push_back(vector(p));
+  for (const Vec3& p : report.nonManifoldEdgePositions) edgePlaces.push_back(vector(p));
+  json["non_manifold_vertex_positions"] = vertexPlaces;
+  json["non_manifold_edge_positions"] = edgePlaces;
   json["closed"] = report.closed;
   json["manifold"] = report.manifold;
   json["orientable"] = report.orientable;
@@ -683,11 +722,13 @@ std::optional<Error> checkDesignable(const IntakeReport& report) {
   if (report.triangles == 0) return cannotBuild("the model has no faces left to build a lantern from");
   if (report.nonManifoldEdges > 0)
     return cannotBuild("the model has " + count(report.nonManifoldEdges, "edge", "edges") +
-                       " shared by more than two faces (non-manifold), so it cannot be made of paper; repair it "
+                       " shared by more than two faces (non-manifold" +
+                       placesText(report.nonManifoldEdgePositions, report.nonManifoldEdges) + "), so it cannot be made of paper; repair it "
                        "(e.g. MeshLab: Filters > Cleaning and Repairing > Repair non Manifold Edges) and try again");
   if (report.nonManifoldVertices > 0)
     return cannotBuild("the model has " + count(report.nonManifoldVertices, "vertex", "vertices") +
-                       " where surfaces touch at a single point (non-manifold); repair it (e.g. MeshLab: Repair non "
+                       " where surfaces touch at a single point (non-manifold" +
+                       placesText(report.nonManifoldVertexPositions, report.nonManifoldVertices) + "); repair it (e.g. MeshLab: Repair non "
                        "Manifold Vertices) and try again");
   if (!report.orientable)
     return cannotBuild("the surface is not orientable (it has no inside and outside), so it cannot hold hot air; "

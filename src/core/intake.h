@@ -1,7 +1,7 @@
 // Intake: from the triangle soup a reader produced to a welded, cleaned, consistently oriented mesh, with a
 // report of what the file holds (counts, topology, size, a guess of its up axis).
 // In: RawModel (core/io/read.h). Out: IntakeResult (mesh + IntakeReport), or an error when the input is not a
-// surface at all. Method: spatial-hash welding at a tolerance relative to the model's size; zero-area and
+// surface at all. Method: spatial-hash welding at a tolerance relative to the mean edge length; zero-area and
 // duplicate faces dropped; orientation made consistent by a breadth-first walk over manifold edges and made
 // outward (positive signed volume) for closed parts; genus from Euler's formula (Lin et al. 2014, §"input":
 // a closed upright mesh; here the checks are reported, and the design stage refuses what it cannot build).
@@ -19,7 +19,7 @@
 namespace sky {
 
 struct IntakeParams {
-  double weldTolerance = 1e-6;  // relative to the bounding-box diagonal
+  double weldTolerance = 1e-3;  // relative to the mean edge length of the file's faces (0: exact positions)
   bool keepLargestComponent = true;  // largest by surface area; the others are dropped with a warning
 };
 
@@ -28,12 +28,15 @@ struct IntakeReport {
   int fileVertices = 0, filePolygons = 0, inputTriangles = 0;
   int vertices = 0, triangles = 0;  // after welding and dropping degenerate faces
   int weldedAway = 0, degenerateDropped = 0, duplicateFacesDropped = 0;
+  double weldDistance = 0;         // vertices closer than this were merged (file units)
   int unusedVertices = 0;          // vertices no face uses (dropped)
   int components = 0;              // connected parts in the file (through shared edges), before keeping one
   int keptComponentTriangles = 0;  // triangles of the largest part in the output (== triangles for one part)
   int boundaryEdges = 0, boundaryLoops = 0;
   int nonManifoldEdges = 0;    // edges of more than two faces
   int nonManifoldVertices = 0; // vertices (on no non-manifold edge) whose faces form more than one fan
+  // Where they are (file units): the first few non-manifold vertices, and the midpoints of such edges.
+  std::vector<Vec3> nonManifoldVertexPositions, nonManifoldEdgePositions;
   bool closed = false, manifold = false, orientable = false;
   int genus = -1;  // -1 if undefined (not closed, manifold and orientable)
   bool orientationFlipped = false;  // some faces were turned to make the orientation consistent and outward
