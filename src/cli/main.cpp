@@ -10,6 +10,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <optional>
 
 #include "core/export/obj.h"
 #include "core/intake.h"
@@ -97,12 +98,23 @@ int runInfo(const std::string& input, bool json) {
   params.keepLargestComponent = false;  // info reports the file as it is
   auto result = sky::intake(*raw, params);
   if (!result) return fail(exitCodeOf(result.error()), result.error().message);
+  // `design` keeps the largest part: say what it will count there, so the two never disagree unexplained.
+  std::optional<sky::IntakeReport> kept;
+  if (result->report.components > 1) {
+    params.keepLargestComponent = true;
+    auto largest = sky::intake(*raw, params);
+    if (largest) kept = largest->report;
+  }
   if (json) {
     nlohmann::json j = sky::toJson(result->report);
+    if (kept) j["design_keeps"] = sky::toJson(*kept);
     j["file"] = name;
     std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
     printInfo(result->report, name);
+    if (kept)
+      std::printf("  design keeps the largest part: triangles %d, boundary loops %d, non-manifold edges %d, vertices %d\n",
+                  kept->triangles, kept->boundaryLoops, kept->nonManifoldEdges, kept->nonManifoldVertices);
   }
   return Done;
 }

@@ -667,9 +667,11 @@ Result<IntakeResult> intake(const RawModel& raw, const IntakeParams& params) {
     report.warnings.push_back("the surface is open: " + count(report.boundaryEdges, "boundary edge", "boundary edges") + " in " +
                               count(report.boundaryLoops, "hole", "holes") + " (fine if the bottom cut removes them)");
   if (report.nonManifoldEdges > 0)
-    report.warnings.push_back(count(report.nonManifoldEdges, "edge is", "edges are") + " shared by more than two faces (non-manifold)");
+    report.warnings.push_back(count(report.nonManifoldEdges, "edge is", "edges are") + " shared by more than two faces (non-manifold" +
+                              placesText(report.nonManifoldEdgePositions, report.nonManifoldEdges) + ")");
   if (report.nonManifoldVertices > 0)
-    report.warnings.push_back(count(report.nonManifoldVertices, "vertex joins", "vertices join") + " surfaces that share no edge (non-manifold)");
+    report.warnings.push_back(count(report.nonManifoldVertices, "vertex joins", "vertices join") + " surfaces that share no edge (non-manifold" +
+                              placesText(report.nonManifoldVertexPositions, report.nonManifoldVertices) + ")");
   if (!orientable) report.warnings.push_back("the surface is not orientable (it has a twist, like a Möbius strip)");
   if (report.orientationFlipped)
     report.warnings.push_back(count(report.trianglesFlipped, "face was", "faces were") + " turned to face outward consistently");
