@@ -40,7 +40,8 @@
     lanternPrinted = false;
   }
   function onLanternPrinted() {
-    askForFiles();
+    // Once the frame that shows the print is drawn.
+    requestAnimationFrame(() => requestAnimationFrame(askForFiles));
     lanternPrinted = true;
     timings.lanternPrintedMs = performance.now();
     if (!timings.firstPrintedMs) timings.firstPrintedMs = timings.lanternPrintedMs;

@@ -342,10 +342,12 @@ void handlePanelRequests(AppState& state, const PanelRequests& requests) {
   }
 }
 
-// The print is complete: the page hears of it, and the next frames show it.
+// The print is complete: the page hears of it, and the next frame shows it (one frame: nothing under the
+// mouse moved, and the frames after a print share the processor with the design's files, which the page
+// asks the worker for now).
 void lanternPrinted(AppState& state) {
   web::notifyPage("lantern-printed");
-  wake(state);
+  wakeOnce(state);
 }
 
 // A frame that only prints the next slice of the lantern's atlas (ImGui's font and draw list data stay
