@@ -733,7 +733,10 @@ std::vector<Vec2> convexHull(std::vector<Vec2> points) {
   return hull;
 }
 
-// The rotation that fits `points` on the sheet with the most room; returns false when none fits.
+// The rotation that fits `points` on the sheet with the most room; returns false when none fits. Only rotations
+// that lay an edge of the outline's hull along the sheet's side count (and the work as it lies): a long band
+// that would fit only slanted across the sheet takes a sheet of its own, one per band (the packer cannot put a
+// second beside it), where split to the sheet's height it packs side by side with others.
 bool fitOnSheet(const std::vector<Vec2>& points, const Sheet& sheet, double* bestAngle) {
   if (!bestAngle && !points.empty()) {
     // Whether it fits at all: most joins are of works far smaller than the sheet, which fit as they lie.
@@ -744,8 +747,7 @@ bool fitOnSheet(const std::vector<Vec2>& points, const Sheet& sheet, double* bes
       return true;
   }
   std::vector<Vec2> hull = convexHull(points);
-  std::vector<double> angles;
-  for (int k = 0; k < 90; ++k) angles.push_back(k * kPi / 90);
+  std::vector<double> angles{0};
   for (size_t i = 0; i < hull.size(); ++i) {
     Vec2 d = hull[(i + 1) % hull.size()] - hull[i];
     angles.push_back(-std::atan2(d.y(), d.x()));
