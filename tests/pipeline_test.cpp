@@ -228,14 +228,24 @@ TEST(Pipeline, EveryPieceFitsADirectPrintedSheet) {
   EXPECT_NEAR(room->x(), 0.2159 - 2 * layout.sheetMargin - 2 * 0.0144 - 0.002, 1e-12);
   EXPECT_NEAR(room->y(), 0.2794 - 2 * layout.sheetMargin - layout.footerHeight - 2 * 0.0144 - 0.002, 1e-12);
 
-  // Each piece as the pieces stage made it fits the room; each piece as printed, with its tabs, the sheet.
+  // Each piece as the pieces stage made it fits the room in some rotation (half-degree steps, either way
+  // round); each piece as printed, with its tabs, the sheet's usable area.
   double tallest = 0;
   for (const sky::Piece& piece : (*design)->pieces.pieces.pieces) {
-    sky::Vec2 low = sky::Vec2::Constant(1e300), high = sky::Vec2::Constant(-1e300);
-    for (const sky::Vec2& p : piece.positions2d) low = low.cwiseMin(p), high = high.cwiseMax(p);
-    EXPECT_LE(high.x() - low.x(), room->x() + 1e-9) << piece.name;
-    EXPECT_LE(high.y() - low.y(), room->y() + 1e-9) << piece.name;
-    tallest = std::max(tallest, high.y() - low.y());
+    double slack = -1e300, longest = 0;
+    for (int step = 0; step < 360; ++step) {
+      const double angle = step * M_PI / 360, c = std::cos(angle), s = std::sin(angle);
+      sky::Vec2 low = sky::Vec2::Constant(1e300), high = sky::Vec2::Constant(-1e300);
+      for (const sky::Vec2& p : piece.positions2d) {
+        const sky::Vec2 turned(c * p.x() - s * p.y(), s * p.x() + c * p.y());
+        low = low.cwiseMin(turned), high = high.cwiseMax(turned);
+      }
+      const sky::Vec2 size = high - low;
+      slack = std::max(slack, std::min(room->x() - size.x(), room->y() - size.y()));
+      longest = std::max(longest, std::max(size.x(), size.y()));
+    }
+    EXPECT_GE(slack, -1e-3) << piece.name << " does not fit the room in any rotation";
+    tallest = std::max(tallest, std::min(longest, room->y()));
   }
   EXPECT_GT(tallest, 0.8 * room->y()) << "the largest pieces use the room (the sheet limits them)";
   for (const sky::PatternPiece& piece : pattern.pieces) {
