@@ -747,7 +747,7 @@ bool fitOnSheet(const std::vector<Vec2>& points, const Sheet& sheet, double* bes
       return true;
   }
   std::vector<Vec2> hull = convexHull(points);
-  std::vector<double> angles{0};
+  std::vector<double> angles{0, kPi / 2};  // as it lies, either way up: what the bounding-box test accepts
   for (size_t i = 0; i < hull.size(); ++i) {
     Vec2 d = hull[(i + 1) % hull.size()] - hull[i];
     angles.push_back(-std::atan2(d.y(), d.x()));
