@@ -11,6 +11,7 @@
 
 #include "core/export/obj.h"
 #include "core/pipeline.h"
+#include "support/shapes.h"
 #include "support/test_support.h"
 
 namespace {
@@ -63,37 +64,6 @@ sky::Mesh coin(int sides) {
     mesh.triangles.push_back({a, b, top + b});
     mesh.triangles.push_back({a, top + b, top + a});
   }
-  return mesh;
-}
-
-// The boundary of a union of unit cubes (outward quads split in two).
-sky::Mesh voxels(const std::set<std::array<int, 3>>& filled) {
-  sky::Mesh mesh;
-  std::map<std::array<int, 3>, int> index;
-  auto vertex = [&](const std::array<int, 3>& p) {
-    auto [it, added] = index.emplace(p, mesh.vertexCount());
-    if (added) mesh.positions.emplace_back(p[0], p[1], p[2]);
-    return it->second;
-  };
-  for (const auto& cell : filled)
-    for (int axis = 0; axis < 3; ++axis)
-      for (int sign : {-1, 1}) {
-        auto neighbour = cell;
-        neighbour[axis] += sign;
-        if (filled.count(neighbour)) continue;
-        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-        std::array<int, 3> base = cell;
-        if (sign > 0) base[axis] += 1;
-        std::array<std::array<int, 3>, 4> corners{base, base, base, base};
-        corners[1][u] += 1;
-        corners[2][u] += 1, corners[2][v] += 1;
-        corners[3][v] += 1;
-        if (sign < 0) std::swap(corners[1], corners[3]);
-        int q[4];
-        for (int k = 0; k < 4; ++k) q[k] = vertex(corners[k]);
-        mesh.triangles.push_back({q[0], q[1], q[2]});
-        mesh.triangles.push_back({q[0], q[2], q[3]});
-      }
   return mesh;
 }
 
@@ -313,7 +283,7 @@ TEST(Pipeline, AnArbitraryGuessGivesWayToTheAxisThatKeepsTheMost) {
     for (int y = 0; y < 3; ++y)
       for (int z = 0; z < 3; ++z)
         if (!(x == 1 && z == 1)) cells.insert({x, y, z});
-  auto design = designOf(voxels(cells), sky::DesignParams{});
+  auto design = designOf(skytest::voxelBoundary(cells), sky::DesignParams{});
   ASSERT_TRUE(design.ok()) << design.error().message;
   EXPECT_EQ((*design)->intake.report.upGuess, "+y");
   EXPECT_EQ((*design)->intake.report.upGuessBasis, "convention");

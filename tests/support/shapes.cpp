@@ -140,4 +140,34 @@ Revolution sphereCap(double radius, double bottomHeightFraction, int rows, int s
   return revolve(profile, segments);
 }
 
+sky::Mesh voxelBoundary(const std::set<std::array<int, 3>>& filled, double scale) {
+  sky::Mesh mesh;
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](std::array<int, 3> p) {
+    auto [it, added] = index.emplace(p, mesh.vertexCount());
+    if (added) mesh.positions.emplace_back(scale * p[0], scale * p[1], scale * p[2]);
+    return it->second;
+  };
+  for (const auto& cell : filled)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sign : {-1, 1}) {
+        auto neighbour = cell;
+        neighbour[axis] += sign;
+        if (filled.count(neighbour)) continue;
+        int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        std::array<int, 3> base = cell;
+        if (sign > 0) base[axis] += 1;
+        std::array<std::array<int, 3>, 4> corners{base, base, base, base};
+        corners[1][u] += 1;
+        corners[2][u] += 1, corners[2][v] += 1;
+        corners[3][v] += 1;
+        if (sign < 0) std::swap(corners[1], corners[3]);  // (u × v) is +axis: reverse for the minus side
+        int q[4];
+        for (int k = 0; k < 4; ++k) q[k] = vertex(corners[k]);
+        mesh.triangles.push_back({q[0], q[1], q[2]});
+        mesh.triangles.push_back({q[0], q[2], q[3]});
+      }
+  return mesh;
+}
+
 }  // namespace skytest

@@ -1,6 +1,8 @@
 // Test meshes shared by the shape-stage tests: a tiny OBJ reader (independent of the intake stage) and an
 // icosphere with a known radius.
 #pragma once
+#include <array>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,5 +30,7 @@ Revolution revolve(const std::vector<std::pair<double, double>>& profile, int se
 // A sphere of `radius` cut at `bottomHeightFraction` of its height (opening at z = 0, apex on top), `rows`
 // rows of latitude and `segments` around.
 Revolution sphereCap(double radius, double bottomHeightFraction, int rows, int segments);
+// The boundary of a union of unit voxels (outward quads, each split in two), scaled by `scale`.
+sky::Mesh voxelBoundary(const std::set<std::array<int, 3>>& filled, double scale = 1);
 
 }  // namespace skytest
