@@ -23,20 +23,8 @@ using skytest::voxelBoundary;
 
 // A standing torus (its axis along y), height 1 from z = 0, tube radius `tube`.
 sky::Mesh standingTorus(double tube, int around, int roundTube) {
-  const double major = 0.5 - tube;
-  sky::Mesh mesh;
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j < roundTube; ++j) {
-      double u = 2 * M_PI * i / around, v = 2 * M_PI * j / roundTube;
-      sky::Vec3 p((major + tube * std::cos(v)) * std::cos(u), (major + tube * std::cos(v)) * std::sin(u), tube * std::sin(v));
-      mesh.positions.emplace_back(p.x(), -p.z(), p.y() + 0.5);  // a rotation about x: the axis becomes y
-    }
-  auto id = [&](int i, int j) { return (i % around) * roundTube + (j % roundTube); };
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j < roundTube; ++j) {
-      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
+  sky::Mesh mesh = skytest::torus(0.5 - tube, tube, around, roundTube);
+  for (sky::Vec3& p : mesh.positions) p = sky::Vec3(p.x(), -p.z(), p.y() + 0.5);  // a rotation about x: the axis becomes y
   return mesh;
 }
 

@@ -32,19 +32,8 @@ sky::Pipeline classicPipeline() {
 
 // A torus lying flat (its axis along z, resting on z = 0), `around` × `roundTube` quads split in two.
 sky::Mesh flatTorus(double major, double tube, int around, int roundTube) {
-  sky::Mesh mesh;
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j < roundTube; ++j) {
-      const double u = 2 * M_PI * i / around, v = 2 * M_PI * j / roundTube;
-      mesh.positions.emplace_back((major + tube * std::cos(v)) * std::cos(u), (major + tube * std::cos(v)) * std::sin(u),
-                                  tube + tube * std::sin(v));
-    }
-  auto id = [&](int i, int j) { return (i % around) * roundTube + (j % roundTube); };
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j < roundTube; ++j) {
-      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
+  sky::Mesh mesh = skytest::torus(major, tube, around, roundTube);
+  for (sky::Vec3& p : mesh.positions) p.z() += tube;
   return mesh;
 }
 

@@ -170,4 +170,21 @@ sky::Mesh voxelBoundary(const std::set<std::array<int, 3>>& filled, double scale
   return mesh;
 }
 
+sky::Mesh torus(double major, double tube, int around, int roundTube) {
+  sky::Mesh mesh;
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < roundTube; ++j) {
+      const double u = 2 * M_PI * i / around, v = 2 * M_PI * j / roundTube;
+      mesh.positions.emplace_back((major + tube * std::cos(v)) * std::cos(u), (major + tube * std::cos(v)) * std::sin(u),
+                                  tube * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return (i % around) * roundTube + (j % roundTube); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < roundTube; ++j) {
+      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return mesh;
+}
+
 }  // namespace skytest

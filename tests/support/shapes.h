@@ -30,6 +30,9 @@ Revolution revolve(const std::vector<std::pair<double, double>>& profile, int se
 // A sphere of `radius` cut at `bottomHeightFraction` of its height (opening at z = 0, apex on top), `rows`
 // rows of latitude and `segments` around.
 Revolution sphereCap(double radius, double bottomHeightFraction, int rows, int segments);
+// A torus around the z axis centred at the origin (major radius `major`, tube radius `tube`), `around` ×
+// `roundTube` quads each split in two, outward.
+sky::Mesh torus(double major, double tube, int around, int roundTube);
 // The boundary of a union of unit voxels (outward quads, each split in two), scaled by `scale`.
 sky::Mesh voxelBoundary(const std::set<std::array<int, 3>>& filled, double scale = 1);
 
