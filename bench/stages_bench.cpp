@@ -13,7 +13,9 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <vector>
 
+#include "core/cut.h"
 #include "core/pipeline.h"
 
 namespace {
@@ -97,11 +99,15 @@ void changeBenchmark(benchmark::State& state, const std::string& mesh, Edit edit
   publish(state, sums);
 }
 
-// Two heights a little above the automatic one (which leaves one opening), so both cuts are valid.
+// The two lowest heights at least 2% above the automatic one that leave one opening (checked with the cut's own
+// count: a little above the automatic cut is not always valid, e.g. penguin at 12% leaves two openings).
 void editCut(sky::DesignParams& params, int which, const sky::Design* first) {
   if (which < 0) return;
-  const double base = first->cut.heightFraction;
-  params.cut.heightFraction = std::min(base + (which ? 0.04 : 0.02), 0.9);
+  std::vector<double> valid;
+  for (double f = first->cut.heightFraction + 0.02; f <= 0.9 && valid.size() < 2; f += 0.01)
+    if (sky::countCut(first->prepared.mesh, f, params.cut).good()) valid.push_back(f);
+  if (valid.empty()) valid.push_back(std::min(first->cut.heightFraction + 0.02, 0.9));
+  params.cut.heightFraction = valid[std::min<size_t>(which, valid.size() - 1)];
 }
 
 void editSheet(sky::DesignParams& params, int which, const sky::Design*) {
