@@ -615,7 +615,7 @@ void measureOpening(CutResult& result) {
   result.openingRadius = sum / result.opening.size();
   result.lanternRadius = 0;
   for (const Vec3& p : surface.positions) result.lanternRadius = std::max(result.lanternRadius, radial(p));
-  if (result.lanternRadius > 0 && result.openingRadius < 0.25 * result.lanternRadius) {
+  if (result.smallOpening()) {
     std::ostringstream out;
     out << "the opening is small for the lantern (radius " << std::lround(100 * result.openingRadius / result.lanternRadius)
         << "% of the lantern's): the flame would sit close to the paper and little hot air gets in; "

@@ -37,6 +37,10 @@ struct CutResult {
   int snappedVertices = 0;                    // vertices moved onto the plane to avoid slivers
   double openingRadius = 0;   // mean distance of the opening from its centre (a first guess at the ring)
   double lanternRadius = 0;   // largest distance of the surface from the axis through the opening's centre
+  // An opening narrower than this share of the lantern's radius puts the flame close to the paper and lets
+  // little hot air in (a note says so).
+  static constexpr double kSmallOpening = 0.25;
+  bool smallOpening() const { return lanternRadius > 0 && openingRadius < kSmallOpening * lanternRadius; }
   std::vector<std::string> warnings;
 };
 

@@ -97,6 +97,7 @@ std::string reasonOf(const Error& error) {
 struct AxisOutcome {
   std::string axis;
   std::optional<double> cutHeight;
+  bool smallOpening = false;  // the cut's opening is too small for the flame (CutResult::smallOpening)
 };
 
 // In: the intake's mesh, the parameters and the axis that failed. Out: the other five axes, each with the
@@ -109,16 +110,24 @@ std::vector<AxisOutcome> otherAxes(const Mesh& model, const DesignParams& params
     prepareParams.up = axis;
     auto prepared = prepareMesh(model, prepareParams);
     auto cut = prepared ? cutOpen(prepared->mesh, params.cut) : Result<CutResult>(prepared.error());
-    outcomes.push_back({axis, cut ? std::optional<double>(cut->heightFraction) : std::nullopt});
+    outcomes.push_back({axis, cut ? std::optional<double>(cut->heightFraction) : std::nullopt,
+                        cut && cut->smallOpening()});
   }
   return outcomes;
 }
 
-// The axis whose cut keeps the most of the model (the lowest), if any works; the first such in order.
+// The axis whose cut keeps the most of the model (the lowest), if any works; the first such in order. An opening
+// too small for the flame counts only when every axis has one: a knot stood so that its whole loop is kept over
+// a narrow opening (quadknot on +z at 2%: 1.7 m, flies only with a 136 g fuel cell) makes a worse lantern than
+// the loop above a wide one (on -x at 77.5%).
 const AxisOutcome* lowestCut(const std::vector<AxisOutcome>& outcomes) {
   const AxisOutcome* best = nullptr;
+  auto better = [](const AxisOutcome& a, const AxisOutcome& b) {
+    if (a.smallOpening != b.smallOpening) return !a.smallOpening;
+    return *a.cutHeight < *b.cutHeight - 1e-9;
+  };
   for (const AxisOutcome& outcome : outcomes)
-    if (outcome.cutHeight && (!best || *outcome.cutHeight < *best->cutHeight - 1e-9)) best = &outcome;
+    if (outcome.cutHeight && (!best || better(outcome, *best))) best = &outcome;
   return best;
 }
 
@@ -242,7 +251,8 @@ Result<std::shared_ptr<const Design>> Pipeline::run(const DesignParams& params, 
     axisNote = "no cut works with the guessed up axis " + design->upAxis + " (" + reasonOf(*error) +
                "), and the model does not stand clearly on one side, so it stands on " + best->axis +
                ", where the automatic cut (at " + percentText(*best->cutHeight) +
-               ") keeps the most of it; choose another up axis (Up in the Model panel, --up on the command line)";
+               ") keeps the most of it" + (best->smallOpening ? "" : " over an opening wide enough for the flame") +
+               "; choose another up axis (Up in the Model panel, --up on the command line)";
     design->upAxis = best->axis;
     dropGuessNote();  // the note above says what was guessed and why it was not kept
     if (auto again = prepareAndCut(design->upAxis)) return *again;
