@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/intake.h"
+#include "support/shapes.h"
 
 namespace {
 
@@ -35,24 +36,6 @@ Mesh soup(const Mesh& mesh) {
     out.triangles.push_back({first, first + 1, first + 2});
   }
   return out;
-}
-
-// A torus of major radius R and minor radius r on an n × m grid (genus 1, outward).
-Mesh torus(double majorRadius, double minorRadius, int n, int m) {
-  Mesh mesh;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      const double u = 2 * kPi * i / n, v = 2 * kPi * j / m;
-      mesh.positions.emplace_back((majorRadius + minorRadius * std::cos(v)) * std::cos(u),
-                                  (majorRadius + minorRadius * std::cos(v)) * std::sin(u), minorRadius * std::sin(v));
-    }
-  auto index = [&](int i, int j) { return (i % n) * m + (j % m); };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      mesh.triangles.push_back({index(i, j), index(i + 1, j), index(i + 1, j + 1)});
-      mesh.triangles.push_back({index(i, j), index(i + 1, j + 1), index(i, j + 1)});
-    }
-  return mesh;
 }
 
 // An open cylinder (no caps) of radius 1 and height `height` along z.
@@ -217,7 +200,7 @@ TEST(Intake, MakesMixedOrientationConsistent) {
 
 TEST(Intake, TorusHasGenusOne) {
   const double majorRadius = 2, minorRadius = 0.5;
-  Mesh ring = torus(majorRadius, minorRadius, 64, 32);
+  Mesh ring = skytest::torus(majorRadius, minorRadius, 64, 32);
   for (auto& t : ring.triangles) std::swap(t[1], t[2]);  // written inside out
   const sky::IntakeReport report = mustIntake(raw(ring)).report;
   EXPECT_EQ(report.genus, 1);
