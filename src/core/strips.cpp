@@ -484,7 +484,54 @@ bool levelChains(const Refined& refined, const FieldSpec& field, int band, const
 struct PartBuild {
   std::vector<Strip> strips;
   int fallbackParts = 0;
+  int windowedParts = 0;  // parts whose loft missed the tolerance, lofted again in windows
+  int keptWindows = 0;    // windows of those that still missed it with no rung left to cut along
 };
+
+// The largest distance between a part's own triangles and its loft, both ways (`own` samples: vertices,
+// centroids and edge quarter points; `loft` samples: centroids and edge eighth points), stopping as soon as it
+// passes `limit`. Both sets index `positions`; they are copied into a compact local frame first.
+double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Triangle>& own,
+                        const std::vector<Triangle>& loft, double limit) {
+  std::unordered_map<int, int> local;
+  std::vector<Vec3> compact;
+  auto localise = [&](const std::vector<Triangle>& triangles) {
+    std::vector<Triangle> out;
+    out.reserve(triangles.size());
+    for (const Triangle& t : triangles) {
+      Triangle mapped;
+      for (int k = 0; k < 3; ++k) {
+        auto [it, inserted] = local.emplace(t[k], static_cast<int>(compact.size()));
+        if (inserted) compact.push_back(positions[t[k]]);
+        mapped[k] = it->second;
+      }
+      out.push_back(mapped);
+    }
+    return out;
+  };
+  std::vector<Triangle> ownLocal = localise(own), loftLocal = localise(loft);
+  TriangleTree ownTree(compact, ownLocal), loftTree(compact, loftLocal);
+  double worst = 0;
+  int hint = -1;
+  auto sampleTriangles = [&](const std::vector<Triangle>& triangles, const TriangleTree& other,
+                             std::initializer_list<double> steps) {
+    for (const Triangle& t : triangles) {
+      const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
+      worst = std::max(worst, other.distance((a + b + c) / 3, &hint, hint));
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& from = compact[t[k]];
+        const Vec3& to = compact[t[(k + 1) % 3]];
+        for (double f : steps) worst = std::max(worst, other.distance(from + f * (to - from), &hint, hint));
+      }
+      if (worst > limit) return;
+    }
+  };
+  sampleTriangles(ownLocal, loftTree, {0.0, 0.25, 0.5, 0.75});
+  if (worst > limit) return worst;
+  hint = -1;
+  sampleTriangles(loftLocal, ownTree, {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875});
+  return worst;
+}
 
 // Turns every part (connected triangles of one band and region) into a strip.
 // `keepPart` (may be null) flags the parts that keep their own triangles, by their lowest refined triangle.
@@ -492,7 +539,7 @@ struct PartBuild {
 // only those).
 PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
                       double maxEdgeLength, const std::vector<char>* keepPart = nullptr,
-                      const std::vector<char>* onlyBands = nullptr) {
+                      const std::vector<char>* onlyBands = nullptr, double windowLimit = 0) {
   PartBuild build;
   Mesh mesh;
   mesh.positions = refined.positions;
@@ -518,6 +565,126 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   }
   std::map<int, std::vector<int>> members;
   for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
+  // Lofts a part (triangles of `mesh`, ascending) in windows between natural rungs (see the caller).
+  auto edgeKey = [](int u, int v) { return (static_cast<long long>(std::min(u, v)) << 32) | static_cast<unsigned>(std::max(u, v)); };
+  std::function<void(const std::vector<int>&, const Strip&)> windowPart = [&](const std::vector<int>& list,
+                                                                             const Strip& of) {
+    Strip piece;
+    piece.region = of.region;
+    piece.band = of.band;
+    piece.firstTriangle = originalOf[list[0]];
+    std::vector<Triangle> own;
+    own.reserve(list.size());
+    for (int t : list) own.push_back(mesh.triangles[t]);
+    auto cycles = patchBoundary(own, mesh.vertexCount());
+    if (cycles.size() == 1) {
+      std::vector<int> P, Q;
+      std::vector<char> sideOfP, sideOfQ;
+      if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ)) {
+        std::vector<Triangle> loft = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
+        bool good = !loft.empty();
+        for (const Triangle& t : loft)
+          for (int k = 0; k < 3 && good; ++k)
+            if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) good = false;
+        if (good && partLoftDistance(refined.positions, own, loft, windowLimit) <= windowLimit) {
+          piece.triangles = std::move(loft);
+          build.strips.push_back(std::move(piece));
+          return;
+        }
+      }
+    }
+    // Natural rungs: inner edges of the window from a vertex on its low level to one on its high level.
+    std::unordered_map<long long, std::array<int, 2>> users;  // edge → its two triangles (positions in list)
+    for (size_t i = 0; i < list.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const Triangle& t = own[i];
+        auto [it, inserted] = users.emplace(edgeKey(t[k], t[(k + 1) % 3]), std::array<int, 2>{static_cast<int>(i), -1});
+        if (!inserted) it->second[1] = static_cast<int>(i);
+      }
+    std::vector<int> vertices;
+    for (const Triangle& t : own)
+      for (int v : t) vertices.push_back(v);
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    std::vector<char> kindList = levelKinds(refined, field, piece.band, vertices);
+    auto kindOf = [&](int v) { return kindList[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()]; };
+    std::vector<long long> rungs;
+    for (const auto& [key, two] : users) {
+      if (two[1] < 0) continue;
+      int u = static_cast<int>(key >> 32), v = static_cast<int>(key & 0xffffffffLL);
+      if (kindOf(u) * kindOf(v) == 2) rungs.push_back(key);
+    }
+    std::sort(rungs.begin(), rungs.end());
+    std::vector<double> area(list.size());
+    double total = 0;
+    for (size_t i = 0; i < list.size(); ++i) {
+      const Triangle& t = own[i];
+      area[i] = (refined.positions[t[1]] - refined.positions[t[0]]).cross(refined.positions[t[2]] - refined.positions[t[0]]).norm();
+      total += area[i];
+    }
+    // Components of the window with `cut` edges removed.
+    auto components = [&](const std::vector<long long>& cut) {
+      std::vector<int> component(list.size(), -1);
+      int count = 0;
+      std::vector<int> stack;
+      for (size_t seed = 0; seed < list.size(); ++seed) {
+        if (component[seed] >= 0) continue;
+        component[seed] = count;
+        stack.assign(1, static_cast<int>(seed));
+        while (!stack.empty()) {
+          int i = stack.back();
+          stack.pop_back();
+          for (int k = 0; k < 3; ++k) {
+            long long key = edgeKey(own[i][k], own[i][(k + 1) % 3]);
+            if (std::find(cut.begin(), cut.end(), key) != cut.end()) continue;
+            const auto& two = users[key];
+            int other = two[0] == i ? two[1] : two[0];
+            if (other >= 0 && component[other] < 0) {
+              component[other] = count;
+              stack.push_back(other);
+            }
+          }
+        }
+        ++count;
+      }
+      return std::make_pair(count, component);
+    };
+    // The cut that halves the window's area best: one rung for an open window, two for a closed band.
+    const bool closed = cycles.size() == 2;
+    std::vector<long long> best;
+    double bestBalance = -1;
+    const size_t stride = std::max<size_t>(1, rungs.size() / 48);
+    std::vector<long long> firstCut;
+    if (closed && !rungs.empty()) firstCut.push_back(rungs[0]);
+    for (size_t r = closed ? 1 : 0; r < rungs.size(); r += stride) {
+      std::vector<long long> cut = firstCut;
+      cut.push_back(rungs[r]);
+      auto [count, component] = components(cut);
+      if (count != 2) continue;
+      double first = 0;
+      for (size_t i = 0; i < list.size(); ++i)
+        if (component[i] == 0) first += area[i];
+      double balance = std::min(first, total - first);
+      if (balance > bestBalance) {
+        bestBalance = balance;
+        best = cut;
+      }
+    }
+    if (best.empty()) {
+      piece.triangles = std::move(own);
+      piece.kept = piece.fallback = true;
+      ++build.keptWindows;
+      build.strips.push_back(std::move(piece));
+      return;
+    }
+    auto [count, component] = components(best);
+    for (int c = 0; c < count; ++c) {
+      std::vector<int> half;
+      for (size_t i = 0; i < list.size(); ++i)
+        if (component[i] == c) half.push_back(list[i]);
+      windowPart(half, of);
+    }
+  };
   for (auto& [root, list] : members) {
     Strip strip;
     strip.region = regionOf[list[0]];
@@ -568,6 +735,16 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     };
     const size_t partName = static_cast<size_t>(strip.firstTriangle);
     if (keepPart && partName < keepPart->size() && (*keepPart)[partName] && !interior.empty() && !flat) {
+      // The part's loft missed the tolerance somewhere. Rather than keep all its triangles (a long band
+      // unfolded as a papercraft model, cut into many small pieces), it is lofted again in windows: cut across
+      // the band along natural rungs (edges of its own triangles from its low level to its high one, on the
+      // surface), halved while a window's loft misses `windowLimit`; only windows with no rung left to cut
+      // along keep their own triangles.
+      if (windowLimit > 0) {
+        ++build.windowedParts;
+        windowPart(list, strip);
+        continue;
+      }
       keep(true);
       continue;
     }
@@ -1230,13 +1407,14 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
   PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, keepPart,
-                                withPieces || buildAll ? nullptr : measureBand);
+                                withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0);
   attempt.stripError.assign(parts.strips.size(), 0);
   for (const Strip& strip : parts.strips) {
     attempt.stripBand.push_back(strip.band);
     attempt.stripPart.push_back(strip.firstTriangle);
   }
   result.fallbackParts = parts.fallbackParts;
+  result.keptWindows = parts.keptWindows;
   attempt.bandFallback.assign(std::max(static_cast<int>(field.levels.size()) - 1, 1), 0);
   for (const Strip& strip : parts.strips)
     if (strip.fallback && strip.triangles.size() > 400) attempt.bandFallback[strip.band] = 1;  // a large one
@@ -2442,6 +2620,9 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     best.notes.push_back(std::to_string(best.fallbackParts) + " part(s) around saddles of the " +
                          (best.modeUsed == "gores" ? "angle" : best.modeUsed == "geodesic" ? "ring-distance" : "height") +
                          " field keep the model's own triangles (more seams there)");
+  if (best.keptWindows > 0)
+    best.notes.push_back(std::to_string(best.keptWindows) + " short stretch(es) of strips where the surface curves too "
+                         "tightly for a loft within the tolerance keep the model's own triangles (more seams there)");
   return best;
 }
 

@@ -24,8 +24,13 @@
 //     sides (region borders, the ring): each side goes whole into one chain and no rung joins two vertices
 //     of one side, so no triangle folds over a side onto the neighbouring region. Parts of any other
 //     topology (saddles, islands, a level touched in several runs) keep the input's own triangles and are
-//     flattened like a papercraft unfolder (a spanning tree of them), as do lofts still above the tolerance
-//     after refinement.
+//     flattened like a papercraft unfolder (a spanning tree of them). A loft still above the tolerance after
+//     refinement is lofted again in windows: the part is cut across along natural rungs (edges of its own
+//     triangles from its low level to its high one, lying on the surface), into halves of equal area while a
+//     window's loft misses 0.9ε (measured against the window's own triangles); only a window with no rung
+//     left to cut keeps its own triangles. The misfit of a long band is mostly local (a curl by the ring, a
+//     chin): its windows elsewhere stay lofts and join again as pieces (koala 350 → 267 pieces, pieces under
+//     50 cm² 213 → 77).
 //  4. Level spacing starts at the sagitta bound w = √(8Rε) (R of the sphere of equal area; gores: the widest
 //     radius) and is refined band by band — each band whose measured distance exceeds 0.9ε is halved — until
 //     all are within the tolerance, but never below `minStripWidth` (1 cm): where a tight curl (a horn, an
@@ -95,6 +100,8 @@ struct StripsResult {
   int stripCount = 0;                // strips before merging
   int levels = 0;                    // level sets used (bands) or gores
   int fallbackParts = 0;             // parts that kept the input's triangles (saddles of the field)
+  int keptWindows = 0;               // stretches of lofted parts that missed the tolerance however short
+                                     // they were cut, kept as the input's triangles
   std::vector<std::string> notes;    // what a person should know (budget not met, fallbacks, ...)
 };
 
