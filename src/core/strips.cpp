@@ -567,8 +567,9 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
   // Lofts a part (triangles of `mesh`, ascending) in windows between natural rungs (see the caller).
   auto edgeKey = [](int u, int v) { return (static_cast<long long>(std::min(u, v)) << 32) | static_cast<unsigned>(std::max(u, v)); };
-  std::function<void(const std::vector<int>&, const Strip&)> windowPart = [&](const std::vector<int>& list,
-                                                                             const Strip& of) {
+  // `whole`: the part itself, whose loft is known to miss (it is not tried again).
+  std::function<void(const std::vector<int>&, const Strip&, bool)> windowPart = [&](const std::vector<int>& list,
+                                                                                   const Strip& of, bool whole) {
     Strip piece;
     piece.region = of.region;
     piece.band = of.band;
@@ -577,7 +578,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     own.reserve(list.size());
     for (int t : list) own.push_back(mesh.triangles[t]);
     auto cycles = patchBoundary(own, mesh.vertexCount());
-    if (cycles.size() == 1) {
+    if (cycles.size() == 1 && !whole) {
       std::vector<int> P, Q;
       std::vector<char> sideOfP, sideOfQ;
       if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ)) {
@@ -622,6 +623,15 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       area[i] = (refined.positions[t[1]] - refined.positions[t[0]]).cross(refined.positions[t[2]] - refined.positions[t[0]]).norm();
       total += area[i];
     }
+    // Per triangle of the window and edge k: its neighbour across it (or -1) and the edge's key.
+    std::vector<std::array<int, 3>> across(list.size());
+    std::vector<std::array<long long, 3>> keyOf(list.size());
+    for (size_t i = 0; i < list.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        keyOf[i][k] = edgeKey(own[i][k], own[i][(k + 1) % 3]);
+        const auto& two = users[keyOf[i][k]];
+        across[i][k] = two[0] == static_cast<int>(i) ? two[1] : two[0];
+      }
     // Components of the window with `cut` edges removed.
     auto components = [&](const std::vector<long long>& cut) {
       std::vector<int> component(list.size(), -1);
@@ -635,11 +645,10 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
           int i = stack.back();
           stack.pop_back();
           for (int k = 0; k < 3; ++k) {
-            long long key = edgeKey(own[i][k], own[i][(k + 1) % 3]);
-            if (std::find(cut.begin(), cut.end(), key) != cut.end()) continue;
-            const auto& two = users[key];
-            int other = two[0] == i ? two[1] : two[0];
-            if (other >= 0 && component[other] < 0) {
+            const int other = across[i][k];
+            if (other < 0 || component[other] >= 0) continue;
+            if (std::find(cut.begin(), cut.end(), keyOf[i][k]) != cut.end()) continue;
+            {
               component[other] = count;
               stack.push_back(other);
             }
@@ -653,6 +662,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     const bool closed = cycles.size() == 2;
     std::vector<long long> best;
     double bestBalance = -1;
+    std::vector<long long> chosenCut;
     const size_t stride = std::max<size_t>(1, rungs.size() / 48);
     std::vector<long long> firstCut;
     if (closed && !rungs.empty()) firstCut.push_back(rungs[0]);
@@ -667,9 +677,10 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       double balance = std::min(first, total - first);
       if (balance > bestBalance) {
         bestBalance = balance;
-        best = cut;
+        chosenCut = cut;
       }
     }
+    best = chosenCut;
     if (best.empty()) {
       piece.triangles = std::move(own);
       piece.kept = piece.fallback = true;
@@ -682,7 +693,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       std::vector<int> half;
       for (size_t i = 0; i < list.size(); ++i)
         if (component[i] == c) half.push_back(list[i]);
-      windowPart(half, of);
+      windowPart(half, of, false);
     }
   };
   for (auto& [root, list] : members) {
@@ -742,7 +753,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       // along keep their own triangles.
       if (windowLimit > 0) {
         ++build.windowedParts;
-        windowPart(list, strip);
+        windowPart(list, strip, true);
         continue;
       }
       keep(true);
