@@ -2354,8 +2354,38 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     // No strip narrower than a person can cut and glue: where halving would go below that, the parts still
     // above the tolerance keep the surface's own triangles instead (below).
     const double narrowest = field.period > 0 ? 0 : params.minStripWidth;
+    // Per surface triangle: the field's gradient along the surface. A band of gap g is g / |∇φ| wide on the
+    // paper there: as wide as its gap where the surface is steep, far wider where it runs nearly level.
+    std::vector<double> gradient(surface.triangleCount(), 1.0), fieldLow(surface.triangleCount()), fieldHigh(surface.triangleCount());
+    for (int t = 0; t < surface.triangleCount(); ++t) {
+      const Triangle& tri = surface.triangles[t];
+      const Vec3 e1 = surface.positions[tri[1]] - surface.positions[tri[0]];
+      const Vec3 e2 = surface.positions[tri[2]] - surface.positions[tri[0]];
+      const double d1 = field.value[tri[1]] - field.value[tri[0]], d2 = field.value[tri[2]] - field.value[tri[0]];
+      const Vec3 normal = e1.cross(e2);
+      const double twiceArea = normal.norm();
+      fieldLow[t] = std::min({field.value[tri[0]], field.value[tri[1]], field.value[tri[2]]});
+      fieldHigh[t] = std::max({field.value[tri[0]], field.value[tri[1]], field.value[tri[2]]});
+      if (twiceArea <= 0) continue;
+      const Vec3 g = (d1 * e2.cross(normal) + d2 * normal.cross(e1)) / (twiceArea * twiceArea);
+      gradient[t] = g.norm();
+    }
+    std::vector<double> steepest;
+    auto measureSteepness = [&](const std::vector<double>& levels) {
+      steepest.assign(levels.size() - 1, 0.0);
+      if (field.period > 0) return;
+      for (int t = 0; t < surface.triangleCount(); ++t) {
+        int first = static_cast<int>(std::upper_bound(levels.begin(), levels.end(), fieldLow[t]) - levels.begin()) - 1;
+        int last = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), fieldHigh[t]) - levels.begin()) - 1;
+        first = std::max(0, first);
+        last = std::min(static_cast<int>(steepest.size()) - 1, std::max(first, last));
+        for (int k = first; k <= last; ++k) steepest[k] = std::max(steepest[k], gradient[t]);
+      }
+    };
+    measureSteepness(field.levels);
     auto splittable = [&](size_t k) {
-      return field.levels[k + 1] - field.levels[k] > std::max(1e-6 * span, 2 * narrowest);
+      const double paperGap = (field.levels[k + 1] - field.levels[k]) / std::max(steepest[k], 1e-9);
+      return field.levels[k + 1] - field.levels[k] > 1e-6 * span && paperGap > 2 * narrowest;
     };
     for (int round = 0; round <= params.maxRefinements; ++round) {
       // A band needs measuring only until its fate is known: before the last round, one that can still be split
@@ -2414,6 +2444,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         nextMeasure = widened;
       }
       field.levels = next;
+      measureSteepness(field.levels);
       knownError = nextError;
       knownSquares = nextSquares;
       knownSamples = nextSamples;

@@ -33,8 +33,11 @@
 //     50 cm² 213 → 77).
 //  4. Level spacing starts at the sagitta bound w = √(8Rε) (R of the sphere of equal area; gores: the widest
 //     radius) and is refined band by band — each band whose measured distance exceeds 0.9ε is halved — until
-//     all are within the tolerance, but never below `minStripWidth` (1 cm): where a tight curl (a horn, an
-//     ear, the flare by the ring) would need slivers, its parts keep the surface's own triangles instead. The distance is exact point-to-triangle, both directions: from the input's
+//     all are within the tolerance, but never below `minStripWidth` (1 cm) on the paper — a band's gap over
+//     the largest gradient of the field along the surface in it, so a band over a nearly level dome top is
+//     still split where it is wide on the paper (classic sample: its top cap a loft, not a papercraft patch):
+//     where a tight curl (a horn, an ear, the flare by the ring) would need slivers, its parts are lofted in
+//     windows (3, above) instead. The distance is exact point-to-triangle, both directions: from the input's
 //     vertices and centroids and from the surface cut along the levels (centroids, quarter points of edges:
 //     where input triangles are larger than a band the distance peaks part way along their edges), and from
 //     every eighth along the lofts' edges (a rung is farthest where it passes over an input edge). Only split
