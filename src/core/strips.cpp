@@ -9,6 +9,8 @@
 #include <numeric>
 #include <set>
 #include <unordered_map>
+#include <unordered_set>
+#include <queue>
 
 #include "core/approximation.h"
 #include "core/geodesic.h"
@@ -781,16 +783,9 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         if (k != kind[0]) return 0;
       return static_cast<int>(kind[0]);
     };
-    // A closed band: two loops, one on each level (a part with an island inside keeps its own triangles).
-    if (cycles.size() == 2 && wholeLoopOn(cycles[0]) * wholeLoopOn(cycles[1]) == 2) {
-      // Loft between its two loops, cut along the ruling at the back.
-      auto meanValue = [&](const std::vector<int>& cycle) {
-        double sum = 0;
-        for (int v : cycle) sum += refined.value[v];
-        return sum / cycle.size();
-      };
-      const std::vector<int>& lower = meanValue(cycles[0]) <= meanValue(cycles[1]) ? cycles[0] : cycles[1];
-      const std::vector<int>& upper = &lower == &cycles[0] ? cycles[1] : cycles[0];
+    // Lofts an annulus between its loop on the low level and its loop on the high one, cut along the ruling
+    // at the back of the lower loop.
+    auto loftAnnulus = [&](const std::vector<int>& lower, const std::vector<int>& upper) {
       std::vector<int> reversedUpper(upper.rbegin(), upper.rend());
       int start = backMost(refined.positions, lower);
       int startUpper = 0;
@@ -808,8 +803,98 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         Q.push_back(reversedUpper[(startUpper + j) % reversedUpper.size()]);
       strip.triangles = loftChains(refined.positions, P, Q);
       strip.forcedCuts.push_back({P[0], Q[0]});
+    };
+    // A closed band: two loops, one on each level (a part with an island inside keeps its own triangles).
+    if (cycles.size() == 2 && wholeLoopOn(cycles[0]) * wholeLoopOn(cycles[1]) == 2) {
+      const bool firstLow = wholeLoopOn(cycles[0]) == 1;
+      loftAnnulus(firstLow ? cycles[0] : cycles[1], firstLow ? cycles[1] : cycles[0]);
       emit();
       continue;
+    }
+    // A saddle of the field in a closed band: a pair of pants (one loop on one level, two on the other), or
+    // two loops on each. It is slit from loop to loop on the same level along the shortest path through its
+    // inside (through the crotch), which leaves an annulus: one loop on each level, the slit's two sides
+    // in the merged one. That annulus is lofted like a closed band, the slit kept cut.
+    if ((cycles.size() == 3 || cycles.size() == 4) && !interior.empty()) {
+      std::vector<const std::vector<int>*> low, high;
+      bool whole = true;
+      for (const auto& cycle : cycles) {
+        int on = wholeLoopOn(cycle);
+        if (on == 1) low.push_back(&cycle);
+        else if (on == 2) high.push_back(&cycle);
+        else whole = false;
+      }
+      if (whole && !low.empty() && !high.empty() && low.size() <= 2 && high.size() <= 2) {
+        std::unordered_set<int> onBorder;
+        for (const auto& cycle : cycles) onBorder.insert(cycle.begin(), cycle.end());
+        std::unordered_map<int, std::vector<int>> neighbours;
+        for (const Triangle& t : own)
+          for (int k = 0; k < 3; ++k) {
+            neighbours[t[k]].push_back(t[(k + 1) % 3]);
+            neighbours[t[(k + 1) % 3]].push_back(t[k]);
+          }
+        // The shortest path from loop `from` to loop `to` through inner vertices (empty when there is none).
+        auto slitPath = [&](const std::vector<int>& from, const std::vector<int>& to) {
+          std::unordered_set<int> target(to.begin(), to.end());
+          std::unordered_map<int, double> distance;
+          std::unordered_map<int, int> parent;
+          using Entry = std::pair<double, int>;
+          std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+          for (int v : from) distance[v] = 0, parent[v] = -1, queue.push({0.0, v});
+          while (!queue.empty()) {
+            auto [d, u] = queue.top();
+            queue.pop();
+            if (d > distance[u]) continue;
+            if (target.count(u)) {
+              std::vector<int> path;
+              for (int v = u; v >= 0; v = parent[v]) path.push_back(v);
+              std::reverse(path.begin(), path.end());
+              return path;
+            }
+            if (onBorder.count(u) && parent[u] >= 0) continue;  // only loop `from` starts, only `to` ends
+            for (int w : neighbours[u]) {
+              if (onBorder.count(w) && !target.count(w)) continue;
+              double next = d + (refined.positions[w] - refined.positions[u]).norm();
+              auto found = distance.find(w);
+              if (found == distance.end() || next < found->second) {
+                distance[w] = next;
+                parent[w] = u;
+                queue.push({next, w});
+              }
+            }
+          }
+          return std::vector<int>{};
+        };
+        std::vector<std::array<int, 2>> slitEdges;
+        // Two loops on one level and the slit between them as one loop: the first from the slit's start all
+        // the way round, the slit, the second all the way round, the slit back (each side once).
+        auto merge = [&](const std::vector<const std::vector<int>*>& loops, std::vector<int>* merged) {
+          if (loops.size() == 1) {
+            *merged = *loops[0];
+            return true;
+          }
+          std::vector<int> path = slitPath(*loops[0], *loops[1]);
+          if (path.size() < 2) return false;
+          const std::vector<int>& first = *loops[0];
+          const std::vector<int>& second = *loops[1];
+          size_t a = std::find(first.begin(), first.end(), path.front()) - first.begin();
+          size_t b = std::find(second.begin(), second.end(), path.back()) - second.begin();
+          merged->clear();
+          for (size_t i = 0; i <= first.size(); ++i) merged->push_back(first[(a + i) % first.size()]);
+          for (size_t i = 1; i + 1 < path.size(); ++i) merged->push_back(path[i]);
+          for (size_t i = 0; i <= second.size(); ++i) merged->push_back(second[(b + i) % second.size()]);
+          for (size_t i = path.size() - 2; i >= 1; --i) merged->push_back(path[i]);
+          for (size_t i = 0; i + 1 < path.size(); ++i) slitEdges.push_back({path[i], path[i + 1]});
+          return true;
+        };
+        std::vector<int> lower, upper;
+        if (merge(low, &lower) && merge(high, &upper)) {
+          loftAnnulus(lower, upper);
+          for (const auto& edge : slitEdges) strip.forcedCuts.push_back(edge);
+          emit();
+          continue;
+        }
+      }
     }
     if (cycles.size() == 1) {
       const std::vector<int>& cycle = cycles[0];

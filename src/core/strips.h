@@ -22,7 +22,10 @@
 //     by a dynamic program minimizing the total dihedral angle (a minimum-twist developable loft); a part
 //     holding a maximum is a cone fan to its apex, cut along one ruling. A band part crossing its region has
 //     sides (region borders, the ring): each side goes whole into one chain and no rung joins two vertices
-//     of one side, so no triangle folds over a side onto the neighbouring region. Parts of any other
+//     of one side, so no triangle folds over a side onto the neighbouring region. A saddle of the field
+//     inside a closed band (a pair of pants: one loop on one level, two on the other; or two on each) is slit
+//     from loop to loop on one level along the shortest path through its inside, which leaves an annulus
+//     lofted like a closed band with the slit kept cut (spot 190 → 182 pieces). Parts of any other
 //     topology (saddles, islands, a level touched in several runs) keep the input's own triangles and are
 //     flattened like a papercraft unfolder (a spanning tree of them). A loft still above the tolerance after
 //     refinement is lofted again in windows: the part is cut across along natural rungs (edges of its own
