@@ -593,7 +593,10 @@
         ? Promise.race([prefetched.catch(() => null), new Promise((resolve) => setTimeout(resolve, 1500))])
         : Promise.resolve();
       Promise.all([appWasm, designIn])
-        .then(([module]) => WebAssembly.instantiate(module, imports).then((instance) => receive(instance, module)))
+        .then(([module]) => WebAssembly.instantiate(module, imports).then((instance) => {
+          timings.appInstantiatedMs = performance.now();
+          receive(instance, module);
+        }))
         .catch((error) => {
           const text = 'The app could not start: ' + error.message + '. Reload the page; if it stays, build the web app ' +
             '(scripts/build web) and serve build/web.';
@@ -602,6 +605,7 @@
         });
       return {};  // the exports arrive through receive()
     },
+    postRun: [() => showSampleFirst()],
     print: (text) => console.log(text),
     printErr: (text) => console.warn(text),
     onSkylanternEvent(event) {
@@ -713,8 +717,11 @@
   }
 
   // The precomputed design of a sample on screen, its files to follow: {model, files}, or null.
-  async function showSample(sample) {
-    const design = await (sample === sampleName && prefetched ? prefetched : precomputedDesign(sample));
+  async function fetchAndShowSample(sample) {
+    return showSample(sample, await (sample === sampleName && prefetched ? prefetched : precomputedDesign(sample)));
+  }
+
+  function showSample(sample, design) {
     // The files (megabytes to fetch and unpack) and the worker (a module to compile) wait until the lantern's
     // print is in, so that neither takes the page's thread or the processor from the frames that make it.
     const printedThenFrame = () => whenPrinted().then(afterTwoFrames);
@@ -723,6 +730,19 @@
     timings.firstLanternMs = performance.now();
     afterTwoFrames().then(() => { timings.lanternDrawnMs = performance.now(); });
     return { model: { sample }, files };
+  }
+
+  // On a plain address the sample's design goes to the app as soon as its main() has run, before its first
+  // frame, which then shows the lantern: that frame is the costliest of all (the GPU process makes the
+  // programs and pipelines of everything it draws), and the frame after it, which showed the lantern before,
+  // took as long again. Not when IndexedDB has already answered with a last session's model of another file
+  // (start() restores it); a session that answers later is restored over the sample, as in start().
+  let firstSample = null;
+  function showSampleFirst() {
+    timings.appMainDoneMs = performance.now();
+    const restoring = sessionAnswer && sessionAnswer.model && sessionAnswer.model.sample !== sampleName;
+    if (!prefetchedDesign || current || restoring) return;
+    firstSample = showSample(sampleName, prefetchedDesign);
   }
 
   function afterTwoFrames() {
@@ -735,11 +755,11 @@
     // A plain address shows the sample at once: the last session comes from IndexedDB, which a busy browser
     // answers in seconds, and it decides what follows (the sample stays, or the restored model is designed
     // while the sample is on screen).
-    let early = null;
-    if (address.empty && prefetched) {
+    let early = firstSample;
+    if (!early && address.empty && prefetched) {
       const waiting = {};
       const first = await Promise.race([sessionLoading, new Promise((resolve) => setTimeout(() => resolve(waiting), 300))]);
-      if (first === waiting) early = await showSample(sampleName);
+      if (first === waiting) early = await fetchAndShowSample(sampleName);
     }
     const session = await sessionLoading;
     let model = { sample: sampleName };
@@ -777,7 +797,7 @@
     if (notes.length) showNotice(notes.join(' '));
     const name = model.sample || model.name;
     if (model.sample && JSON.stringify(params()) === JSON.stringify(defaultParams)) {
-      const shown = early && early.model.sample === model.sample ? early : await showSample(model.sample);
+      const shown = early && early.model.sample === model.sample ? early : await fetchAndShowSample(model.sample);
       if (shown) {
         model = shown.model;
         acceptModel(model);
@@ -880,9 +900,15 @@
   // A plain address is most likely a first visit: fetch the sample's design while the app loads, and leave
   // the worker (a second module to fetch and compile) until the lantern is on screen; otherwise start it now.
   const prefetched = location.search ? null : precomputedDesign(sampleName);
+  let prefetchedDesign = null;  // what it gave, once it has
+  if (prefetched) prefetched.then((design) => { prefetchedDesign = design; });
   // The last session, read from IndexedDB while the app's module loads (start() needs it at once).
   const sessionLoading = keeping.loadSession();
-  sessionLoading.then(() => { timings.sessionLoadedMs = performance.now(); }, () => {});
+  let sessionAnswer = null;  // what it gave, once it has
+  sessionLoading.then((session) => {
+    sessionAnswer = session;
+    timings.sessionLoadedMs = performance.now();
+  }, () => {});
   if (location.search) startWorker();
   const script = document.createElement('script');
   script.src = 'skylantern_app.js';

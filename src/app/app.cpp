@@ -22,11 +22,19 @@
 #include "app/panels.h"
 #include "wasm_bindings/page_api.h"
 
-// A frame's parts (see finishGpuWork), appended to window.skyFrameLog.
-EM_JS(void, logFrame, (double totalMs, const double* parts), {
+// A frame's parts (see finishGpuWork), appended to window.skyFrameLog: the panels, the scene's uploads, the
+// print slice, the 3D view's picture (when it was drawn again; `scale` says at what scale, 0 when the kept
+// one was shown), its copy onto the canvas and the panels' pass.
+EM_JS(void, logFrame, (double totalMs, const double* parts, double pictureScale), {
   (window.skyFrameLog = window.skyFrameLog || []).push({ at: performance.now(), ms: totalMs,
     panels: HEAPF64[parts >> 3], scene: HEAPF64[(parts >> 3) + 1], atlas: HEAPF64[(parts >> 3) + 2],
-    draw: HEAPF64[(parts >> 3) + 3] });
+    picture: HEAPF64[(parts >> 3) + 3], copy: HEAPF64[(parts >> 3) + 4], draw: HEAPF64[(parts >> 3) + 5],
+    scale: pictureScale });
+});
+
+// A step of main() when profiling (the GPU finishes it first), appended to window.skyStartLog.
+EM_JS(void, logStartStep, (const char* name, double ms), {
+  (window.skyStartLog = window.skyStartLog || []).push({ step: UTF8ToString(name), at: performance.now(), ms: ms });
 });
 
 namespace sky::app {
@@ -61,17 +69,21 @@ bool matchCanvasToPage(AppState& state) {
 }
 
 // ImGui lays out in CSS pixels and rasterizes its font at the device resolution.
-void matchFontToPixelRatio(Surface& surface) {
-  if (surface.fontPixelRatio == surface.pixelRatio) return;
+void configureFont(Surface& surface) {
   ImGuiIO& io = ImGui::GetIO();
   io.Fonts->Clear();
   ImFontConfig config;
   config.SizePixels = std::round(kBaseFontPixels * surface.pixelRatio);
   io.Fonts->AddFontDefault(&config);
   io.FontGlobalScale = 1.0f / surface.pixelRatio;
+  surface.fontPixelRatio = surface.pixelRatio;
+}
+
+void matchFontToPixelRatio(Surface& surface) {
+  if (surface.fontPixelRatio == surface.pixelRatio) return;
+  configureFont(surface);
   ImGui_ImplOpenGL3_DestroyFontsTexture();
   ImGui_ImplOpenGL3_CreateFontsTexture();
-  surface.fontPixelRatio = surface.pixelRatio;
 }
 
 // GLFW on emscripten reports the cursor in canvas (framebuffer) pixels and keeps the window size it was
@@ -260,6 +272,7 @@ void updateScene(AppState& state) {
   if (!state.lanternUploaded) {
     state.lantern.upload(state.design->scene);
     state.lanternUploaded = true;
+    state.designArrived = true;
   }
   if (showsAssembled(state)) return;
   const ShownDesign& design = *state.design;
@@ -275,6 +288,7 @@ void updateScene(AppState& state) {
                 paper.y(), paper.z(), panel == PanelId::Cut ? normal.x() : 0.f, panel == PanelId::Cut ? normal.y() : 0.f,
                 panel == PanelId::Cut ? normal.z() : 0.f, panel == PanelId::Cut ? offset : 0.f);
   if (state.uploaded == key) return;
+  if (state.uploaded.empty()) state.designArrived = true;  // showDesign forgets what was uploaded
   state.uploaded = key;
   std::vector<float> lines;
   auto constant = [](const Eigen::Vector3f& colour) { return [colour](int, int) { return colour; }; };
@@ -357,8 +371,99 @@ void printOnly(AppState& state) {
   state.lantern.printNextSlice(state.design->scene);
   if (state.profileGpu) finishGpuWork();
   if (!state.lantern.printing()) lanternPrinted(state);
-  const double parts[4] = {0, 0, emscripten_get_now() - started, 0};
-  if (state.profileGpu) logFrame(parts[2], parts);
+  const double parts[6] = {0, 0, emscripten_get_now() - started, 0, 0, 0};
+  if (state.profileGpu) logFrame(parts[2], parts, 0);
+}
+
+// What the 3D view's picture depends on (scene_cache.h): the camera, the colours, what is shown and each
+// renderer's uploads.
+std::vector<double> cameraValues(const OrbitCamera& camera) {
+  return {camera.target.x(), camera.target.y(), camera.target.z(), camera.distance, camera.yaw, camera.pitch,
+          camera.verticalFieldOfView, camera.sceneRadius};
+}
+
+SceneKey sceneKeyOf(const AppState& state, bool assembled, const Eigen::Vector3f& background) {
+  SceneKey key;
+  key.values = cameraValues(state.camera);
+  const ViewStyle& style = state.style;
+  key.values.insert(key.values.end(), {background.x(), background.y(), background.z(), style.paperColour.x(),
+                                       style.paperColour.y(), style.paperColour.z(), style.showEdges ? 1.0 : 0.0,
+                                       state.design ? 1.0 : 0.0, assembled ? 1.0 : 0.0, state.lit ? 1.0 : 0.0,
+                                       static_cast<double>(assembled ? state.lantern.version() : state.renderer.version()),
+                                       static_cast<double>(assembled ? 0 : state.lines.version())});
+  return key;
+}
+
+// The design's surface for the open panel, into the framebuffer and viewport bound. The renderers take the
+// canvas's size for the aspect ratio; the viewport is the picture's.
+void drawSceneContent(AppState& state, bool assembled) {
+  const Surface& surface = state.surface;
+  if (state.design && assembled) {
+    state.lantern.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style, state.lit);
+  } else if (state.design) {
+    state.renderer.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style);
+    state.lines.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight);
+  }
+}
+
+// Draws the 3D view into the scene cache when what it shows changed: coarse (half the resolution) while the
+// camera moves and in the frame that brings a new design, sharp otherwise (the frame after a coarse one
+// sharpens it). Returns the scale drawn at, 0 when the kept picture still holds. Before the cache is made,
+// straight onto the canvas.
+float drawScene(AppState& state, bool assembled, const Eigen::Vector3f& background) {
+  constexpr float kCoarseScale = 0.5f;
+  const Surface& surface = state.surface;
+  const SceneKey key = sceneKeyOf(state, assembled, background);
+  std::vector<double> camera = cameraValues(state.camera);
+  const bool cameraMoved = camera != state.lastCamera;
+  state.lastCamera = std::move(camera);
+  SceneCache& cache = state.sceneCache;
+  const float colour[3] = {background.x(), background.y(), background.z()};
+  if (!cache.created()) {
+    // Until the cache is made (makeSceneCache): straight onto the canvas, every frame.
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDisable(GL_SCISSOR_TEST);
+    glViewport(0, 0, surface.framebufferWidth, surface.framebufferHeight);
+    glClearColor(colour[0], colour[1], colour[2], 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    drawSceneContent(state, assembled);
+    state.designArrived = false;
+    ++state.frameCost.pictures;
+    return 1.0f;
+  }
+  // A new design replaces the picture on screen coarse first; the first picture of all is drawn sharp (its
+  // frame is the one that makes the programs anyway, and a sharpening frame would follow it).
+  const bool coarse = cache.hasPicture() && (cameraMoved || state.designArrived);
+  const float scale = coarse ? kCoarseScale : 1.0f;
+  state.designArrived = false;
+  if (cache.holds(key, scale, surface.framebufferWidth, surface.framebufferHeight)) return 0.0f;
+  // A coarse picture of what is still shown stays until the next frame sharpens it.
+  if (scale < 1.0f && cache.sameScene(key)) return 0.0f;
+  int drawWidth = 0, drawHeight = 0;
+  cache.beginPicture(surface.framebufferWidth, surface.framebufferHeight, scale, colour, drawWidth, drawHeight);
+  drawSceneContent(state, assembled);
+  cache.endPicture(key);
+  ++state.frameCost.pictures;
+  if (cache.coarse()) wakeOnce(state);  // the frame that sharpens it
+  return scale;
+}
+
+// The scene cache, made in a frame that rests once the first design is on screen (see scene_cache.h), with
+// the picture on screen drawn into it, so that the GPU process makes the cache's programs and pipelines now
+// rather than in the next frame someone waits for. The canvas is left as it is: nothing new is presented.
+void makeSceneCache(AppState& state) {
+  const Surface& surface = state.surface;
+  std::string message;
+  if (!state.sceneCache.create(surface.framebufferWidth, surface.framebufferHeight, message)) {
+    emscripten_log(EM_LOG_WARN, "skylantern: the 3D view is drawn in every frame: %s", message.c_str());
+    state.sceneCacheFailed = true;
+    return;
+  }
+  const bool assembled = showsAssembled(state);
+  const Eigen::Vector3f background = assembled && state.lit ? Eigen::Vector3f(state.style.backgroundColour * 0.35f)
+                                                            : state.style.backgroundColour;
+  drawScene(state, assembled, background);
+  glFlush();
 }
 
 void frame(void* userData) {
@@ -374,12 +479,13 @@ void frame(void* userData) {
     // print is complete): such a frame only prints, and the canvas, not drawn to, is neither read back nor
     // composited again.
     if (state.design && state.lanternUploaded && state.lantern.printing()) printOnly(state);
+    else if (!state.sceneCache.created() && !state.sceneCacheFailed && state.frameCost.drawn > 0) makeSceneCache(state);
     return;  // otherwise nothing happened: rest
   }
   --state.framesToDraw;
   const double frameStart = emscripten_get_now();
   double partStart = frameStart;
-  double parts[4] = {};  // panels, scene, atlas, draw
+  double parts[6] = {};  // panels, scene, atlas, picture, copy, draw
   auto endPart = [&](int part) {
     if (state.profileGpu) finishGpuWork();
     const double now = emscripten_get_now();
@@ -404,6 +510,7 @@ void frame(void* userData) {
                                      {"longest part", cost.longestPart}, {"longest part ms", cost.longestPartMs},
                                      {"show design ms", cost.showDesignMs},
                                      {"longest show design ms", cost.longestShowDesignMs}, {"drawn", cost.drawn},
+                                     {"pictures", cost.pictures},
                                      {"print pace", state.lantern.pace()}}}};
   // Auto-sized windows settle over a few frames after a panel opens or closes: the app draws on until the
   // column stops moving, or what it shows (and where a click lands) would be a layout ImGui has left.
@@ -429,44 +536,42 @@ void frame(void* userData) {
   const bool lanternArrives = state.design && !state.lanternUploaded;
   updateScene(state);
   endPart(1);
+  ImGui::Render();
+
+  const Surface& surface = state.surface;
+  const bool assembled = showsAssembled(state);
+  // A lit lantern is seen at night.
+  const Eigen::Vector3f background = assembled && state.lit ? Eigen::Vector3f(state.style.backgroundColour * 0.35f)
+                                                            : state.style.backgroundColour;
+  const float pictureScale = drawScene(state, assembled, background);
+  endPart(3);
   // The printed pattern goes into the lantern's texture a slice per frame, from the frame after the one
   // that first shows the lantern (in plain paper), and the frames go on until it is all in; the page hears
-  // when the lantern is complete (at once for one with nothing printed on it).
+  // when the lantern is complete (at once for one with nothing printed on it). Not in a frame that drew the
+  // scene's picture again (the frame after a design arrives sharpens it): the frames after it print.
+  const bool pictureKept = state.sceneCache.created() && pictureScale == 0.0f;
   if (state.design && state.lantern.printing()) {
-    if (!lanternArrives) state.lantern.printNextSlice(state.design->scene);
+    if (!lanternArrives && (pictureKept || !state.sceneCache.created())) state.lantern.printNextSlice(state.design->scene);
     if (!state.lantern.printing()) lanternPrinted(state);
   } else if (lanternArrives) {
     web::notifyPage("lantern-printed");
   }
   endPart(2);
-  ImGui::Render();
-
-  const Surface& surface = state.surface;
   glViewport(0, 0, surface.framebufferWidth, surface.framebufferHeight);
-  const bool assembled = showsAssembled(state);
-  // A lit lantern is seen at night.
-  const Eigen::Vector3f background = assembled && state.lit ? Eigen::Vector3f(state.style.backgroundColour * 0.35f)
-                                                            : state.style.backgroundColour;
-  glClearColor(background.x(), background.y(), background.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (state.design && assembled) {
-    state.lantern.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style, state.lit);
-  } else if (state.design) {
-    state.renderer.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight, state.style);
-    state.lines.draw(state.camera, surface.framebufferWidth, surface.framebufferHeight);
-  }
+  if (state.sceneCache.created()) state.sceneCache.present(surface.framebufferWidth, surface.framebufferHeight);
+  endPart(4);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   // A slider held or a number being typed goes on drawing (ImGui reads the held mouse every frame).
   if (ImGui::IsAnyItemActive() || ImGui::GetIO().WantTextInput) wake(state);
-  endPart(3);
+  endPart(5);
   FrameCost& frameCost = state.frameCost;
   frameCost.lastMs = emscripten_get_now() - frameStart;
-  if (state.profileGpu) logFrame(frameCost.lastMs, parts);
+  if (state.profileGpu) logFrame(frameCost.lastMs, parts, pictureScale);
   ++frameCost.drawn;
   if (frameCost.lastMs > frameCost.longestMs) {
-    static const char* names[] = {"panels", "scene", "atlas", "draw"};
+    static const char* names[] = {"panels", "scene", "atlas", "picture", "copy", "draw"};
     frameCost.longestMs = frameCost.lastMs;
-    const int costliest = static_cast<int>(std::max_element(parts, parts + 4) - parts);
+    const int costliest = static_cast<int>(std::max_element(parts, parts + 6) - parts);
     frameCost.longestPart = names[costliest];
     frameCost.longestPartMs = parts[costliest];
   }
@@ -496,6 +601,14 @@ int main() {
   // The state outlives main: the browser calls frame() after main returns.
   AppState* state = new AppState;
   state->profileGpu = EM_ASM_INT({ return window.skyProfileGpu ? 1 : 0; }) != 0;
+  double stepStart = emscripten_get_now();
+  auto step = [&](const char* name) {
+    if (!state->profileGpu) return;
+    finishGpuWork();
+    const double now = emscripten_get_now();
+    logStartStep(name, now - stepStart);
+    stepStart = now;
+  };
   // Created at the size the page gives the canvas: resizing a WebGL canvas reallocates its drawing buffer,
   // which the first frame would otherwise wait for (twice, a width and a height).
   double cssWidth = 0.0, cssHeight = 0.0;
@@ -516,6 +629,7 @@ int main() {
   glfwSetCursorPosCallback(state->window, wakeOnCursor);
   glfwSetCursorEnterCallback(state->window, wakeOnEnter);
   wake(*state);
+  step("window");
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -528,12 +642,21 @@ int main() {
   ImGui_ImplGlfw_InitForOpenGL(state->window, true);
   glfwSetScrollCallback(state->window, ignoreGlfwScroll);
   ImGui_ImplOpenGL3_Init("#version 300 es");
+  // The font at the canvas's pixel ratio and ImGui's program now, not in the first frame.
+  state->surface.pixelRatio = static_cast<float>(ratio);
+  configureFont(state->surface);
+  ImGui_ImplOpenGL3_CreateDeviceObjects();
+  step("imgui");
 
   std::string message;
-  if (!state->renderer.create(message) || !state->lines.create(message) || !state->lantern.create(message)) {
+  bool created = state->renderer.create(message) && state->lines.create(message);
+  step("mesh and line programs");
+  created = created && state->lantern.create(message);
+  if (!created) {
     sky::web::notifyPage("error:" + message);
     return 1;
   }
+  step("lantern program");
   sky::web::setPageHost(new AppPageHost(*state));
   emscripten_set_wheel_callback(kCanvas, state, EM_TRUE, onWheel);
   emscripten_set_touchstart_callback(kCanvas, state, EM_TRUE, onTouch);

@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/design_view.h"
 #include "app/lantern_view.h"
+#include "app/scene_cache.h"
 #include "app/viewer.h"
 #include "core/params.h"
 
@@ -88,6 +90,7 @@ struct FrameCost {
   double showDesignMs = 0;  // the last design's decoding (AppPageHost::showDesign)
   double longestShowDesignMs = 0;
   int drawn = 0;
+  int pictures = 0;  // frames that drew the 3D view again (the others showed the kept picture)
 };
 
 struct AppState {
@@ -108,6 +111,10 @@ struct AppState {
   MeshRenderer renderer;         // the surface the active panel shows
   LineRenderer lines;            // seams, ring, cut plane
   LanternRenderer lantern;       // the assembled lantern with its printed pattern (Flight, Pattern, Export)
+  SceneCache sceneCache;         // the 3D view's picture, drawn again only when what it shows changed
+  bool sceneCacheFailed = false; // the context refused it: the scene is drawn in every frame
+  bool designArrived = false;    // this frame uploads a new design: its first picture is drawn coarse
+  std::vector<double> lastCamera;  // the camera in the last drawn frame: a change means it moves
   bool lit = false;              // the assembled lantern glows, lit by its flame
   bool lanternUploaded = false;  // the lantern renderer holds the design shown
   std::string uploaded;          // which surface the renderer holds ("input", "cut", ...), to upload on change

@@ -233,16 +233,20 @@ void LanternRenderer::warmUp() {
   glBindTexture(GL_TEXTURE_2D, 0);
 }
 
-// The atlas's storage with its mip chain down to kSmallestMip. A texture of the same size is reused; its
-// contents are painted over tile by tile.
-void LanternRenderer::allocateAtlas(int width, int height) {
-  if (width != atlasWidth_ || height != atlasHeight_ || !texture_) {
+// The atlas's storage with its mip chain down to kSmallestMip, at least as large as every atlas so far
+// (storageWidth_ x storageHeight_): a design's atlas takes its lower left corner, so the next design reuses
+// the texture (its contents are painted over tile by tile) unless it needs more room. Made by the first slice
+// of the print, not with the design: a software renderer clears the whole chain when it is made (WebGL's
+// textures start zeroed), which took ~0.2 s of the GPU process's time per design.
+void LanternRenderer::allocateAtlas() {
+  if (storageWidth_ != allocatedWidth_ || storageHeight_ != allocatedHeight_ || !texture_) {
     if (texture_) glDeleteTextures(1, &texture_);
     glGenTextures(1, &texture_);
-    atlasWidth_ = width;
-    atlasHeight_ = height;
+    allocatedWidth_ = storageWidth_;
+    allocatedHeight_ = storageHeight_;
     atlasLevels_ = 1;
-    while (std::max(width >> atlasLevels_, height >> atlasLevels_) >= kSmallestMip) ++atlasLevels_;
+    while (std::max(allocatedWidth_ >> atlasLevels_, allocatedHeight_ >> atlasLevels_) >= kSmallestMip) ++atlasLevels_;
+    const int width = allocatedWidth_, height = allocatedHeight_;
     glBindTexture(GL_TEXTURE_2D, texture_);
     glTexStorage2D(GL_TEXTURE_2D, atlasLevels_, GL_RGBA8, width, height);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, atlasLevels_ - 1);
@@ -356,8 +360,10 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
   const float limit = static_cast<float>(std::min(kLargestAtlas, largestTexture_));
   if (printable_ && !tiles_.empty() && usedWidth > 0 && usedHeight > 0) {
     pixelsPerMm_ = std::min({kMostPixelsPerMm, limit / usedWidth, limit / usedHeight});
-    allocateAtlas(std::max(1, static_cast<int>(std::ceil(usedWidth * pixelsPerMm_))),
-                  std::max(1, static_cast<int>(std::ceil(usedHeight * pixelsPerMm_))));
+    atlasWidth_ = std::min(static_cast<int>(limit), std::max(1, static_cast<int>(std::ceil(usedWidth * pixelsPerMm_))));
+    atlasHeight_ = std::min(static_cast<int>(limit), std::max(1, static_cast<int>(std::ceil(usedHeight * pixelsPerMm_))));
+    storageWidth_ = std::max(storageWidth_, atlasWidth_);
+    storageHeight_ = std::max(storageHeight_, atlasHeight_);
   } else {
     printable_ = false;
     tiles_.clear();
@@ -375,9 +381,9 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
       const Tile& tile = tiles_[tileIndex];
       const float xMm = tile.atlasX + scene.paperSheetMm[2 * vertex] - tile.minX;
       const float yMm = tile.atlasY + scene.paperSheetMm[2 * vertex + 1] - tile.minY;
-      // The atlas is drawn y down (ImGui's screen) into a framebuffer whose rows go up.
-      u = xMm * pixelsPerMm_ / atlasWidth_;
-      v = 1.0f - yMm * pixelsPerMm_ / atlasHeight_;
+      // The atlas is drawn y down (ImGui's screen) into the lower left corner of the storage, whose rows go up.
+      u = xMm * pixelsPerMm_ / storageWidth_;
+      v = (atlasHeight_ - yMm * pixelsPerMm_) / storageHeight_;
     }
     const Eigen::Vector3f position(paper.positions[3 * vertex], paper.positions[3 * vertex + 1], paper.positions[3 * vertex + 2]);
     addVertex(vertices, position, noNormal, u, v, 0.0f);
@@ -416,6 +422,7 @@ void LanternRenderer::upload(const web::DesignScene& scene) {
                GL_STATIC_DRAW);
   glBindVertexArray(0);
   indexCount_ = static_cast<int>(indices.size());
+  ++version_;
 }
 
 void LanternRenderer::paceSlices(double frameIntervalMs) {
@@ -448,9 +455,11 @@ bool LanternRenderer::printNextSlice(const web::DesignScene& scene) {
   if (!sliceFinished()) return true;
   if (mipLevel_ >= atlasLevels_ && tilesPrinted_ == static_cast<int>(tiles_.size())) {
     printed_ = true;  // the whole chain is made and drawn: the lantern samples it from now on
+    ++version_;
     return true;
   }
   ++slicesDrawn_;
+  if (tilesPrinted_ == 0) allocateAtlas();
   if (tilesPrinted_ < static_cast<int>(tiles_.size())) {
     printTiles(scene);
     if (tilesPrinted_ == static_cast<int>(tiles_.size())) {
@@ -538,7 +547,8 @@ void LanternRenderer::printTiles(const web::DesignScene& scene) {
 }
 
 // The next band of rows of mip level mipLevel_, from level mipLevel_ - 1 by a linear blit (a 2:1 linear
-// blit averages each 2 x 2 block); on to the next level when the band ends this one. A blit between two
+// blit averages each 2 x 2 block), over the design's corner of the storage only; on to the next level when
+// the band ends this one. A blit between two
 // levels of one texture needs no shader and leaves the texture's base and top levels alone (changing them
 // makes some drivers rebuild the texture's views), and the atlas is not sampled until its chain is complete.
 void LanternRenderer::reduceMipBand() {

@@ -50,6 +50,9 @@ class LanternRenderer {
   int tilesPrinted() const { return tilesPrinted_; }
   int tileCount() const { return static_cast<int>(tiles_.size()); }
   int slicesDrawn() const { return slicesDrawn_; }
+  // Counts the changes to what draw() shows (a new design, the print completed): a picture of the scene
+  // kept from before one is stale (scene_cache.h).
+  int version() const { return version_; }
   int atlasWidth() const { return atlasWidth_; }
   int atlasHeight() const { return atlasHeight_; }
   // lit: the flame burns (the paper glows from inside); otherwise the lantern is lit like the other views.
@@ -58,7 +61,7 @@ class LanternRenderer {
 
  private:
   void warmUp();
-  void allocateAtlas(int width, int height);
+  void allocateAtlas();
   void printTiles(const web::DesignScene& scene);
   void reduceMipBand();
   bool sliceFinished();
@@ -87,7 +90,10 @@ class LanternRenderer {
     std::vector<int> labels;
   };
   std::vector<Tile> tiles_;
-  int atlasWidth_ = 0, atlasHeight_ = 0, atlasLevels_ = 0;
+  int atlasWidth_ = 0, atlasHeight_ = 0;      // the corner of the storage the design's atlas takes
+  int storageWidth_ = 0, storageHeight_ = 0;  // the storage that holds every atlas so far
+  int allocatedWidth_ = 0, allocatedHeight_ = 0, atlasLevels_ = 0;  // the texture made (at the first slice)
+  int version_ = 0;
   float pixelsPerMm_ = 1.0f;
   bool printable_ = false;  // this design has an atlas to print
   bool tiledPrint_ = false;

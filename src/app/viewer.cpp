@@ -229,6 +229,7 @@ void MeshRenderer::upload(const std::vector<float>& positions, const std::vector
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
                GL_STATIC_DRAW);
   vertexCount_ = static_cast<int>(vertices.size() / 12);
+  ++version_;
 }
 
 void MeshRenderer::upload(const Mesh& mesh, const Eigen::Vector3f& colour) {
@@ -295,6 +296,7 @@ void LineRenderer::upload(const std::vector<float>& ends) {
   glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ends.size() * sizeof(float)), ends.data(), GL_DYNAMIC_DRAW);
   vertexCount_ = static_cast<int>(ends.size() / 6);
+  ++version_;
 }
 
 void LineRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight) const {

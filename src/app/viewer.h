@@ -64,6 +64,8 @@ class MeshRenderer {
   void upload(const Mesh& mesh, const Eigen::Vector3f& colour);
   void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight, const ViewStyle& style) const;
   int triangleCount() const { return vertexCount_ / 3; }
+  // Counts the uploads: a picture of the scene kept from before one is stale (scene_cache.h).
+  int version() const { return version_; }
 
  private:
   GLuint program_ = 0;
@@ -73,6 +75,7 @@ class MeshRenderer {
   GLint eyeLocation_ = -1;
   GLint edgesLocation_ = -1;
   int vertexCount_ = 0;
+  int version_ = 0;
 };
 
 // Line segments with a colour per end, drawn a hair in front of the surface they lie on.
@@ -87,6 +90,7 @@ class LineRenderer {
   void upload(const std::vector<float>& ends);
   void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight) const;
   int segmentCount() const { return vertexCount_ / 2; }
+  int version() const { return version_; }  // counts the uploads
 
  private:
   GLuint program_ = 0;
@@ -94,6 +98,7 @@ class LineRenderer {
   GLuint vertexBuffer_ = 0;
   GLint viewProjectionLocation_ = -1;
   int vertexCount_ = 0;
+  int version_ = 0;
 };
 
 }  // namespace sky::app
