@@ -234,6 +234,7 @@ struct Strip {
   int firstTriangle = 0;  // the part's lowest refined triangle: names the part whatever else is built
   bool kept = false;      // the part's own (refined input) triangles
   bool fallback = false;  // kept although not flat (a saddle part): flattened as a tree of triangles
+  bool tooLong = false;   // kept because its loft had a rung too long for the sheet (a wide, nearly level band)
   std::vector<std::array<int, 2>> forcedCuts;  // vertex pairs that must stay cut (a closed band's ruling)
 };
 
@@ -698,6 +699,147 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       windowPart(half, of, false);
     }
   };
+  // A part with sides whose border touches the levels in three or more runs (a saddle of the field between
+  // two feature lines or the ring: low, side, high, side, low, ...): split along a tree of shortest paths
+  // from its centre (the inner vertex nearest all runs at once) to each run, into pieces that each touch at
+  // most one run of each level, each lofted (or, where that fails, keeping its own triangles). Returns false
+  // (nothing built) when the part is not of that kind.
+  auto splitAtSaddle = [&](const std::vector<int>& list, const Strip& of) -> bool {
+    std::vector<Triangle> own;
+    for (int t : list) own.push_back(mesh.triangles[t]);
+    auto cycles = patchBoundary(own, mesh.vertexCount());
+    if (cycles.size() != 1) return false;
+    const std::vector<int>& cycle = cycles[0];
+    const int n = static_cast<int>(cycle.size());
+    std::vector<char> kind = levelKinds(refined, field, of.band, cycle);
+    int start = -1;
+    for (int i = 0; i < n && start < 0; ++i)
+      if (kind[i] != kind[(i + n - 1) % n]) start = i;
+    if (start < 0) return false;
+    std::vector<std::vector<int>> runs;
+    for (int step = 0; step < n; ++step) {
+      int i = (start + step) % n;
+      if (kind[i] == 0) continue;
+      if (step == 0 || kind[i] != kind[(i + n - 1) % n]) runs.emplace_back();
+      runs.back().push_back(cycle[i]);
+    }
+    if (runs.size() < 3) return false;
+    std::unordered_set<int> onBorder(cycle.begin(), cycle.end());
+    std::unordered_map<int, std::vector<int>> neighbours;
+    std::unordered_map<long long, std::array<int, 2>> users;  // edge → its triangles (positions in list)
+    for (size_t i = 0; i < own.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        int u = own[i][k], v = own[i][(k + 1) % 3];
+        neighbours[u].push_back(v);
+        auto [it, inserted] = users.emplace(edgeKey(u, v), std::array<int, 2>{static_cast<int>(i), -1});
+        if (!inserted) it->second[1] = static_cast<int>(i);
+      }
+    // Shortest distances through inner vertices from `sources` (border vertices are entered, not passed).
+    using Entry = std::pair<double, int>;
+    auto shortest = [&](const std::vector<int>& sources, std::unordered_map<int, int>* parent) {
+      std::unordered_map<int, double> distance;
+      std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+      for (int v : sources) distance[v] = 0, queue.push({0.0, v});
+      if (parent)
+        for (int v : sources) (*parent)[v] = -1;
+      while (!queue.empty()) {
+        auto [d, u] = queue.top();
+        queue.pop();
+        if (d > distance[u]) continue;
+        if (onBorder.count(u) && d > 0) continue;
+        for (int w : neighbours[u]) {
+          if (onBorder.count(w) && onBorder.count(u)) continue;  // not along or across the border
+          double next = d + (refined.positions[w] - refined.positions[u]).norm();
+          auto found = distance.find(w);
+          if (found == distance.end() || next < found->second) {
+            distance[w] = next;
+            if (parent) (*parent)[w] = u;
+            queue.push({next, w});
+          }
+        }
+      }
+      return distance;
+    };
+    std::vector<std::unordered_map<int, double>> fromRun;
+    for (const auto& run : runs) fromRun.push_back(shortest(run, nullptr));
+    int centre = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [v, d0] : fromRun[0]) {
+      if (onBorder.count(v)) continue;
+      double worst = d0;
+      for (size_t r = 1; r < runs.size() && worst < best; ++r) {
+        auto found = fromRun[r].find(v);
+        worst = found == fromRun[r].end() ? std::numeric_limits<double>::infinity() : std::max(worst, found->second);
+      }
+      if (worst < best) best = worst, centre = v;
+    }
+    if (centre < 0) return false;
+    std::unordered_map<int, int> parent;
+    auto fromCentre = shortest({centre}, &parent);
+    std::vector<long long> cut;
+    for (const auto& run : runs) {
+      int end = -1;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int v : run) {
+        auto found = fromCentre.find(v);
+        if (found != fromCentre.end() && found->second < nearest) nearest = found->second, end = v;
+      }
+      if (end < 0) return false;
+      for (int v = end; parent[v] >= 0; v = parent[v]) cut.push_back(edgeKey(v, parent[v]));
+    }
+    std::sort(cut.begin(), cut.end());
+    cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+    // The pieces: the part's triangles with the tree's edges cut.
+    std::vector<int> component(own.size(), -1);
+    int count = 0;
+    for (size_t seed = 0; seed < own.size(); ++seed) {
+      if (component[seed] >= 0) continue;
+      std::vector<int> stack{static_cast<int>(seed)};
+      component[seed] = count;
+      while (!stack.empty()) {
+        int i = stack.back();
+        stack.pop_back();
+        for (int k = 0; k < 3; ++k) {
+          long long key = edgeKey(own[i][k], own[i][(k + 1) % 3]);
+          if (std::binary_search(cut.begin(), cut.end(), key)) continue;
+          const auto& two = users[key];
+          int other = two[0] == i ? two[1] : two[0];
+          if (other >= 0 && component[other] < 0) component[other] = count, stack.push_back(other);
+        }
+      }
+      ++count;
+    }
+    if (count < 2) return false;
+    for (int c = 0; c < count; ++c) {
+      Strip piece;
+      piece.region = of.region;
+      piece.band = of.band;
+      for (size_t i = 0; i < own.size(); ++i)
+        if (component[i] == c) {
+          if (piece.triangles.empty()) piece.firstTriangle = originalOf[list[i]];
+          piece.triangles.push_back(own[i]);
+        }
+      auto pieceCycles = patchBoundary(piece.triangles, mesh.vertexCount());
+      std::vector<int> P, Q;
+      std::vector<char> sideOfP, sideOfQ;
+      std::vector<Triangle> loft;
+      if (pieceCycles.size() == 1 &&
+          levelChains(refined, field, piece.band, pieceCycles[0], &P, &Q, &sideOfP, &sideOfQ))
+        loft = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
+      bool good = !loft.empty();
+      for (const Triangle& t : loft)
+        for (int k = 0; k < 3 && good; ++k)
+          if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) good = false;
+      if (good) {
+        piece.triangles = std::move(loft);
+      } else {
+        piece.kept = piece.fallback = true;
+        ++build.fallbackParts;
+      }
+      build.strips.push_back(std::move(piece));
+    }
+    return true;
+  };
   for (auto& [root, list] : members) {
     Strip strip;
     strip.region = regionOf[list[0]];
@@ -739,6 +881,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         for (int k = 0; k < 3 && good; ++k)
           if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) good = false;
       if (!good) {
+        strip.tooLong = !strip.triangles.empty();
         strip.triangles.clear();
         strip.forcedCuts.clear();
         keep(true);
@@ -941,6 +1084,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         // Otherwise (a level touched in several runs, or no level at all) the part keeps its own triangles:
         // splitting its border at the band's middle would put rungs along its sides.
       }
+      if (splitAtSaddle(list, strip)) continue;
     }
     keep(true);
   }
@@ -1513,7 +1657,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   result.keptWindows = parts.keptWindows;
   attempt.bandFallback.assign(std::max(static_cast<int>(field.levels.size()) - 1, 1), 0);
   for (const Strip& strip : parts.strips)
-    if (strip.fallback && strip.triangles.size() > 400) attempt.bandFallback[strip.band] = 1;  // a large one
+    // A large saddle part, or a loft too long for the sheet: its band is narrowed.
+    if (strip.fallback && (strip.triangles.size() > 400 || strip.tooLong)) attempt.bandFallback[strip.band] = 1;
   result.stripCount = static_cast<int>(parts.strips.size());
   // The developable mesh over the refined vertices.
   std::vector<Triangle> triangles;

@@ -25,7 +25,11 @@
 //     of one side, so no triangle folds over a side onto the neighbouring region. A saddle of the field
 //     inside a closed band (a pair of pants: one loop on one level, two on the other; or two on each) is slit
 //     from loop to loop on one level along the shortest path through its inside, which leaves an annulus
-//     lofted like a closed band with the slit kept cut (spot 190 → 182 pieces). Parts of any other
+//     lofted like a closed band with the slit kept cut (spot 190 → 182 pieces). A saddle in a part with
+//     sides (its border touching the levels in three or more runs) is split along a tree of shortest paths
+//     from its centre to each run, and each piece lofted. A band whose loft has a rung too long for the
+//     sheet (a wide floor that runs nearly level) is narrowed like a band holding a large saddle part (star
+//     sample 298 → 231 pieces, under 50 cm² 147 → 34). Parts of any other
 //     topology (saddles, islands, a level touched in several runs) keep the input's own triangles and are
 //     flattened like a papercraft unfolder (a spanning tree of them). A loft still above the tolerance after
 //     refinement is lofted again in windows: the part is cut across along natural rungs (edges of its own
