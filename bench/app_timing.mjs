@@ -1,7 +1,8 @@
 // The app's start-up and a parameter change in headless Chromium (issue 8's last figure): serves build/web
 // like the browser tests, opens the page, and prints as JSON the time from navigation to the app's script
 // (appScriptMs), its WebAssembly compiled (appWasmCompiledMs, fetched and compiled alongside), the sample's
-// design fetched (designFetchedMs), the app's first frame (uiReadyMs), the sample
+// design fetched (designFetchedMs), the app instantiated (appInstantiatedMs) and its main() done
+// (appMainDoneMs, when the sample goes to it), the app's first frame (uiReadyMs), the sample
 // lantern decoded (firstLanternMs), drawn in plain paper (lanternDrawnMs) and printed (lanternPrintedMs), to
 // the page being ready with its files (sampleDesignedMs), to the worker's own design of it in the
 // background (workerDesignedMs), the longest frame while it designed, and then a cut change: from
@@ -32,6 +33,8 @@ try {
     appScriptMs: round(timings.appScriptMs),
     appWasmCompiledMs: round(timings.appWasmCompiledMs),
     designFetchedMs: round(timings.designFetchedMs),
+    appInstantiatedMs: round(timings.appInstantiatedMs),
+    appMainDoneMs: round(timings.appMainDoneMs),
     uiReadyMs: round(timings.uiReadyMs),
     firstLanternMs: round(timings.firstLanternMs),
     lanternDrawnMs: round(timings.lanternDrawnMs),

@@ -594,16 +594,12 @@ void LanternRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int 
   glBindTexture(GL_TEXTURE_2D, printed_ ? texture_ : blankTexture_);
   glUniform1i(patternLocation_, 0);
   glBindVertexArray(vertexArray_);
-  // The faces towards the eye first, then the others: most of the inside is then hidden behind the outside
-  // already drawn, and the depth test rejects it before its colour is worked out (the fragment shader is
-  // the costly part of a software-rendered frame).
-  glEnable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
+  // One pass over both sides. Drawing the faces towards the eye first and the others after (two passes,
+  // each culling one side) saved shading when every frame drew the lantern; now the picture is kept
+  // (scene_cache.h) and drawn mostly at half the resolution while it changes, where the second pass over the
+  // vertices cost more than it saved (spot's coarse picture, profiled on SwiftShader: 57-63 ms in two
+  // passes, 30-33 ms in one; its sharp picture 65-68 against 59-93 ms).
   glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
-  glCullFace(GL_FRONT);
-  glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
-  glDisable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_2D, 0);
   glDisable(GL_DEPTH_TEST);

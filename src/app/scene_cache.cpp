@@ -94,10 +94,13 @@ void SceneCache::beginPicture(int width, int height, float scale, const float ba
   drawWidth = std::max(1, static_cast<int>(std::lround(width * scale)));
   drawHeight = std::max(1, static_cast<int>(std::lround(height * scale)));
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glDisable(GL_SCISSOR_TEST);  // ImGui's pass leaves it on, and a clear obeys it
   glViewport(0, 0, drawWidth, drawHeight);
+  // Only the part drawn: a clear ignores the viewport but obeys the scissor (which ImGui's pass leaves on).
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(0, 0, drawWidth, drawHeight);
   glClearColor(background[0], background[1], background[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_SCISSOR_TEST);
   drawnWidth_ = drawWidth;
   drawnHeight_ = drawHeight;
   drawnScale_ = scale;
@@ -125,6 +128,10 @@ void SceneCache::present(int width, int height) const {
               static_cast<float>(drawnHeight_) / static_cast<float>(height_));
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, colour_);
+  // A sharp picture is copied pixel for pixel (no filtering to pay for); a coarse one is scaled up smoothly.
+  const GLint filter = drawnWidth_ == width && drawnHeight_ == height ? GL_NEAREST : GL_LINEAR;
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
   glBindVertexArray(copyVertexArray_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

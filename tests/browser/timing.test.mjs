@@ -1,7 +1,8 @@
 // The page's figures, measured in headless Chromium (SwiftShader): time to the sample lantern, a parameter
 // change to the updated 3D view (the design is shown before its files are made, and the files follow), the
-// gaps between animation frames while the worker designs (requestAnimationFrame deltas), and a design of
-// spot.obj chosen through #file-input. The figures go to test-output/timing.json and the test's diagnostics;
+// gaps between animation frames while the worker designs (requestAnimationFrame deltas), what each frame's
+// parts cost on a page of its own with window.skyProfileGpu (main()'s steps, frames that keep the 3D view's
+// picture against those that draw it again), and a design of spot.obj chosen through #file-input. The figures go to test-output/timing.json and the test's diagnostics;
 // nothing here asserts a time (speed belongs in bench/), only that each step really happened.
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -114,6 +115,51 @@ describe('the page\'s figures', () => {
         `${Math.round(result.longestMs)} ms (${result.longestStage})`);
     }
     await screenshot(page, 'timing-changed.png');
+  });
+
+  test('what each frame costs, profiled (window.skyProfileGpu)', { timeout: 240000 }, async (t) => {
+    // A page of its own with every frame's parts timed (each waits for the GPU, so every frame is slower
+    // than in normal use): start-up, then a cut change, as in the tests above.
+    const profiled = await (await app.browser.newContext({ viewport, deviceScaleFactor: 1 })).newPage();
+    await profiled.addInitScript(() => { window.skyProfileGpu = true; });
+    await profiled.goto(app.baseUrl);
+    await profiled.evaluate(() => window.skylantern.ready);
+    await waitForIdle(profiled, 170000);
+    const summary = await profiled.evaluate(async () => {
+      const startLog = window.skyStartLog || [];
+      const startFrames = (window.skyFrameLog || []).slice();
+      window.skyFrameLog = [];
+      await window.skylantern.setParams({ cut: 0.3 });
+      await new Promise((resolve) => setTimeout(resolve, 1500));
+      const frames = window.skyFrameLog;
+      const round = (value) => Math.round(value * 10) / 10;
+      const describe = (list) => {
+        // Frames that drew the panels (the others only printed a slice of the lantern's texture).
+        const drawn = list.filter((frame) => frame.panels > 0 || frame.copy > 0 || frame.draw > 0);
+        const kept = drawn.filter((frame) => frame.scale === 0);
+        const redrawn = drawn.filter((frame) => frame.scale > 0);
+        const median = (values) => (values.length ? round(values.sort((a, b) => a - b)[Math.floor(values.length / 2)]) : 0);
+        return {
+          frames: list.length, drawn: drawn.length, pictureKept: kept.length, pictureDrawn: redrawn.length,
+          longestMs: round(Math.max(0, ...list.map((frame) => frame.ms))),
+          medianKeptFrameMs: median(kept.map((frame) => frame.ms)),
+          medianCopyMs: median(kept.map((frame) => frame.copy)), medianPanelsPassMs: median(kept.map((frame) => frame.draw)),
+          longestPictureMs: round(Math.max(0, ...redrawn.map((frame) => frame.picture))),
+          longestPrintSliceMs: round(Math.max(0, ...list.map((frame) => frame.atlas))),
+          longest: list.reduce((best, frame) => (frame.ms > (best?.ms ?? -1) ? frame : best), null),
+        };
+      };
+      return { mainSteps: startLog.map((step) => ({ step: step.step, ms: round(step.ms) })), startup: describe(startFrames),
+        cutChange: describe(frames) };
+    });
+    figures.profiled = summary;
+    const { cutChange } = summary;
+    assert.ok(cutChange.drawn > 0, 'no frame was drawn while the cut changed');
+    t.diagnostic(`profiled cut change: ${cutChange.frames} frames (${cutChange.drawn} drawn, ${cutChange.pictureKept} ` +
+      `with the kept picture, median ${cutChange.medianKeptFrameMs} ms: copy ${cutChange.medianCopyMs} ms, panels ` +
+      `${cutChange.medianPanelsPassMs} ms; ${cutChange.pictureDrawn} drew the picture, at most ${cutChange.longestPictureMs} ms); ` +
+      `main's steps ${summary.mainSteps.map((step) => step.step + ' ' + step.ms).join(', ')}`);
+    await profiled.close();
   });
 
   test('spot.obj chosen through #file-input, then printed and lit', { skip: noTestdata, timeout: 400000 }, async (t) => {
