@@ -896,7 +896,11 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       // the band along natural rungs (edges of its own triangles from its low level to its high one, on the
       // surface), halved while a window's loft misses `windowLimit`; only windows with no rung left to cut
       // along keep their own triangles.
-      if (windowLimit > 0) {
+      // A part that is nearly flat (its inner vertices' angle defects add up to under 0.1 rad, as on a faceted
+      // model's smoothed faces) unfolds almost whole as it is: it keeps its triangles.
+      double bending = 0;
+      for (int v : interior) bending += std::abs(defect[v]);
+      if (windowLimit > 0 && bending >= 0.1) {
         ++build.windowedParts;
         windowPart(list, strip, true);
         continue;
