@@ -126,7 +126,7 @@ TEST(Samples, NamesAndAnalyticShapes) {
 
 // Star measures by brute force: integrate the lateral area numerically on a fine grid of the exact surface.
 TEST(Samples, StarMeasuresAgreeWithQuadrature) {
-  const double outer = 0.45, inner = 0.2, prism = 0.55, dome = 0.45;
+  const double outer = 0.45, inner = 0.3, prism = 0.55, dome = 0.45;
   std::vector<sky::Vec2> corners;
   for (int k = 0; k < 10; ++k) {
     double angle = kPi / 2 + k * kPi / 5, radius = k % 2 ? inner : outer;

@@ -237,10 +237,11 @@ Meridian moonMeridian() {
   return scaledMeridian(meridian, 1 / (centreHeight + radius));
 }
 
-// The star: a five-pointed star (outer radius 0.45, inner 0.2) extruded to 0.55, then domed: above the
+// The star: a five-pointed star (outer radius 0.45, inner 0.3: a plump star; with 0.2 its lantern needed a
+// 63 g fuel cell to fly, with 0.3 it flies at 1.06 m on the default 25 g) extruded to 0.55, then domed: above the
 // prism the cross-section is the star scaled by g = √(1 − u²), u = (z − 0.55)/0.45, up to an apex at z = 1.
 struct StarShape {
-  double outer = 0.45, inner = 0.2, prismHeight = 0.55, domeHeight = 0.45;
+  double outer = 0.45, inner = 0.3, prismHeight = 0.55, domeHeight = 0.45;
   std::vector<Vec2> corners() const {
     std::vector<Vec2> points;
     for (int k = 0; k < 10; ++k) {
