@@ -2898,7 +2898,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
                          " field keep the model's own triangles (more seams there)");
   if (best.keptWindows > 0)
     best.notes.push_back(std::to_string(best.keptWindows) + " short stretch(es) of strips where the surface curves too "
-                         "tightly for a loft within the tolerance keep the model's own triangles (more seams there)");
+                         "tightly for a loft within the tolerance keep the model's own triangles (small, jagged pieces "
+                         "there); a larger tolerance (--tolerance, Pieces panel) lofts more of them");
   return best;
 }
 
