@@ -549,9 +549,13 @@ void frame(void* userData) {
   // that first shows the lantern (in plain paper), and the frames go on until it is all in; the page hears
   // when the lantern is complete (at once for one with nothing printed on it). Not in a frame that drew the
   // scene's picture again (the frame after a design arrives sharpens it): the frames after it print.
+  // Nor the slice that makes the atlas's storage, which waits for a frame that only prints (printOnly) unless
+  // frames are drawn one after another for a while (someone keeps orbiting).
   const bool pictureKept = state.sceneCache.created() && pictureScale == 0.0f;
   if (state.design && state.lantern.printing()) {
-    if (!lanternArrives && (pictureKept || !state.sceneCache.created())) state.lantern.printNextSlice(state.design->scene);
+    const bool storageWaits = state.lantern.nextSliceMakesStorage() && ++state.printWaitedFrames < 30;
+    if (!lanternArrives && !storageWaits && (pictureKept || !state.sceneCache.created()))
+      state.lantern.printNextSlice(state.design->scene);
     if (!state.lantern.printing()) lanternPrinted(state);
   } else if (lanternArrives) {
     web::notifyPage("lantern-printed");

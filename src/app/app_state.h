@@ -117,6 +117,7 @@ struct AppState {
   std::vector<double> lastCamera;  // the camera in the last drawn frame: a change means it moves
   bool lit = false;              // the assembled lantern glows, lit by its flame
   bool lanternUploaded = false;  // the lantern renderer holds the design shown
+  int printWaitedFrames = 0;     // drawn frames in which the print's first slice waited for a resting one
   std::string uploaded;          // which surface the renderer holds ("input", "cut", ...), to upload on change
   Surface surface;
   PanelTrace lastFrame;

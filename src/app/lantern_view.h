@@ -39,6 +39,12 @@ class LanternRenderer {
   // False when there was nothing left to do.
   bool printNextSlice(const web::DesignScene& scene);
   bool printing() const { return printable_ && !printed_; }
+  // The next slice is the first and makes the atlas's storage (a fill of the whole mip chain on a software
+  // renderer: ~0.2-0.3 s of the GPU process when profiled), best done in a frame that presents nothing.
+  bool nextSliceMakesStorage() const {
+    return printing() && tilesPrinted_ == 0 &&
+           (!texture_ || allocatedWidth_ != storageWidth_ || allocatedHeight_ != storageHeight_);
+  }
   // The time from the last frame to this one: the slices shrink while frames are late, and grow again.
   void paceSlices(double frameIntervalMs);
   float pace() const { return pace_; }

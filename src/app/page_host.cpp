@@ -49,6 +49,7 @@ std::string AppPageHost::showDesign(web::Bytes scene, const std::string& reportJ
   state_.design = std::move(*shown);
   state_.uploaded.clear();
   state_.lanternUploaded = false;
+  state_.printWaitedFrames = 0;
   state_.sheetView.fit = true;
   state_.piecesView.fit = true;
   state_.hoveredPiece = state_.selectedPiece = -1;

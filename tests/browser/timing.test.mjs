@@ -170,9 +170,13 @@ describe('the page\'s figures', () => {
         const check = () => {
           const state = window.skylantern.state();
           if (state.file === 'spot.obj' && (state.stage === 'done' || state.stage === 'error')) {
-            // Then its files, and the lantern's print (made a slice per frame after it is shown).
+            // Then its files, and the lantern's print (made a slice per frame after it is shown): both after
+            // this design was shown (the View panel's rows still tell of the previous lantern until the new
+            // one is uploaded).
             const printed = () => {
-              if (state.stage !== 'done' || window.skylantern.panels().View?.rows.printed === 'yes') resolve(state);
+              const timings = window.skylantern.timings;
+              const after = (ms) => ms > timings.lastDesignShownMs;
+              if (state.stage !== 'done' || (after(timings.lanternPrintedMs) && after(timings.lastFilesArrivedMs))) resolve(state);
               else setTimeout(printed, 50);
             };
             window.skylantern.filesReady().then(printed, printed);
