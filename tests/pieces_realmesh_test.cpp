@@ -152,6 +152,10 @@ TEST(PiecesRealMesh, SpotCowAboveItsLegs) {
   auto result = run(lantern, {}, params, "spot");
   expectValidPieces(result, params);
   EXPECT_LE(result.hausdorff, params.tolerance * 1.05);
+  // Its saddles (where the neck and the body part in a band: pairs of pants) are slit and lofted, and lofts
+  // that miss the tolerance in a stretch are lofted in windows: no part keeps the model's triangles whole
+  // (there were 18 before both: 82 pieces, now 77).
+  EXPECT_EQ(result.fallbackParts, 0);
 }
 
 // Scraps of a few square centimetres (what is left where a saddle's own triangles would not flatten whole)
