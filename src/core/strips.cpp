@@ -491,6 +491,56 @@ struct PartBuild {
   int keptWindows = 0;    // windows of those that still missed it with no rung left to cut along
 };
 
+inline long long edgeKey(int u, int v) {
+  return (static_cast<long long>(std::min(u, v)) << 32) | static_cast<unsigned>(std::max(u, v));
+}
+
+// Edge adjacency of a list of triangles: per triangle and edge k (from corner k to k+1) the triangle across it
+// (a position in the list, or -1 on the border) and the edge's key; `components` splits the list into the
+// connected pieces left when the edges in `cut` are removed.
+struct TriangleAdjacency {
+  std::vector<std::array<int, 3>> across;
+  std::vector<std::array<long long, 3>> key;
+  explicit TriangleAdjacency(const std::vector<Triangle>& triangles) : across(triangles.size()), key(triangles.size()) {
+    std::unordered_map<long long, std::array<int, 2>> users;
+    for (size_t i = 0; i < triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        key[i][k] = edgeKey(triangles[i][k], triangles[i][(k + 1) % 3]);
+        auto [it, inserted] = users.emplace(key[i][k], std::array<int, 2>{static_cast<int>(i), -1});
+        if (!inserted) it->second[1] = static_cast<int>(i);
+      }
+    for (size_t i = 0; i < triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const auto& two = users[key[i][k]];
+        across[i][k] = two[0] == static_cast<int>(i) ? two[1] : two[0];
+      }
+  }
+  // (number of pieces, piece of each triangle).
+  std::pair<int, std::vector<int>> components(const std::vector<long long>& cut) const {
+    std::vector<int> component(across.size(), -1);
+    int count = 0;
+    std::vector<int> stack;
+    for (size_t seed = 0; seed < across.size(); ++seed) {
+      if (component[seed] >= 0) continue;
+      component[seed] = count;
+      stack.assign(1, static_cast<int>(seed));
+      while (!stack.empty()) {
+        int i = stack.back();
+        stack.pop_back();
+        for (int k = 0; k < 3; ++k) {
+          const int other = across[i][k];
+          if (other < 0 || component[other] >= 0) continue;
+          if (std::find(cut.begin(), cut.end(), key[i][k]) != cut.end()) continue;
+          component[other] = count;
+          stack.push_back(other);
+        }
+      }
+      ++count;
+    }
+    return {count, component};
+  }
+};
+
 // The largest distance between a part's own triangles and its loft, both ways (`own` samples: vertices,
 // centroids and edge quarter points; `loft` samples: centroids and edge eighth points), stopping as soon as it
 // passes `limit`. Both sets index `positions`; they are copied into a compact local frame first.
@@ -569,7 +619,6 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   std::map<int, std::vector<int>> members;
   for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
   // Lofts a part (triangles of `mesh`, ascending) in windows between natural rungs (see the caller).
-  auto edgeKey = [](int u, int v) { return (static_cast<long long>(std::min(u, v)) << 32) | static_cast<unsigned>(std::max(u, v)); };
   // `whole`: the part itself, whose loft is known to miss (it is not tried again).
   std::function<void(const std::vector<int>&, const Strip&, bool)> windowPart = [&](const std::vector<int>& list,
                                                                                    const Strip& of, bool whole) {
@@ -626,41 +675,8 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       area[i] = (refined.positions[t[1]] - refined.positions[t[0]]).cross(refined.positions[t[2]] - refined.positions[t[0]]).norm();
       total += area[i];
     }
-    // Per triangle of the window and edge k: its neighbour across it (or -1) and the edge's key.
-    std::vector<std::array<int, 3>> across(list.size());
-    std::vector<std::array<long long, 3>> keyOf(list.size());
-    for (size_t i = 0; i < list.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        keyOf[i][k] = edgeKey(own[i][k], own[i][(k + 1) % 3]);
-        const auto& two = users[keyOf[i][k]];
-        across[i][k] = two[0] == static_cast<int>(i) ? two[1] : two[0];
-      }
-    // Components of the window with `cut` edges removed.
-    auto components = [&](const std::vector<long long>& cut) {
-      std::vector<int> component(list.size(), -1);
-      int count = 0;
-      std::vector<int> stack;
-      for (size_t seed = 0; seed < list.size(); ++seed) {
-        if (component[seed] >= 0) continue;
-        component[seed] = count;
-        stack.assign(1, static_cast<int>(seed));
-        while (!stack.empty()) {
-          int i = stack.back();
-          stack.pop_back();
-          for (int k = 0; k < 3; ++k) {
-            const int other = across[i][k];
-            if (other < 0 || component[other] >= 0) continue;
-            if (std::find(cut.begin(), cut.end(), keyOf[i][k]) != cut.end()) continue;
-            {
-              component[other] = count;
-              stack.push_back(other);
-            }
-          }
-        }
-        ++count;
-      }
-      return std::make_pair(count, component);
-    };
+    const TriangleAdjacency adjacency(own);
+    auto components = [&](const std::vector<long long>& cut) { return adjacency.components(cut); };
     // The cut that halves the window's area best: one rung for an open window, two for a closed band.
     const bool closed = cycles.size() == 2;
     std::vector<long long> best;
@@ -726,14 +742,8 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     if (runs.size() < 3) return false;
     std::unordered_set<int> onBorder(cycle.begin(), cycle.end());
     std::unordered_map<int, std::vector<int>> neighbours;
-    std::unordered_map<long long, std::array<int, 2>> users;  // edge → its triangles (positions in list)
-    for (size_t i = 0; i < own.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        int u = own[i][k], v = own[i][(k + 1) % 3];
-        neighbours[u].push_back(v);
-        auto [it, inserted] = users.emplace(edgeKey(u, v), std::array<int, 2>{static_cast<int>(i), -1});
-        if (!inserted) it->second[1] = static_cast<int>(i);
-      }
+    for (const Triangle& t : own)
+      for (int k = 0; k < 3; ++k) neighbours[t[k]].push_back(t[(k + 1) % 3]);
     // Shortest distances through inner vertices from `sources` (border vertices are entered, not passed).
     using Entry = std::pair<double, int>;
     auto shortest = [&](const std::vector<int>& sources, std::unordered_map<int, int>* parent) {
@@ -790,25 +800,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     std::sort(cut.begin(), cut.end());
     cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
     // The pieces: the part's triangles with the tree's edges cut.
-    std::vector<int> component(own.size(), -1);
-    int count = 0;
-    for (size_t seed = 0; seed < own.size(); ++seed) {
-      if (component[seed] >= 0) continue;
-      std::vector<int> stack{static_cast<int>(seed)};
-      component[seed] = count;
-      while (!stack.empty()) {
-        int i = stack.back();
-        stack.pop_back();
-        for (int k = 0; k < 3; ++k) {
-          long long key = edgeKey(own[i][k], own[i][(k + 1) % 3]);
-          if (std::binary_search(cut.begin(), cut.end(), key)) continue;
-          const auto& two = users[key];
-          int other = two[0] == i ? two[1] : two[0];
-          if (other >= 0 && component[other] < 0) component[other] = count, stack.push_back(other);
-        }
-      }
-      ++count;
-    }
+    auto [count, component] = TriangleAdjacency(own).components(cut);
     if (count < 2) return false;
     for (int c = 0; c < count; ++c) {
       Strip piece;
