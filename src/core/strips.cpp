@@ -647,13 +647,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       }
     }
     // Natural rungs: inner edges of the window from a vertex on its low level to one on its high level.
-    std::unordered_map<long long, std::array<int, 2>> users;  // edge → its two triangles (positions in list)
-    for (size_t i = 0; i < list.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        const Triangle& t = own[i];
-        auto [it, inserted] = users.emplace(edgeKey(t[k], t[(k + 1) % 3]), std::array<int, 2>{static_cast<int>(i), -1});
-        if (!inserted) it->second[1] = static_cast<int>(i);
-      }
+    const TriangleAdjacency adjacency(own);
     std::vector<int> vertices;
     for (const Triangle& t : own)
       for (int v : t) vertices.push_back(v);
@@ -662,11 +656,10 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     std::vector<char> kindList = levelKinds(refined, field, piece.band, vertices);
     auto kindOf = [&](int v) { return kindList[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()]; };
     std::vector<long long> rungs;
-    for (const auto& [key, two] : users) {
-      if (two[1] < 0) continue;
-      int u = static_cast<int>(key >> 32), v = static_cast<int>(key & 0xffffffffLL);
-      if (kindOf(u) * kindOf(v) == 2) rungs.push_back(key);
-    }
+    for (size_t i = 0; i < own.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        if (adjacency.across[i][k] > static_cast<int>(i) && kindOf(own[i][k]) * kindOf(own[i][(k + 1) % 3]) == 2)
+          rungs.push_back(adjacency.key[i][k]);
     std::sort(rungs.begin(), rungs.end());
     std::vector<double> area(list.size());
     double total = 0;
@@ -675,7 +668,6 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       area[i] = (refined.positions[t[1]] - refined.positions[t[0]]).cross(refined.positions[t[2]] - refined.positions[t[0]]).norm();
       total += area[i];
     }
-    const TriangleAdjacency adjacency(own);
     auto components = [&](const std::vector<long long>& cut) { return adjacency.components(cut); };
     // The cut that halves the window's area best: one rung for an open window, two for a closed band.
     const bool closed = cycles.size() == 2;
