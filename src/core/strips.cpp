@@ -618,6 +618,13 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   }
   std::map<int, std::vector<int>> members;
   for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
+  // A loft (or fan) is usable when it is not empty and no paper triangle edge in it is too long for the sheet.
+  auto usableLoft = [&](const std::vector<Triangle>& loft) {
+    for (const Triangle& t : loft)
+      for (int k = 0; k < 3; ++k)
+        if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) return false;
+    return !loft.empty();
+  };
   // Lofts a part (triangles of `mesh`, ascending) in windows between natural rungs (see the caller).
   // `whole`: the part itself, whose loft is known to miss (it is not tried again).
   std::function<void(const std::vector<int>&, const Strip&, bool)> windowPart = [&](const std::vector<int>& list,
@@ -635,11 +642,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       std::vector<char> sideOfP, sideOfQ;
       if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ)) {
         std::vector<Triangle> loft = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
-        bool good = !loft.empty();
-        for (const Triangle& t : loft)
-          for (int k = 0; k < 3 && good; ++k)
-            if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) good = false;
-        if (good && partLoftDistance(refined.positions, own, loft, windowLimit) <= windowLimit) {
+        if (usableLoft(loft) && partLoftDistance(refined.positions, own, loft, windowLimit) <= windowLimit) {
           piece.triangles = std::move(loft);
           build.strips.push_back(std::move(piece));
           return;
@@ -673,7 +676,6 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     const bool closed = cycles.size() == 2;
     std::vector<long long> best;
     double bestBalance = -1;
-    std::vector<long long> chosenCut;
     const size_t stride = std::max<size_t>(1, rungs.size() / 48);
     std::vector<long long> firstCut;
     if (closed && !rungs.empty()) firstCut.push_back(rungs[0]);
@@ -688,10 +690,9 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       double balance = std::min(first, total - first);
       if (balance > bestBalance) {
         bestBalance = balance;
-        chosenCut = cut;
+        best = cut;
       }
     }
-    best = chosenCut;
     if (best.empty()) {
       piece.triangles = std::move(own);
       piece.kept = piece.fallback = true;
@@ -810,11 +811,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       if (pieceCycles.size() == 1 &&
           levelChains(refined, field, piece.band, pieceCycles[0], &P, &Q, &sideOfP, &sideOfQ))
         loft = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
-      bool good = !loft.empty();
-      for (const Triangle& t : loft)
-        for (int k = 0; k < 3 && good; ++k)
-          if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) good = false;
-      if (good) {
+      if (usableLoft(loft)) {
         piece.triangles = std::move(loft);
       } else {
         piece.kept = piece.fallback = true;
@@ -860,11 +857,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     // A loft or fan is used only when it is a proper triangulation of the part with no paper triangle too
     // long for the sheet; otherwise the part keeps its own triangles.
     auto emit = [&]() {
-      bool good = !strip.triangles.empty();
-      for (const Triangle& t : strip.triangles)
-        for (int k = 0; k < 3 && good; ++k)
-          if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) good = false;
-      if (!good) {
+      if (!usableLoft(strip.triangles)) {
         strip.tooLong = !strip.triangles.empty();
         strip.triangles.clear();
         strip.forcedCuts.clear();
