@@ -43,12 +43,15 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
     build(0, static_cast<int>(triangles_.size()));
   }
   // Each triangle's own box, in leaf order: a leaf's triangles are skipped by their box when they can.
+  // And its corners, so a query reads one array in leaf order instead of chasing three indices.
   triangleBoxes_.resize(order_.size());
+  corners_.resize(order_.size());
   for (size_t i = 0; i < order_.size(); ++i) {
     const Triangle& tri = triangles_[order_[i]];
     triangleBoxes_[i] = Eigen::AlignedBox3d(positions_[tri[0]]);
     triangleBoxes_[i].extend(positions_[tri[1]]);
     triangleBoxes_[i].extend(positions_[tri[2]]);
+    corners_[i] = {positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]};
   }
 }
 
@@ -103,8 +106,8 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint)
     if (node.left < 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
         if (triangleBoxes_[i].squaredExteriorDistance(point) >= best) continue;
-        const Triangle& tri = triangles_[order_[i]];
-        Vec3 q = closestPointOnTriangle(point, positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]);
+        const std::array<Vec3, 3>& corner = corners_[i];
+        Vec3 q = closestPointOnTriangle(point, corner[0], corner[1], corner[2]);
         double d = (q - point).squaredNorm();
         if (d < best) {
           best = d;

@@ -4,6 +4,7 @@
 // Ericson, "Real-Time Collision Detection" §5.1.5, queried through an AABB tree with median splits).
 #pragma once
 #include <Eigen/Geometry>
+#include <array>
 #include <vector>
 
 #include "core/mesh.h"
@@ -35,6 +36,7 @@ class TriangleTree {
   std::vector<Vec3> centroids_;
   std::vector<Node> nodes_;
   std::vector<Eigen::AlignedBox3d> triangleBoxes_;  // per position in order_
+  std::vector<std::array<Vec3, 3>> corners_;         // per position in order_: the triangle's corners, at hand
 };
 
 // The closest point to p on triangle (a, b, c), exactly (barycentric region test).

@@ -55,6 +55,17 @@ EdgeTopology edgeTopology(const Mesh& mesh) {
   EdgeTopology topology;
   topology.vertexEdges.resize(mesh.positions.size());
   topology.triangleEdges.resize(mesh.triangles.size());
+  // Each list allocated once at its final size (a vertex has at most two edges per triangle corner, an edge
+  // of a manifold mesh two triangles): growing them one push at a time cost more than the walk itself.
+  {
+    std::vector<int> corners(mesh.positions.size(), 0);
+    for (const Triangle& t : mesh.triangles)
+      for (int v : t)
+        if (v >= 0 && v < static_cast<int>(corners.size())) ++corners[v];
+    for (size_t v = 0; v < corners.size(); ++v) topology.vertexEdges[v].reserve(corners[v] + 2);
+    topology.edges.reserve(mesh.triangles.size() * 3 / 2 + 16);
+    topology.edgeTriangles.reserve(mesh.triangles.size() * 3 / 2 + 16);
+  }
   for (int t = 0; t < mesh.triangleCount(); ++t) {
     for (int k = 0; k < 3; ++k) {
       int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
@@ -63,6 +74,7 @@ EdgeTopology edgeTopology(const Mesh& mesh) {
         edge = static_cast<int>(topology.edges.size());
         topology.edges.push_back({std::min(a, b), std::max(a, b)});
         topology.edgeTriangles.emplace_back();
+        topology.edgeTriangles.back().reserve(2);
         topology.vertexEdges[a].push_back({b, edge});
         topology.vertexEdges[b].push_back({a, edge});
       }

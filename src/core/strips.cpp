@@ -291,7 +291,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   for (int i = 1; i <= n; ++i) firstColumn[i] = std::max(firstColumn[i - 1], firstColumn[i]);
   for (int i = n - 1; i >= 0; --i) lastColumn[i] = std::min(lastColumn[i + 1], lastColumn[i]);
   for (int i = 0; i <= n; ++i) lastColumn[i] = std::max(lastColumn[i], firstColumn[i]);
-  // Row storage offsets.
+  // Row storage offsets (for the moves chosen, kept whole for the walk back).
   std::vector<size_t> rowStart(n + 2, 0);
   for (int i = 0; i <= n; ++i) rowStart[i + 1] = rowStart[i] + (lastColumn[i] - firstColumn[i] + 1);
   const size_t cells = rowStart[n + 1];
@@ -302,64 +302,102 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     if (sideOfP.empty() || sideOfQ.empty() || (i == 0 && j == 0) || (i == n && j == m)) return false;
     return (sideOfP[i] & sideOfQ[j]) != 0;
   };
-  auto inside = [&](int i, int j) {
-    return i >= 0 && i <= n && j >= firstColumn[i] && j <= lastColumn[i] && !sameSide(i, j);
-  };
+  auto inRow = [&](int i, int j) { return i >= 0 && i <= n && j >= firstColumn[i] && j <= lastColumn[i]; };
   auto cell = [&](int i, int j) { return rowStart[i] + (j - firstColumn[i]); };
-  std::vector<double> cost(2 * cells, infinity);
-  std::vector<unsigned char> from(2 * cells, 0);
   auto triangleFor = [&](int i, int j, int move) {
     return move == 0 ? Triangle{P[i], P[i + 1], Q[j]} : Triangle{P[i], Q[j + 1], Q[j]};
   };
-  auto unitNormal = [&](int i, int j, int move, double* area) {
+  // The DP, pulled row by row: cost[move][j] of row i is the best cost reaching rung (i, j) with the last move
+  // along P (0: from (i − 1, j)) or along Q (1: from (i, j − 1)). A move's cost is its step (a rung-length term,
+  // and a penalty for a degenerate triangle) plus the bending against the move before it, 1 − cos of the angle
+  // between their triangles' unit normals. The normals of the moves out of a row are kept for the two rows
+  // that use them (three rows of P-moves, two of Q-moves), so memory stays linear in the chain lengths.
+  // `from` keeps, per rung and arriving move, the move before it for the walk back.
+  struct Move {
+    Vec3 normal = Vec3::Zero();
+    bool degenerate = false;
+  };
+  const double degenerateArea = 1e-12 * meanRung * meanRung;
+  auto moveOf = [&](int i, int j, int move) {
+    Move out;
     Triangle t = triangleFor(i, j, move);
     Vec3 normal = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
-    *area = normal.norm();
-    return *area > 0 ? Vec3(normal / *area) : Vec3(Vec3::Zero());
+    const double area = normal.norm();
+    out.normal = area > 0 ? Vec3(normal / area) : Vec3(Vec3::Zero());
+    out.degenerate = area < degenerateArea;
+    return out;
   };
-  // Per cell and move: the unit normal of the triangle that the move adds (reused by the next step).
-  std::vector<Vec3> normal(2 * cells, Vec3::Zero());
-  std::vector<double> stepBase(2 * cells, 0);
-  for (int i = 0; i <= n; ++i)
-    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j)
-      for (int move = 0; move < 2; ++move) {
-        if ((move == 0 && i == n) || (move == 1 && j == m)) continue;
-        double area;
-        size_t c = 2 * cell(i, j) + move;
-        normal[c] = unitNormal(i, j, move, &area);
-        int ni = move == 0 ? i + 1 : i, nj = move == 0 ? j : j + 1;
-        double rung = (positions[P[ni]] - positions[Q[nj]]).norm() / meanRung;
-        stepBase[c] = 0.05 * rung + (area < 1e-12 * meanRung * meanRung ? 10.0 : 0.0);
-      }
-  // cost[2*cell(i,j) + last]: best cost reaching rung (i, j) with the last move along P (0) or Q (1).
-  auto relax = [&](int i, int j, int move, int last, double here, bool hasPrevious) {
-    int ni = move == 0 ? i + 1 : i, nj = move == 0 ? j : j + 1;
-    if (!inside(ni, nj)) return;
-    size_t c = 2 * cell(i, j) + move;
-    double value = here + stepBase[c];
-    if (hasPrevious) {
-      int pi = last == 0 ? i - 1 : i, pj = last == 0 ? j : j - 1;
-      value += 1.0 - normal[2 * cell(pi, pj) + last].dot(normal[c]);
+  std::vector<std::vector<Move>> alongP(3, std::vector<Move>(m + 1)), alongQ(2, std::vector<Move>(m + 1));
+  std::vector<double> cost[2][2];  // [row parity][move][j]; a row reads the one before only inside its corridor
+  for (auto& row : cost)
+    for (auto& move : row) move.assign(m + 1, infinity);
+  std::vector<unsigned char> from(2 * cells, 0);
+  for (int i = 0; i <= n; ++i) {
+    std::vector<Move>& pHere = alongP[i % 3];
+    const std::vector<Move>& pUp = alongP[(i + 2) % 3];       // row i − 1
+    const std::vector<Move>& pUpUp = alongP[(i + 1) % 3];     // row i − 2
+    std::vector<Move>& qHere = alongQ[i % 2];
+    const std::vector<Move>& qUp = alongQ[(i + 1) % 2];       // row i − 1
+    std::vector<double>* here = cost[i % 2];
+    const std::vector<double>* up = cost[(i + 1) % 2];
+    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j) {
+      if (i < n) pHere[j] = moveOf(i, j, 0);
+      if (j < m) qHere[j] = moveOf(i, j, 1);
     }
-    size_t target = 2 * cell(ni, nj) + move;
-    if (value < cost[target]) {
-      cost[target] = value;
-      from[target] = static_cast<unsigned char>(last);
-    }
-  };
-  if (n > 0) relax(0, 0, 0, 0, 0.0, false);
-  if (m > 0) relax(0, 0, 1, 0, 0.0, false);
-  for (int i = 0; i <= n; ++i)
-    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j)
-      for (int last = 0; last < 2; ++last) {
-        double here = cost[2 * cell(i, j) + last];
-        if (here == infinity) continue;
-        if (i < n) relax(i, j, 0, last, here, true);
-        if (j < m) relax(i, j, 1, last, here, true);
+    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j) {
+      double best[2] = {infinity, infinity};
+      const size_t c = cell(i, j);
+      if (!sameSide(i, j) && (i > 0 || j > 0)) {
+        const double rung = (positions[P[i]] - positions[Q[j]]).norm() / meanRung;
+        // Along P, from (i − 1, j).
+        if (i > 0 && inRow(i - 1, j)) {
+          const Move& move = pUp[j];
+          const double step = 0.05 * rung + (move.degenerate ? 10.0 : 0.0);
+          if (i - 1 == 0 && j == 0) {
+            best[0] = 0.0 + step;
+            from[2 * c] = 0;
+          } else {
+            for (int last = 0; last < 2; ++last) {
+              const double previous = up[last][j];
+              if (previous == infinity) continue;
+              double value = previous + step;
+              value += 1.0 - (last == 0 ? pUpUp[j] : qUp[j - 1]).normal.dot(move.normal);
+              if (value < best[0]) {
+                best[0] = value;
+                from[2 * c] = static_cast<unsigned char>(last);
+              }
+            }
+          }
+        }
+        // Along Q, from (i, j − 1).
+        if (j > firstColumn[i]) {
+          const Move& move = qHere[j - 1];
+          const double step = 0.05 * rung + (move.degenerate ? 10.0 : 0.0);
+          if (i == 0 && j - 1 == 0) {
+            best[1] = 0.0 + step;
+            from[2 * c + 1] = 0;
+          } else {
+            for (int last = 0; last < 2; ++last) {
+              const double previous = here[last][j - 1];
+              if (previous == infinity) continue;
+              double value = previous + step;
+              value += 1.0 - (last == 0 ? pUp[j - 1] : qHere[j - 2]).normal.dot(move.normal);
+              if (value < best[1]) {
+                best[1] = value;
+                from[2 * c + 1] = static_cast<unsigned char>(last);
+              }
+            }
+          }
+        }
       }
-  int last = cost[2 * cell(n, m)] <= cost[2 * cell(n, m) + 1] ? 0 : 1;
+      here[0][j] = best[0];
+      here[1][j] = best[1];
+    }
+  }
+  const std::vector<double>* final = cost[n % 2];
+  int last = final[0][m] <= final[1][m] ? 0 : 1;
   // No path: the corridor is connected, but the sides may block every path (a tongue with one level edge).
-  if (cost[2 * cell(n, m) + last] == infinity) return result;
+  if (final[last][m] == infinity) return result;
   int i = n, j = m;
   std::vector<Triangle> reversed;
   while (i > 0 || j > 0) {
@@ -542,8 +580,9 @@ struct TriangleAdjacency {
 };
 
 // The largest distance between a part's own triangles and its loft, both ways (`own` samples: vertices,
-// centroids and edge quarter points; `loft` samples: centroids and edge eighth points), stopping as soon as it
-// passes `limit`. Both sets index `positions`; they are copied into a compact local frame first.
+// centroids and edge quarter points; `loft` samples: centroids and edge eighth points; each vertex and each
+// edge sampled once, not once per triangle using it), stopping as soon as it passes `limit`. Both sets index
+// `positions`; they are copied into a compact local frame first.
 double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Triangle>& own,
                         const std::vector<Triangle>& loft, double limit) {
   std::unordered_map<int, int> local;
@@ -566,12 +605,22 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
   TriangleTree ownTree(compact, ownLocal), loftTree(compact, loftLocal);
   double worst = 0;
   int hint = -1;
-  auto sampleTriangles = [&](const std::vector<Triangle>& triangles, const TriangleTree& other,
+  std::vector<char> vertexDone;
+  std::unordered_set<long long> edgeDone;
+  auto sampleTriangles = [&](const std::vector<Triangle>& triangles, const TriangleTree& other, bool vertices,
                              std::initializer_list<double> steps) {
+    vertexDone.assign(compact.size(), 0);
+    edgeDone.clear();
+    edgeDone.reserve(2 * triangles.size());
     for (const Triangle& t : triangles) {
       const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
       worst = std::max(worst, other.distance((a + b + c) / 3, &hint, hint));
       for (int k = 0; k < 3; ++k) {
+        if (vertices && !vertexDone[t[k]]) {
+          vertexDone[t[k]] = 1;
+          worst = std::max(worst, other.distance(compact[t[k]], &hint, hint));
+        }
+        if (!edgeDone.insert(edgeKey(t[k], t[(k + 1) % 3])).second) continue;
         const Vec3& from = compact[t[k]];
         const Vec3& to = compact[t[(k + 1) % 3]];
         for (double f : steps) worst = std::max(worst, other.distance(from + f * (to - from), &hint, hint));
@@ -579,10 +628,10 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
       if (worst > limit) return;
     }
   };
-  sampleTriangles(ownLocal, loftTree, {0.0, 0.25, 0.5, 0.75});
+  sampleTriangles(ownLocal, loftTree, true, {0.25, 0.5, 0.75});
   if (worst > limit) return worst;
   hint = -1;
-  sampleTriangles(loftLocal, ownTree, {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875});
+  sampleTriangles(loftLocal, ownTree, false, {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875});
   return worst;
 }
 
