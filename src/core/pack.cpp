@@ -40,9 +40,41 @@ struct Raster {
   // The order in which a candidate position tests the rows: spread out over the item (a blocker is found
   // after a few rows instead of after walking down to it).
   std::vector<int> probeOrder;
+  // Per span (as `spans`): k = ⌊log₂ length⌋, the pyramid level whose two windows cover it (see Finder).
+  std::vector<std::uint8_t> spanLevel;
 
   SpanRange row(int index) const { return {spans.data() + rowStart[index], spans.data() + rowStart[index + 1]}; }
 };
+
+// The longest run of clear bits among the first `width` bits of a bit row (bit x of word x / 64 is cell x):
+// a sheet row's longest free run.
+int longestFreeRun(const std::uint64_t* line, int width) {
+  const int words = (width + 63) / 64;
+  int longest = 0, run = 0;
+  for (int word = 0; word < words; ++word) {
+    std::uint64_t value = ~line[word];
+    const int bits = std::min(64, width - word * 64);
+    if (bits < 64) value &= (std::uint64_t(1) << bits) - 1;
+    if (value == ~std::uint64_t(0)) {
+      run += 64;
+      continue;
+    }
+    if (!value) {
+      longest = std::max(longest, run);
+      run = 0;
+      continue;
+    }
+    // Runs inside the word: the low run continues the previous word's, the high one carries on.
+    const int low = __builtin_ctzll(~value);
+    longest = std::max(longest, run + low);
+    // The longest run inside the word: and with itself shifted until nothing is left.
+    int inner = 0;
+    for (std::uint64_t rest = value; rest; rest &= rest >> 1) ++inner;
+    longest = std::max(longest, inner);
+    run = (value >> 63) ? __builtin_clzll(~value) : 0;
+  }
+  return std::max(longest, run);
+}
 
 // Marks every cell the rotated polygons touch, then every cell within `halo` cells of those (a square
 // dilation), so two rasters that do not share a cell keep their polygons at least 2·halo cells apart.
@@ -130,9 +162,11 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
   std::vector<std::pair<int, double>> crossings;
   std::vector<int> bucketStart(height + 2, 0);
   std::vector<double> sorted;
+  std::vector<int> next;
   std::size_t polygonBegin = 0;
   for (std::size_t end : polygonEnd) {
     crossings.clear();
+    int lowestBoundary = height + 1, highestBoundary = -1;  // the boundaries this polygon crosses
     const std::size_t count = end - polygonBegin;
     for (std::size_t i = 0; i < count; ++i) {
       const Vec2& a = turned[polygonBegin + i];
@@ -160,21 +194,25 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
           if (y >= high) break;
           if (y < low) continue;
           crossings.emplace_back(boundary, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+          lowestBoundary = std::min(lowestBoundary, boundary);
+          highestBoundary = std::max(highestBoundary, boundary);
         }
       }
     }
-    std::fill(bucketStart.begin(), bucketStart.end(), 0);
-    for (const auto& crossing : crossings) ++bucketStart[crossing.first + 1];
-    for (int boundary = 0; boundary <= height; ++boundary) bucketStart[boundary + 1] += bucketStart[boundary];
+    polygonBegin = end;
+    if (crossings.empty()) continue;
+    // The counting sort over this polygon's own boundaries only (a tab crosses a few of the raster's rows).
+    const int span = highestBoundary - lowestBoundary + 1;
+    std::fill(bucketStart.begin(), bucketStart.begin() + span + 1, 0);
+    for (const auto& crossing : crossings) ++bucketStart[crossing.first - lowestBoundary + 1];
+    for (int bucket = 0; bucket < span; ++bucket) bucketStart[bucket + 1] += bucketStart[bucket];
     sorted.resize(crossings.size());
-    {
-      std::vector<int> next(bucketStart.begin(), bucketStart.end() - 1);
-      for (const auto& crossing : crossings) sorted[next[crossing.first]++] = crossing.second;
-    }
+    next.assign(bucketStart.begin(), bucketStart.begin() + span);
+    for (const auto& crossing : crossings) sorted[next[crossing.first - lowestBoundary]++] = crossing.second;
     // Between pairs of crossings of one boundary the polygon is inside: the band above and the one below
     // both hold that cross-section.
-    for (int boundary = 0; boundary <= height; ++boundary) {
-      const int from = bucketStart[boundary], to = bucketStart[boundary + 1];
+    for (int boundary = lowestBoundary; boundary <= highestBoundary; ++boundary) {
+      const int from = bucketStart[boundary - lowestBoundary], to = bucketStart[boundary - lowestBoundary + 1];
       if (to - from < 2) continue;
       std::sort(sorted.begin() + from, sorted.begin() + to);
       for (int k = from; k + 1 < to; k += 2) {
@@ -183,7 +221,6 @@ Raster rasterize(const std::vector<Polygon2>& polygons, double rotation, int hal
         if (boundary > 0) setRange(boundary - 1, first, last);
       }
     }
-    polygonBegin = end;
   }
   // Square dilation by `halo` cells: sideways by shifts within each row, then each row takes the rows within
   // `halo` of it.
@@ -222,6 +259,13 @@ void finishRaster(Raster& raster) {
   raster.screeningRows.clear();
   raster.probeOrder.clear();
   std::vector<int> widestOfRow(height, 0);
+  raster.spanLevel.resize(raster.spans.size());
+  for (std::size_t span = 0; span < raster.spans.size(); ++span) {
+    const int length = raster.spans[span].second - raster.spans[span].first + 1;
+    int k = 0;
+    while ((2 << k) <= length) ++k;
+    raster.spanLevel[span] = static_cast<std::uint8_t>(k);
+  }
   for (int row = 0; row < height; ++row) {
     for (const auto& [first, last] : raster.row(row)) {
       raster.cellCount += last - first + 1;
@@ -318,39 +362,38 @@ struct SheetGrid {
     simpleFailures.push_back(size);
   }
 
+  // Each pyramid row is stored with as many zero words after it as it has words: a window that starts
+  // anywhere in the row reads its words without a test for the row's end (see Finder::narrow).
+  int stride = 0;
+
   SheetGrid(int gridWidth, int gridHeight)
       : width(gridWidth), height(gridHeight), words((gridWidth + 63) / 64), longestFree(gridHeight, gridWidth),
-        longestFreeAnywhere(gridWidth) {
+        longestFreeAnywhere(gridWidth), stride(2 * words) {
     while ((1 << levels) <= gridWidth) ++levels;
-    pyramid.assign(std::size_t(gridHeight) * levels * words, 0);
+    pyramid.assign(std::size_t(gridHeight) * levels * stride, 0);
   }
 
-  const Word* level(int rowIndex, int k) const { return &pyramid[(std::size_t(rowIndex) * levels + k) * words]; }
-  Word* level(int rowIndex, int k) { return &pyramid[(std::size_t(rowIndex) * levels + k) * words]; }
-  bool occupied(int rowIndex, int cell) const { return (level(rowIndex, 0)[cell >> 6] >> (cell & 63)) & 1; }
-
+  const Word* level(int rowIndex, int k) const { return &pyramid[(std::size_t(rowIndex) * levels + k) * stride]; }
+  Word* level(int rowIndex, int k) { return &pyramid[(std::size_t(rowIndex) * levels + k) * stride]; }
   void place(const Raster& raster, int column, int rowIndex) {
     for (int itemRow = 0; itemRow < raster.height; ++itemRow) {
       const int sheetRow = rowIndex + itemRow;
       Word* target = level(sheetRow, 0);
       for (const auto& [first, last] : raster.row(itemRow)) {
-        for (int cell = column + first; cell <= column + last; ++cell) {
-          const Word mask = Word(1) << (cell & 63);
-          if (!(target[cell >> 6] & mask)) ++occupiedCount;
-          target[cell >> 6] |= mask;
+        const int from = column + first, to = column + last;  // inclusive
+        for (int word = from >> 6; word <= to >> 6; ++word) {
+          const int low = std::max(from, word * 64) & 63, high = std::min(to, word * 64 + 63) & 63;
+          const Word mask = (~Word(0) << low) & (~Word(0) >> (63 - high));
+          occupiedCount += __builtin_popcountll(mask & ~target[word]);
+          target[word] |= mask;
         }
       }
       for (int k = 1; k < levels; ++k) {
-        const Word* below = level(sheetRow, k - 1);
+        const Word* previous = level(sheetRow, k - 1);
         Word* out = level(sheetRow, k);
-        for (int i = 0; i < words; ++i) out[i] = below[i] | wordAt(below, words, i, 1 << (k - 1));
+        for (int i = 0; i < words; ++i) out[i] = previous[i] | wordAt(previous, words, i, 1 << (k - 1));
       }
-      int run = 0, longest = 0;
-      for (int cell = 0; cell < width; ++cell) {
-        run = occupied(sheetRow, cell) ? 0 : run + 1;
-        longest = std::max(longest, run);
-      }
-      longestFree[sheetRow] = longest;
+      longestFree[sheetRow] = longestFreeRun(target, width);
     }
     longestFreeAnywhere = *std::max_element(longestFree.begin(), longestFree.end());
   }
@@ -369,60 +412,102 @@ class Finder {
   };
 
   Position firstFit(const SheetGrid& grid, const Raster& raster, int rowLimit) {
-    grid_ = &grid;
     if (raster.width > grid.width || raster.height > grid.height) return {};
     if (raster.widestSpan > grid.longestFreeAnywhere) return {};
-    allowed_.resize(grid.words);
+    // The row loop compiled for the common numbers of words per row (sheets up to 512 cells wide).
+    switch (grid.words) {
+      case 1: return search<1>(grid, raster, rowLimit);
+      case 2: return search<2>(grid, raster, rowLimit);
+      case 3: return search<3>(grid, raster, rowLimit);
+      case 4: return search<4>(grid, raster, rowLimit);
+      case 5: return search<5>(grid, raster, rowLimit);
+      case 6: return search<6>(grid, raster, rowLimit);
+      case 7: return search<7>(grid, raster, rowLimit);
+      case 8: return search<8>(grid, raster, rowLimit);
+      default: return search<0>(grid, raster, rowLimit);
+    }
+  }
+
+ private:
+  // Words = 0: any number of words (grid.words).
+  template <int Words>
+  Position search(const SheetGrid& grid, const Raster& raster, int rowLimit) {
+    const int words = Words > 0 ? Words : grid.words;
+    initial_.resize(words);
+    allowed_.resize(words);
+    // Columns 0 … lastColumn are candidates.
     const int lastColumn = grid.width - raster.width;
-    int hint = -1;
+    for (int i = 0; i < words; ++i) {
+      const int low = i * 64;
+      initial_[i] = low > lastColumn ? 0 : (lastColumn - low >= 63 ? ~Word(0) : (Word(2) << (lastColumn - low)) - 1);
+    }
+    // The item rows that ended the last candidates, the latest first: blockers are usually where they were
+    // one row up.
+    constexpr int kHints = 4;
+    int hints[kHints] = {-1, -1, -1, -1};
     const int lastRow = std::min(grid.height - raster.height, rowLimit - 1);
     for (int row = 0; row <= lastRow; ++row) {
       bool screened = true;
       for (const auto& [itemRow, span] : raster.screeningRows) screened = screened && grid.longestFree[row + itemRow] >= span;
       if (!screened) continue;
-      // Columns 0 … lastColumn are candidates.
-      for (int i = 0; i < grid.words; ++i) {
-        const int low = i * 64;
-        allowed_[i] = low > lastColumn ? 0 : (lastColumn - low >= 63 ? ~Word(0) : (Word(2) << (lastColumn - low)) - 1);
+      std::copy(initial_.begin(), initial_.end(), allowed_.begin());
+      bool alive = true;
+      int killer = -1, slot = 0;
+      for (; slot < kHints && hints[slot] >= 0 && alive; ++slot) alive = narrow<Words>(grid, raster, hints[slot], row + hints[slot]);
+      if (!alive) {
+        killer = hints[slot - 1];
+        slot -= 1;
       }
-      // The row that ended the last candidate first: blockers are usually where they were one row up.
-      bool alive = hint < 0 || narrow(raster.row(hint), row + hint);
       for (std::size_t step = 0; step < raster.probeOrder.size() && alive; ++step) {
         const int itemRow = raster.probeOrder[step];
-        if (itemRow == hint) continue;
-        alive = narrow(raster.row(itemRow), row + itemRow);
-        if (!alive) hint = itemRow;
+        if (std::find(hints, hints + kHints, itemRow) != hints + kHints) continue;
+        alive = narrow<Words>(grid, raster, itemRow, row + itemRow);
+        if (!alive) {
+          killer = itemRow;
+          slot = kHints - 1;
+        }
       }
-      if (!alive) continue;
-      for (int i = 0; i < grid.words; ++i) {
+      if (!alive) {
+        // Move the killer to the front.
+        for (int i = slot; i > 0; --i) hints[i] = hints[i - 1];
+        hints[0] = killer;
+        continue;
+      }
+      for (int i = 0; i < words; ++i) {
         if (allowed_[i]) return {i * 64 + __builtin_ctzll(allowed_[i]), row};
       }
     }
     return {};
   }
 
- private:
-  // allowed &= columns where none of the spans meets an occupied cell of sheet row `sheetRow`; false when
-  // no column is left.
-  bool narrow(const SpanRange& spans, int sheetRow) {
-    const int words = grid_->words;
-    for (const auto& [first, last] : spans) {
-      const int length = last - first + 1;
-      int k = 0;
-      while ((2 << k) <= length) ++k;
-      const Word* dilated = grid_->level(sheetRow, k);
-      const int second = last - (1 << k) + 1;
+  // allowed &= columns where none of the spans of item row `itemRow` meets an occupied cell of sheet row
+  // `sheetRow`; false when no column is left. A window of the padded pyramid row (SheetGrid::stride) is read
+  // without tests: bits = row[source] >> bit, with the next word's low bits above (shifted in two steps, so a
+  // shift of 0 stays defined).
+  template <int Words>
+  bool narrow(const SheetGrid& grid, const Raster& raster, int itemRow, int sheetRow) {
+    const int words = Words > 0 ? Words : grid.words;
+    Word* allowed = allowed_.data();
+    for (int span = raster.rowStart[itemRow]; span < raster.rowStart[itemRow + 1]; ++span) {
+      const int first = raster.spans[span].first, k = raster.spanLevel[span];
+      const int second = raster.spans[span].second - (1 << k) + 1;
+      const Word* dilated = grid.level(sheetRow, k);
+      const Word* firstWords = dilated + (first >> 6);
+      const Word* secondWords = dilated + (second >> 6);
+      const int firstBit = first & 63, secondBit = second & 63;
       Word any = 0;
       for (int i = 0; i < words; ++i) {
-        allowed_[i] &= ~(wordAt(dilated, words, i, first) | wordAt(dilated, words, i, second));
-        any |= allowed_[i];
+        const Word atFirst = (firstWords[i] >> firstBit) | ((firstWords[i + 1] << 1) << (63 - firstBit));
+        const Word atSecond = (secondWords[i] >> secondBit) | ((secondWords[i + 1] << 1) << (63 - secondBit));
+        allowed[i] &= ~(atFirst | atSecond);
+        any |= allowed[i];
       }
       if (!any) return false;
     }
     return true;
   }
 
-  const SheetGrid* grid_ = nullptr;
+  std::vector<Word> initial_;
   std::vector<Word> allowed_;
 };
 
