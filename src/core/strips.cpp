@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -1662,7 +1663,12 @@ struct Inputs {
   Vec3 axis;                               // a point on the ring's axis (ring centre)
   double maxEdgeLength;                    // no paper triangle edge longer than this
   double splitAbove;                       // a band is split when its measured distance is above this
+  double* assemblyMs = nullptr;            // adds the time spent making pieces from the strips, when not null
 };
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
 
 // Builds strips and pieces for one set of levels and measures them.
 // `measureBand` (may be null: all) limits the distance measurement to the bands flagged, and without pieces
@@ -1814,6 +1820,14 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     attempt.ok = true;
     return attempt;
   }
+  const auto assemblyStart = std::chrono::steady_clock::now();
+  struct AddTime {
+    std::chrono::steady_clock::time_point start;
+    double* to;
+    ~AddTime() {
+      if (to) *to += millisecondsSince(start);
+    }
+  } addAssemblyTime{assemblyStart, in.assemblyMs};
   Mesh developable;
   developable.positions = positions;
   developable.triangles = triangles;
@@ -2534,6 +2548,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
                                        const std::vector<char>& featureEdgeIn, const StripParams& params) {
   if (inputSurface.triangles.empty()) return invalidInput("the surface has no triangles: nothing to make pieces from");
   if (!(params.tolerance > 0)) return badArgument("the tolerance must be positive (for example 2 mm)");
+  const auto stageStart = std::chrono::steady_clock::now();
+  StripsResult::Phases phases;
   std::vector<char> inputFeatures = featureEdgeIn;
   {
     EdgeTopology inputTopology = edgeTopology(inputSurface);
@@ -2605,7 +2621,14 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   auto refineAndBuild = [&](FieldSpec field, const std::vector<double>& sampleValues, double span,
                             double tolerance) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
-                  0.9 * tolerance};
+                  0.9 * tolerance, &phases.assembly};
+    if (phases.setup == 0) phases.setup = millisecondsSince(stageStart);
+    auto phaseStart = std::chrono::steady_clock::now();
+    // Adds the time since the last call (or the start) to `phase`.
+    auto lap = [&](double& phase) {
+      phase += millisecondsSince(phaseStart);
+      phaseStart = std::chrono::steady_clock::now();
+    };
     Attempt attempt;
     // Bands keep their measures while their two levels stay; only split bands are built and measured again.
     std::vector<double> knownError, knownSquares;
@@ -2710,6 +2733,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       knownSamples = nextSamples;
       measure = nextMeasure;
     }
+    lap(phases.refinement);
     // The last round measured every band of the levels kept (or carried its measures): the pieces are made
     // once without measuring again (the strips are the same: building is deterministic).
     Attempt measured = std::move(attempt);
@@ -2744,6 +2768,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       // Every strip is built, so each sample finds its nearest strip wherever it lies.
       Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true);
       if (!full.ok) return full.error;
+      lap(phases.check);
       // The bad bands' measures of the refinement may have stopped early (settleAt): they are replaced by
       // these, taken whole with every strip built.
       measuredHausdorff = measuredSquares = 0;
@@ -2772,6 +2797,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       changedBand = withNeighbours(changedBand);
       Attempt exact = buildOnce(inputs, field, params, true, &changedBand, &keepPart);
       if (!exact.ok) return exact.error;
+      lap(phases.build);
       double exactHausdorff = 0, exactSquares = 0;
       long exactCount = 0;
       for (int k = 0; k < bandCount; ++k) {
@@ -2790,6 +2816,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     std::vector<char> measureNone(field.levels.size() - 1, 0);
     attempt = buildOnce(inputs, field, params, true, &measureNone);
     if (!attempt.ok) return attempt.error;
+    lap(phases.build);
     attempt.result.hausdorff = measuredHausdorff;
     attempt.result.rms = measuredCount > 0 ? std::sqrt(measuredSquares / measuredCount) : 0;
     attempt.result.tolerance = tolerance;
@@ -2926,6 +2953,9 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     best.notes.push_back(std::to_string(best.keptWindows) + " short stretch(es) of strips where the surface curves too "
                          "tightly for a loft within the tolerance keep the model's own triangles (small, jagged pieces "
                          "there); a larger tolerance (--tolerance, Pieces panel) lofts more of them");
+  // The final builds' time includes the assembly, which is counted on its own.
+  phases.build = std::max(0.0, phases.build - phases.assembly);
+  best.phasesMs = phases;
   return best;
 }
 

@@ -113,6 +113,13 @@ struct StripsResult {
   int keptWindows = 0;               // stretches of lofted parts that missed the tolerance however short
                                      // they were cut, kept as the input's triangles
   std::vector<std::string> notes;    // what a person should know (budget not met, fallbacks, ...)
+  // Where the time went, wall milliseconds (for bench/pieces_profile; not written to any file): the
+  // subdivision, segmentation and fields; the refinement rounds; the check of the bands still above the
+  // tolerance with every strip built; the final strips (windows included) and their measure; the pieces
+  // unfolded, split to fit and merged. Summed over the fields tried.
+  struct Phases {
+    double setup = 0, refinement = 0, check = 0, build = 0, assembly = 0;
+  } phasesMs;
 };
 
 // Pieces for `surface` (see the top of this file). Fails with an actionable message when the surface has no
