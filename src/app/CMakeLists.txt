@@ -6,6 +6,8 @@ target_include_directories(skylantern_app PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(skylantern_app PRIVATE skycore sky_scene sky::imgui sky_bindings)
 target_compile_options(skylantern_app PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # Exceptions stay disabled (errors are values); memory grows for large models; only the browser is a target.
+# GL_TESTING only asks for preserveDrawingBuffer: the canvas keeps its pixels, so a frame draws just what
+# changed (src/app/panel_damage.h).
 target_link_options(skylantern_app PRIVATE -sENVIRONMENT=web -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2GB
-  -sEXIT_RUNTIME=0)
+  -sEXIT_RUNTIME=0 -sGL_TESTING=1)
 set_target_properties(skylantern_app PROPERTIES SUFFIX ".js" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -5,6 +5,7 @@
 #include <GLFW/glfw3.h>
 #include <emscripten.h>
 #include <emscripten/html5.h>
+#include <emscripten/html5_webgl.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
@@ -19,17 +20,20 @@
 
 #include "app/app_state.h"
 #include "app/page_host.h"
+#include "app/panel_damage.h"
 #include "app/panels.h"
 #include "wasm_bindings/page_api.h"
 
 // A frame's parts (see finishGpuWork), appended to window.skyFrameLog: the panels, the scene's uploads, the
 // print slice, the 3D view's picture (when it was drawn again; `scale` says at what scale, 0 when the kept
 // one was shown), its copy onto the canvas and the panels' pass.
-EM_JS(void, logFrame, (double totalMs, const double* parts, double pictureScale), {
+// `presented`: what went onto the canvas ("whole", "partial": the rectangles that changed, covering `share` of
+// it, "none").
+EM_JS(void, logFrame, (double totalMs, const double* parts, double pictureScale, int presented, double share), {
   (window.skyFrameLog = window.skyFrameLog || []).push({ at: performance.now(), ms: totalMs,
     panels: HEAPF64[parts >> 3], scene: HEAPF64[(parts >> 3) + 1], atlas: HEAPF64[(parts >> 3) + 2],
     picture: HEAPF64[(parts >> 3) + 3], copy: HEAPF64[(parts >> 3) + 4], draw: HEAPF64[(parts >> 3) + 5],
-    scale: pictureScale });
+    scale: pictureScale, presented: ['none', 'partial', 'whole'][presented], share: share });
 });
 
 // A step of main() when profiling (the GPU finishes it first), appended to window.skyStartLog.
@@ -264,6 +268,23 @@ void addLine(std::vector<float>& ends, const Eigen::Vector3f& a, const Eigen::Ve
                            colour.y(), colour.z()});
 }
 
+// The box around every surface the views draw of the design (the input, the cut and optimized surfaces,
+// the pieces and the lantern's paper and ring), for where the picture can change (contentRectOf).
+void noteSceneBox(AppState& state) {
+  const web::DesignScene& scene = state.design->scene;
+  Eigen::Vector3f low = state.design->boxMin, high = state.design->boxMax;
+  for (const web::SceneMesh* mesh : {&scene.input, &scene.cut, &scene.optimized, &scene.developable, &scene.paper})
+    for (int vertex = 0; vertex < mesh->vertexCount(); ++vertex) {
+      const Eigen::Vector3f point(mesh->positions[3 * vertex], mesh->positions[3 * vertex + 1], mesh->positions[3 * vertex + 2]);
+      low = low.cwiseMin(point);
+      high = high.cwiseMax(point);
+    }
+  // The bamboo ring is a tube around the opening: a little wider than the paper there.
+  const Eigen::Vector3f margin = Eigen::Vector3f::Constant(0.03f * (high - low).maxCoeff() + 0.01f);
+  state.sceneBoxMin = low - margin;
+  state.sceneBoxMax = high + margin;
+}
+
 // Uploads what the open panel shows when it changed: the input (Model), the input with the part below the
 // plane greyed and the plane as a grid (Cut), the optimized surface coloured by distance or the cut input
 // (Shape), the pieces each in its colour (Pieces) or the lantern in paper colour (later panels), with seams.
@@ -273,6 +294,8 @@ void updateScene(AppState& state) {
     state.lantern.upload(state.design->scene);
     state.lanternUploaded = true;
     state.designArrived = true;
+    state.holdPicture = state.sceneCache.hasPicture();
+    noteSceneBox(state);
   }
   if (showsAssembled(state)) return;
   const ShownDesign& design = *state.design;
@@ -372,7 +395,7 @@ void printOnly(AppState& state) {
   if (state.profileGpu) finishGpuWork();
   if (!state.lantern.printing()) lanternPrinted(state);
   const double parts[6] = {0, 0, emscripten_get_now() - started, 0, 0, 0};
-  if (state.profileGpu) logFrame(parts[2], parts, 0);
+  if (state.profileGpu) logFrame(parts[2], parts, 0, 0, 0);
 }
 
 // What the 3D view's picture depends on (scene_cache.h): the camera, the colours, what is shown and each
@@ -406,10 +429,58 @@ void drawSceneContent(AppState& state, bool assembled) {
   }
 }
 
+// Where the 3D view's content can lie on the canvas (CSS pixels): the corners of the box around every surface
+// of the design (with the Cut panel's plane grid around it), projected, a few pixels wider for the coarse
+// picture's smoothing. False when a corner is behind the eye (the whole canvas may change).
+bool contentRectOf(const AppState& state, CanvasRect& rect) {
+  if (!state.design) return false;
+  const Surface& surface = state.surface;
+  Eigen::Vector3f low = state.sceneBoxMin, high = state.sceneBoxMax;
+  if (state.activePanel == PanelId::Cut) {
+    const Eigen::Vector3f centre = 0.5f * (low + high);
+    const float reach = 0.65f * (high - low).head<2>().maxCoeff() + 0.05f + (high - low).norm();
+    low = low.cwiseMin(centre - Eigen::Vector3f::Constant(reach));
+    high = high.cwiseMax(centre + Eigen::Vector3f::Constant(reach));
+  }
+  const Eigen::Matrix4f viewProjection =
+      state.camera.projection(surface.cssWidth / surface.cssHeight) * state.camera.view();
+  rect = {FLT_MAX, FLT_MAX, -FLT_MAX, -FLT_MAX};
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector4f point((corner & 1) ? high.x() : low.x(), (corner & 2) ? high.y() : low.y(),
+                                (corner & 4) ? high.z() : low.z(), 1.0f);
+    const Eigen::Vector4f clip = viewProjection * point;
+    if (clip.w() <= 1e-6f) return false;
+    const float x = (0.5f + 0.5f * clip.x() / clip.w()) * surface.cssWidth;
+    const float y = (0.5f - 0.5f * clip.y() / clip.w()) * surface.cssHeight;
+    rect.left = std::min(rect.left, x - 4.0f);
+    rect.right = std::max(rect.right, x + 4.0f);
+    rect.top = std::min(rect.top, y - 4.0f);
+    rect.bottom = std::max(rect.bottom, y + 4.0f);
+  }
+  return true;
+}
+
+// A new picture of the scene: over the same background as the one shown, only where either picture's
+// content lies changes (state.pictureChange), else the whole canvas.
+void notePictureChange(AppState& state, const Eigen::Vector3f& background) {
+  const std::vector<double> colour = {background.x(), background.y(), background.z()};
+  CanvasRect content;
+  const bool located = contentRectOf(state, content);
+  state.pictureChangeKnown = located && !state.pictureBackground.empty() && state.pictureBackground == colour;
+  if (state.pictureChangeKnown) {
+    const CanvasRect& before = state.pictureContent;
+    state.pictureChange = {std::min(before.left, content.left), std::min(before.top, content.top),
+                           std::max(before.right, content.right), std::max(before.bottom, content.bottom)};
+  }
+  state.pictureContent = content;
+  if (located) state.pictureBackground = colour;
+  else state.pictureBackground.clear();
+}
+
 // Draws the 3D view into the scene cache when what it shows changed: coarse (half the resolution) while the
 // camera moves and in the frame that brings a new design, sharp otherwise (the frame after a coarse one
 // sharpens it). Returns the scale drawn at, 0 when the kept picture still holds. Before the cache is made,
-// straight onto the canvas.
+// 1 when the scene must go onto the canvas again (presentFrame draws it there), 0 when the canvas shows it.
 float drawScene(AppState& state, bool assembled, const Eigen::Vector3f& background) {
   constexpr float kCoarseScale = 0.5f;
   const Surface& surface = state.surface;
@@ -420,16 +491,21 @@ float drawScene(AppState& state, bool assembled, const Eigen::Vector3f& backgrou
   SceneCache& cache = state.sceneCache;
   const float colour[3] = {background.x(), background.y(), background.z()};
   if (!cache.created()) {
-    // Until the cache is made (makeSceneCache): straight onto the canvas, every frame.
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glDisable(GL_SCISSOR_TEST);
-    glViewport(0, 0, surface.framebufferWidth, surface.framebufferHeight);
-    glClearColor(colour[0], colour[1], colour[2], 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    drawSceneContent(state, assembled);
+    // Until the cache is made (makeSceneCache) the scene goes straight onto the canvas (presentFrame): all of
+    // it when it changed, else only under the panels that changed.
     state.designArrived = false;
+    if (state.canvasPreserved && key == state.straightKey) return 0.0f;
+    state.straightKey = key;
+    notePictureChange(state, background);
     ++state.frameCost.pictures;
     return 1.0f;
+  }
+  // The frame that uploads a new design keeps the picture on screen (the upload is its work); the next
+  // draws the new one.
+  if (state.holdPicture) {
+    state.holdPicture = false;
+    wakeOnce(state);
+    return 0.0f;
   }
   // A new design replaces the picture on screen coarse first; the first picture of all is drawn sharp (its
   // frame is the one that makes the programs anyway, and a sharpening frame would follow it).
@@ -443,9 +519,78 @@ float drawScene(AppState& state, bool assembled, const Eigen::Vector3f& backgrou
   cache.beginPicture(surface.framebufferWidth, surface.framebufferHeight, scale, colour, drawWidth, drawHeight);
   drawSceneContent(state, assembled);
   cache.endPicture(key);
+  notePictureChange(state, background);
   ++state.frameCost.pictures;
   if (cache.coarse()) wakeOnce(state);  // the frame that sharpens it
   return scale;
+}
+
+// The part of the canvas under `rect` (CSS pixels, y down) in framebuffer pixels (y up), a pixel wider on
+// each side for antialiased edges, and the clip rectangle for ImGui that gives its backend exactly that box
+// as its scissor (it truncates: a quarter pixel inside each edge it rounds towards).
+PixelBox pixelBoxOf(const CanvasRect& rect, const Surface& surface, CanvasRect& imguiClip) {
+  const float scale = surface.pixelRatio;
+  const int left = std::max(0, static_cast<int>(std::floor(rect.left * scale)) - 1);
+  const int top = std::max(0, static_cast<int>(std::floor(rect.top * scale)) - 1);
+  const int right = std::min(surface.framebufferWidth, static_cast<int>(std::ceil(rect.right * scale)) + 1);
+  const int bottom = std::min(surface.framebufferHeight, static_cast<int>(std::ceil(rect.bottom * scale)) + 1);
+  imguiClip = {(left + 0.25f) / scale, (top - 0.25f) / scale, (right + 0.25f) / scale, (bottom - 0.25f) / scale};
+  return {left, surface.framebufferHeight - bottom, std::max(0, right - left), std::max(0, bottom - top)};
+}
+
+// Puts this frame on the canvas: all of it when the picture changed (or the canvas does not keep its
+// pixels), else only the rectangles where the panels changed, each with the picture under it (copied from
+// the cache, or drawn straight within the box before the cache is made) and the panels clipped to it; and
+// nothing when nothing changed, so that the browser neither reads the canvas back nor composites it again.
+void presentFrame(AppState& state, bool assembled, const Eigen::Vector3f& background, bool pictureChanged, ImDrawData& data) {
+  const Surface& surface = state.surface;
+  const int width = surface.framebufferWidth, height = surface.framebufferHeight;
+  SceneCache& cache = state.sceneCache;
+  PanelDamage::Damage damage;
+  if (!state.canvasPreserved || (pictureChanged && !state.pictureChangeKnown)) damage.whole = true;
+  else if (pictureChanged) damage = state.panelDamage.compare(data, {state.pictureChange});
+  else damage = state.panelDamage.compare(data);
+  auto pictureUnder = [&](const PixelBox* box) {
+    if (cache.created()) {
+      cache.present(width, height, box);
+      return;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, width, height);
+    if (box) {
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(box->x, box->y, box->width, box->height);
+    } else {
+      glDisable(GL_SCISSOR_TEST);
+    }
+    glClearColor(background.x(), background.y(), background.z(), 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    drawSceneContent(state, assembled);
+    glDisable(GL_SCISSOR_TEST);
+  };
+  FrameCost& cost = state.frameCost;
+  state.lastPresented = damage.whole ? 2 : damage.rects.empty() ? 0 : 1;
+  state.lastPresentedShare = damage.whole ? 1.0 : 0.0;
+  if (damage.whole) {
+    pictureUnder(nullptr);
+    glViewport(0, 0, width, height);
+    ImGui_ImplOpenGL3_RenderDrawData(&data);
+    ++cost.whole;
+  } else if (damage.rects.empty()) {
+    ++cost.unchanged;
+  } else {
+    for (const CanvasRect& rect : damage.rects) {
+      state.lastPresentedShare += rect.area() / (surface.cssWidth * surface.cssHeight);
+      CanvasRect clip;
+      const PixelBox box = pixelBoxOf(rect, surface, clip);
+      if (box.width == 0 || box.height == 0) continue;
+      pictureUnder(&box);
+      glViewport(0, 0, width, height);
+      renderDrawDataIn(data, clip);
+    }
+    ++cost.partial;
+  }
+  state.panelDamage.shown(data);
 }
 
 // The scene cache, made in a frame that rests once the first design is on screen (see scene_cache.h), with
@@ -459,11 +604,33 @@ void makeSceneCache(AppState& state) {
     state.sceneCacheFailed = true;
     return;
   }
+  // The programs drawn into the cache's target (its format is not the canvas's) before its first picture,
+  // which clears what they drew.
+  state.sceneCache.bindForWarmUp();
+  state.renderer.warmUp();
+  state.lines.warmUp();
+  state.lantern.warmUp();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   const bool assembled = showsAssembled(state);
   const Eigen::Vector3f background = assembled && state.lit ? Eigen::Vector3f(state.style.backgroundColour * 0.35f)
                                                             : state.style.backgroundColour;
   drawScene(state, assembled, background);
   glFlush();
+}
+
+// ImGui's pipeline (its program over the font texture, blending, scissored) drawn once at a pixel of the
+// canvas before the first frame (which covers it), so that the software renderer compiles it while the page
+// decodes the design rather than in the frame that first shows the lantern. No window is made: a rectangle
+// on the foreground list, in a frame of its own.
+void warmUpImGui(int width, int height) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
+  io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  ImGui::GetForegroundDrawList()->AddRectFilled(ImVec2(0, 0), ImVec2(1, 1), IM_COL32(0, 0, 0, 1));
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
 void frame(void* userData) {
@@ -472,7 +639,13 @@ void frame(void* userData) {
   if (state.lastFrameMs > 0) state.lantern.paceSlices(now - state.lastFrameMs);
   state.lastFrameMs = now;
   glfwPollEvents();
-  if (matchCanvasToPage(state)) wake(state);
+  if (matchCanvasToPage(state)) {
+    wake(state);
+    // A resized canvas starts blank: everything is drawn again.
+    state.panelDamage.forget();
+    state.straightKey = SceneKey();
+    state.pictureBackground.clear();
+  }
   const bool pictureWanted = state.framesToDraw > 0 || emscripten_get_now() <= state.drawUntilMs;
   if (!pictureWanted) {
     // Nothing on screen changes while the lantern's print is made (it is shown in plain paper until the
@@ -510,7 +683,8 @@ void frame(void* userData) {
                                      {"longest part", cost.longestPart}, {"longest part ms", cost.longestPartMs},
                                      {"show design ms", cost.showDesignMs},
                                      {"longest show design ms", cost.longestShowDesignMs}, {"drawn", cost.drawn},
-                                     {"pictures", cost.pictures},
+                                     {"pictures", cost.pictures}, {"whole", cost.whole},
+                                     {"partial", cost.partial}, {"unchanged", cost.unchanged},
                                      {"print pace", state.lantern.pace()}}}};
   // Auto-sized windows settle over a few frames after a panel opens or closes: the app draws on until the
   // column stops moving, or what it shows (and where a click lands) would be a layout ImGui has left.
@@ -538,7 +712,6 @@ void frame(void* userData) {
   endPart(1);
   ImGui::Render();
 
-  const Surface& surface = state.surface;
   const bool assembled = showsAssembled(state);
   // A lit lantern is seen at night.
   const Eigen::Vector3f background = assembled && state.lit ? Eigen::Vector3f(state.style.backgroundColour * 0.35f)
@@ -561,16 +734,14 @@ void frame(void* userData) {
     web::notifyPage("lantern-printed");
   }
   endPart(2);
-  glViewport(0, 0, surface.framebufferWidth, surface.framebufferHeight);
-  if (state.sceneCache.created()) state.sceneCache.present(surface.framebufferWidth, surface.framebufferHeight);
+  presentFrame(state, assembled, background, pictureScale != 0.0f, *ImGui::GetDrawData());
   endPart(4);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   // A slider held or a number being typed goes on drawing (ImGui reads the held mouse every frame).
   if (ImGui::IsAnyItemActive() || ImGui::GetIO().WantTextInput) wake(state);
   endPart(5);
   FrameCost& frameCost = state.frameCost;
   frameCost.lastMs = emscripten_get_now() - frameStart;
-  if (state.profileGpu) logFrame(frameCost.lastMs, parts, pictureScale);
+  if (state.profileGpu) logFrame(frameCost.lastMs, parts, pictureScale, state.lastPresented, state.lastPresentedShare);
   ++frameCost.drawn;
   if (frameCost.lastMs > frameCost.longestMs) {
     static const char* names[] = {"panels", "scene", "atlas", "picture", "copy", "draw"};
@@ -626,6 +797,12 @@ int main() {
     return 1;
   }
   glfwMakeContextCurrent(state->window);
+  // The canvas keeps its pixels between frames (linked with -sGL_TESTING, which asks for
+  // preserveDrawingBuffer): a frame draws only what changed (presentFrame). Asked of the context, which may
+  // refuse; then every frame is drawn whole.
+  EmscriptenWebGLContextAttributes attributes;
+  emscripten_webgl_get_context_attributes(emscripten_webgl_get_current_context(), &attributes);
+  state->canvasPreserved = attributes.preserveDrawingBuffer;
   glfwSetWindowUserPointer(state->window, state);
   glfwSetMouseButtonCallback(state->window, wakeOnButton);
   glfwSetKeyCallback(state->window, wakeOnKey);
@@ -661,6 +838,15 @@ int main() {
     return 1;
   }
   step("lantern program");
+  // The rest of what the first frame draws (ImGui's pipeline, see warmUpImGui) and the copy of the kept
+  // picture, each once at a pixel of the canvas, which the first frame covers: compiled in the first frame's
+  // GPU work rather than in a later frame (the other views' programs are warmed up with the cache, in a
+  // resting frame: makeSceneCache).
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (!state->sceneCache.prepare(message)) emscripten_log(EM_LOG_WARN, "skylantern: %s", message.c_str());
+  warmUpImGui(width, height);
+  glFlush();
+  step("warm-up");
   sky::web::setPageHost(new AppPageHost(*state));
   emscripten_set_wheel_callback(kCanvas, state, EM_TRUE, onWheel);
   emscripten_set_touchstart_callback(kCanvas, state, EM_TRUE, onTouch);

@@ -11,6 +11,7 @@
 
 #include "app/design_view.h"
 #include "app/lantern_view.h"
+#include "app/panel_damage.h"
 #include "app/scene_cache.h"
 #include "app/viewer.h"
 #include "core/params.h"
@@ -91,6 +92,9 @@ struct FrameCost {
   double longestShowDesignMs = 0;
   int drawn = 0;
   int pictures = 0;  // frames that drew the 3D view again (the others showed the kept picture)
+  int whole = 0;     // frames that put the whole canvas on screen again
+  int partial = 0;   // frames that drew only the rectangles the panels changed (panel_damage.h)
+  int unchanged = 0; // frames in which nothing on screen changed: nothing drawn, nothing presented
 };
 
 struct AppState {
@@ -113,6 +117,20 @@ struct AppState {
   LanternRenderer lantern;       // the assembled lantern with its printed pattern (Flight, Pattern, Export)
   SceneCache sceneCache;         // the 3D view's picture, drawn again only when what it shows changed
   bool sceneCacheFailed = false; // the context refused it: the scene is drawn in every frame
+  bool canvasPreserved = false;  // the canvas keeps its pixels between frames (preserveDrawingBuffer)
+  PanelDamage panelDamage;       // the panels as the canvas shows them, to draw again only what changed
+  SceneKey straightKey;          // before the cache: the scene the canvas shows (drawn straight onto it)
+  // Where the 3D view's content lies on the canvas in the picture shown (CSS pixels), and the background
+  // around it: a new picture over the same background changes only the union of the two (drawScene).
+  CanvasRect pictureContent;
+  std::vector<double> pictureBackground;
+  // This frame's new picture changed only `pictureChange` (when `pictureChangeKnown`), else all of it.
+  bool pictureChangeKnown = false;
+  CanvasRect pictureChange;
+  int lastPresented = 0;         // the last drawn frame put nothing (0), parts (1) or all (2) on the canvas
+  double lastPresentedShare = 0; // and what share of it
+  bool holdPicture = false;      // a new design was uploaded this frame: its picture is drawn in the next
+  Eigen::Vector3f sceneBoxMin = Eigen::Vector3f::Zero(), sceneBoxMax = Eigen::Vector3f::Ones();  // noteSceneBox
   bool designArrived = false;    // this frame uploads a new design: its first picture is drawn coarse
   std::vector<double> lastCamera;  // the camera in the last drawn frame: a change means it moves
   bool lit = false;              // the assembled lantern glows, lit by its flame
@@ -137,8 +155,9 @@ struct AppState {
 };
 
 // The app draws only for a while after something happened (input, a job's news, a design, a resize):
-// otherwise the canvas keeps its last picture and the page's thread rests. Each drawn frame costs the page's
-// thread the whole picture (a software-rendered canvas is read back for every frame it presents), so resting
+// otherwise the canvas keeps its last picture and the page's thread rests. Each frame that changes the canvas
+// costs the page's thread a read-back of all of it (a software-rendered canvas is read back for every frame it
+// presents, however little was drawn), so resting
 // keeps frames short while the worker designs and leaves it the CPU. A few frames, and half a second however
 // slow they are, let ImGui settle hover and clicks.
 inline void wake(AppState& state) {

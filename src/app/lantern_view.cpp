@@ -141,6 +141,27 @@ void addRing(std::vector<float>& vertices, std::vector<std::uint32_t>& indices, 
       indices.insert(indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
 }
 
+// The lantern's vertex layout (kFloatsPerVertex floats: position, normal, sheet coordinate, material) over
+// a new buffer, with a new index buffer in the vertex array's state.
+void makeVertexArray(GLuint& vertexArray, GLuint& vertexBuffer, GLuint& indexBuffer) {
+  glGenVertexArrays(1, &vertexArray);
+  glGenBuffers(1, &vertexBuffer);
+  glGenBuffers(1, &indexBuffer);
+  glBindVertexArray(vertexArray);
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer);  // part of the vertex array's state
+  const GLsizei stride = kFloatsPerVertex * sizeof(float);
+  const int sizes[] = {3, 3, 2, 1};
+  int offset = 0;
+  for (GLuint attribute = 0; attribute < 4; ++attribute) {
+    glEnableVertexAttribArray(attribute);
+    glVertexAttribPointer(attribute, sizes[attribute], GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset * sizeof(float))));
+    offset += sizes[attribute];
+  }
+  glBindVertexArray(0);
+}
+
 }  // namespace
 
 LanternRenderer::~LanternRenderer() {
@@ -169,23 +190,7 @@ bool LanternRenderer::create(std::string& message) {
   GLint largest = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
   largestTexture_ = std::max(static_cast<int>(largest), 2048);  // WebGL 2 guarantees 2048
-  glGenVertexArrays(1, &vertexArray_);
-  glGenBuffers(1, &vertexBuffer_);
-  glGenBuffers(1, &indexBuffer_);
-  glBindVertexArray(vertexArray_);
-  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer_);  // part of the vertex array's state
-  const GLsizei stride = kFloatsPerVertex * sizeof(float);
-  const int sizes[] = {3, 3, 2, 1};
-  int offset = 0;
-  for (GLuint attribute = 0; attribute < 4; ++attribute) {
-    glEnableVertexAttribArray(attribute);
-    glVertexAttribPointer(attribute, sizes[attribute], GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset * sizeof(float))));
-    offset += sizes[attribute];
-  }
-  glBindVertexArray(0);
-  glGenTextures(1, &blankTexture_);
+  makeVertexArray(vertexArray_, vertexBuffer_, indexBuffer_);
   glGenFramebuffers(1, &framebuffer_);
   glGenFramebuffers(1, &mipFramebuffer_);
   warmUp();
@@ -193,44 +198,48 @@ bool LanternRenderer::create(std::string& message) {
 }
 
 // A software renderer (SwiftShader) compiles the code of each combination of program and state (down to the
-// sampler's filter and mip levels) when it is first drawn, which would otherwise fall in the frame that
-// first shows a lantern or its print. A triangle drawn now, with a blank texture that has the atlas's format,
-// filter and a mip chain (so the lantern is drawn the same way before and after its print), lets the GPU
-// process compile while the page fetches and decodes the design.
+// sampler's filter and mip levels, and the target's format) when it is first drawn, which would otherwise
+// fall in the frame that first shows a lantern or its print. A triangle drawn into the bound framebuffer at
+// one pixel, lit and unlit, with a blank texture that has the atlas's format, filter and a mip chain (so the
+// lantern is drawn the same way before and after its print), lets the GPU process compile while the page
+// fetches and decodes the design. Its own buffers, in the same layout: the lantern's stay as they are.
 void LanternRenderer::warmUp() {
   constexpr int blankSize = 16, blankLevels = 5;
-  const std::vector<std::uint8_t> white(4 * blankSize * blankSize, 255);
-  glBindTexture(GL_TEXTURE_2D, blankTexture_);
-  glTexStorage2D(GL_TEXTURE_2D, blankLevels, GL_RGBA8, blankSize, blankSize);
-  for (int level = 0; level < blankLevels; ++level)
-    glTexSubImage2D(GL_TEXTURE_2D, level, 0, 0, blankSize >> level, blankSize >> level, GL_RGBA, GL_UNSIGNED_BYTE,
-                    white.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (!blankTexture_) {
+    glGenTextures(1, &blankTexture_);
+    const std::vector<std::uint8_t> white(4 * blankSize * blankSize, 255);
+    glBindTexture(GL_TEXTURE_2D, blankTexture_);
+    glTexStorage2D(GL_TEXTURE_2D, blankLevels, GL_RGBA8, blankSize, blankSize);
+    for (int level = 0; level < blankLevels; ++level)
+      glTexSubImage2D(GL_TEXTURE_2D, level, 0, 0, blankSize >> level, blankSize >> level, GL_RGBA, GL_UNSIGNED_BYTE,
+                      white.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
   std::vector<float> vertices;
   const Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
   for (const Eigen::Vector3f& corner : {Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(3, -1, 0), Eigen::Vector3f(-1, 3, 0)})
     addVertex(vertices, corner, normal, 0.5f, 0.5f, 0.0f);
   const std::uint32_t indices[] = {0, 1, 2};
-  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  GLuint vertexArray = 0, vertexBuffer = 0, indexBuffer = 0;
+  makeVertexArray(vertexArray, vertexBuffer, indexBuffer);
+  glBindVertexArray(vertexArray);
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
-  glBindVertexArray(vertexArray_);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof indices, indices, GL_STATIC_DRAW);
   glBindVertexArray(0);
-  indexCount_ = 3;
-  paperIndexCount_ = 3;
   OrbitCamera camera;
   camera.target = Eigen::Vector3f::Zero();
   camera.distance = 2.0f;
   camera.pitch = 1.5f;
   glViewport(0, 0, 1, 1);
-  draw(camera, 1, 1, ViewStyle{}, false);
-  draw(camera, 1, 1, ViewStyle{}, true);
-  indexCount_ = 0;
-  paperIndexCount_ = 0;
-  glBindTexture(GL_TEXTURE_2D, 0);
+  for (const bool lit : {false, true}) drawArrays(vertexArray, 3, camera, 1, 1, ViewStyle{}, lit, blankTexture_);
+  glDeleteVertexArrays(1, &vertexArray);
+  glDeleteBuffers(1, &vertexBuffer);
+  glDeleteBuffers(1, &indexBuffer);
 }
 
 // The atlas's storage with its mip chain down to kSmallestMip, at least as large as every atlas so far
@@ -459,7 +468,14 @@ bool LanternRenderer::printNextSlice(const web::DesignScene& scene) {
     return true;
   }
   ++slicesDrawn_;
-  if (tilesPrinted_ == 0) allocateAtlas();
+  // New storage is a slice of its own: the GPU process clears the whole chain while this thread goes on (the
+  // fence lets the next slice wait for it without blocking), rather than while the first tiles' draw, whose
+  // state queries wait for the GPU process, holds the page's thread (~0.1 s, traced).
+  if (nextSliceMakesStorage()) {
+    allocateAtlas();
+    fenceSlice();
+    return true;
+  }
   if (tilesPrinted_ < static_cast<int>(tiles_.size())) {
     printTiles(scene);
     if (tilesPrinted_ == static_cast<int>(tiles_.size())) {
@@ -577,7 +593,14 @@ void LanternRenderer::reduceMipBand() {
 
 void LanternRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight,
                            const ViewStyle& style, bool lit) const {
-  if (!program_ || indexCount_ == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
+  if (indexCount_ == 0) return;
+  drawArrays(vertexArray_, indexCount_, camera, framebufferWidth, framebufferHeight, style, lit,
+             printed_ ? texture_ : blankTexture_);
+}
+
+void LanternRenderer::drawArrays(GLuint vertexArray, int indexCount, const OrbitCamera& camera, int framebufferWidth,
+                                 int framebufferHeight, const ViewStyle& style, bool lit, GLuint pattern) const {
+  if (!program_ || indexCount == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
   const float aspect = static_cast<float>(framebufferWidth) / static_cast<float>(framebufferHeight);
   const Eigen::Matrix4f viewProjection = camera.projection(aspect) * camera.view();
   const Eigen::Vector3f eye = camera.eye();
@@ -591,15 +614,15 @@ void LanternRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int 
   glUniform3f(flameLocation_, flame_.x(), flame_.y(), flame_.z());
   glUniform1f(litLocation_, lit ? 1.0f : 0.0f);
   glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, printed_ ? texture_ : blankTexture_);
+  glBindTexture(GL_TEXTURE_2D, pattern);
   glUniform1i(patternLocation_, 0);
-  glBindVertexArray(vertexArray_);
+  glBindVertexArray(vertexArray);
   // One pass over both sides. Drawing the faces towards the eye first and the others after (two passes,
   // each culling one side) saved shading when every frame drew the lantern; now the picture is kept
   // (scene_cache.h) and drawn mostly at half the resolution while it changes, where the second pass over the
   // vertices cost more than it saved (spot's coarse picture, profiled on SwiftShader: 57-63 ms in two
   // passes, 30-33 ms in one; its sharp picture 65-68 against 59-93 ms).
-  glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
+  glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_2D, 0);
   glDisable(GL_DEPTH_TEST);

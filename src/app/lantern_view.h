@@ -64,9 +64,13 @@ class LanternRenderer {
   // lit: the flame burns (the paper glows from inside); otherwise the lantern is lit like the other views.
   void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight, const ViewStyle& style,
             bool lit) const;
+  // Draws a triangle lit and unlit at one pixel of the framebuffer bound (and leaves the lantern's buffers
+  // alone), so that the GPU process compiles the program's code for that target now (see lantern_view.cpp).
+  void warmUp();
 
  private:
-  void warmUp();
+  void drawArrays(GLuint vertexArray, int indexCount, const OrbitCamera& camera, int framebufferWidth,
+                  int framebufferHeight, const ViewStyle& style, bool lit, GLuint pattern) const;
   void allocateAtlas();
   void printTiles(const web::DesignScene& scene);
   void reduceMipBand();

@@ -39,7 +39,8 @@ SceneCache::~SceneCache() {
   if (depth_) glDeleteRenderbuffers(1, &depth_);
 }
 
-bool SceneCache::create(int width, int height, std::string& message) {
+bool SceneCache::prepare(std::string& message) {
+  if (copyProgram_) return true;
   copyProgram_ = linkProgram(kCopyVertexShader, kCopyFragmentShader, "the 3D view's copy program", message);
   if (!copyProgram_) return false;
   extentLocation_ = glGetUniformLocation(copyProgram_, "extent");
@@ -47,6 +48,38 @@ bool SceneCache::create(int width, int height, std::string& message) {
   glUniform1i(glGetUniformLocation(copyProgram_, "picture"), 0);
   glUseProgram(0);
   glGenVertexArrays(1, &copyVertexArray_);  // no attributes: the corners come from gl_VertexID
+  // A texture like the picture's (RGBA8, one level), copied sharp and coarse.
+  GLuint texture = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 1, 1);
+  glViewport(0, 0, 1, 1);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glUseProgram(copyProgram_);
+  glUniform2f(extentLocation_, 1.0f, 1.0f);
+  glBindVertexArray(copyVertexArray_);
+  for (const GLint filter : {GL_NEAREST, GL_LINEAR}) {
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glDeleteTextures(1, &texture);
+  return true;
+}
+
+void SceneCache::bindForWarmUp() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glViewport(0, 0, 1, 1);
+  glDisable(GL_SCISSOR_TEST);
+}
+
+bool SceneCache::create(int width, int height, std::string& message) {
+  if (!prepare(message)) return false;
   glGenFramebuffers(1, &framebuffer_);
   allocate(std::max(width, 1), std::max(height, 1));
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
@@ -116,10 +149,15 @@ void SceneCache::endPicture(const SceneKey& key) {
 
 // A textured triangle rather than glBlitFramebuffer: in headless Chromium on SwiftShader a blit from this
 // framebuffer onto the canvas's (which has no alpha) left the 3D view black in the views after the first.
-void SceneCache::present(int width, int height) const {
+void SceneCache::present(int width, int height, const PixelBox* box) const {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, width, height);
-  glDisable(GL_SCISSOR_TEST);
+  if (box) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(box->x, box->y, box->width, box->height);
+  } else {
+    glDisable(GL_SCISSOR_TEST);
+  }
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
@@ -137,6 +175,7 @@ void SceneCache::present(int width, int height) const {
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_2D, 0);
   glUseProgram(0);
+  glDisable(GL_SCISSOR_TEST);
 }
 
 }  // namespace sky::app

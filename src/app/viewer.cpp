@@ -134,6 +134,16 @@ Eigen::Matrix4f lookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target
   return view;
 }
 
+// Looking straight down at the origin from above: the pixel at the centre of a 1 x 1 viewport sees the
+// warm-up triangle (or line) around the origin.
+OrbitCamera warmUpCamera() {
+  OrbitCamera camera;
+  camera.target = Eigen::Vector3f::Zero();
+  camera.distance = 2.0f;
+  camera.pitch = 1.5f;
+  return camera;
+}
+
 }  // namespace
 
 Eigen::Vector3f OrbitCamera::eye() const {
@@ -242,7 +252,12 @@ void MeshRenderer::upload(const Mesh& mesh, const Eigen::Vector3f& colour) {
 
 void MeshRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight,
                         const ViewStyle& style) const {
-  if (!program_ || vertexCount_ == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
+  drawArrays(vertexArray_, vertexCount_, camera, framebufferWidth, framebufferHeight, style);
+}
+
+void MeshRenderer::drawArrays(GLuint vertexArray, int vertexCount, const OrbitCamera& camera, int framebufferWidth,
+                              int framebufferHeight, const ViewStyle& style) const {
+  if (!program_ || vertexCount == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
   const float aspect = static_cast<float>(framebufferWidth) / static_cast<float>(framebufferHeight);
   const Eigen::Matrix4f viewProjection = camera.projection(aspect) * camera.view();
   const Eigen::Vector3f eye = camera.eye();
@@ -253,10 +268,23 @@ void MeshRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int fra
   glUniformMatrix4fv(viewProjectionLocation_, 1, GL_FALSE, viewProjection.data());  // Eigen is column-major
   glUniform3f(eyeLocation_, eye.x(), eye.y(), eye.z());
   glUniform1f(edgesLocation_, style.showEdges ? 1.0f : 0.0f);
-  glBindVertexArray(vertexArray_);
-  glDrawArrays(GL_TRIANGLES, 0, vertexCount_);
+  glBindVertexArray(vertexArray);
+  glDrawArrays(GL_TRIANGLES, 0, vertexCount);
   glBindVertexArray(0);
   glDisable(GL_DEPTH_TEST);
+}
+
+void MeshRenderer::warmUp() const {
+  GLuint vertexArray = 0, vertexBuffer = 0;
+  interleavedVertexArray(vertexArray, vertexBuffer, 4);
+  const float vertices[] = {-1, -1, 0, 0, 0, 1, 1, 0, 0, 1, 1, 1, 3, -1, 0, 0, 0, 1, 0, 1, 0, 1, 1, 1,
+                            -1, 3, 0, 0, 0, 1, 0, 0, 1, 1, 1, 1};
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer);
+  glBufferData(GL_ARRAY_BUFFER, sizeof vertices, vertices, GL_STATIC_DRAW);
+  glViewport(0, 0, 1, 1);
+  drawArrays(vertexArray, 3, warmUpCamera(), 1, 1, ViewStyle{});
+  glDeleteVertexArrays(1, &vertexArray);
+  glDeleteBuffers(1, &vertexBuffer);
 }
 
 const char* kLineVertexShader = R"(#version 300 es
@@ -300,17 +328,34 @@ void LineRenderer::upload(const std::vector<float>& ends) {
 }
 
 void LineRenderer::draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight) const {
-  if (!program_ || vertexCount_ == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
+  drawArrays(vertexArray_, vertexCount_, camera, framebufferWidth, framebufferHeight);
+}
+
+void LineRenderer::drawArrays(GLuint vertexArray, int vertexCount, const OrbitCamera& camera, int framebufferWidth,
+                              int framebufferHeight) const {
+  if (!program_ || vertexCount == 0 || framebufferWidth <= 0 || framebufferHeight <= 0) return;
   const float aspect = static_cast<float>(framebufferWidth) / static_cast<float>(framebufferHeight);
   const Eigen::Matrix4f viewProjection = camera.projection(aspect) * camera.view();
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glUseProgram(program_);
   glUniformMatrix4fv(viewProjectionLocation_, 1, GL_FALSE, viewProjection.data());
-  glBindVertexArray(vertexArray_);
-  glDrawArrays(GL_LINES, 0, vertexCount_);
+  glBindVertexArray(vertexArray);
+  glDrawArrays(GL_LINES, 0, vertexCount);
   glBindVertexArray(0);
   glDisable(GL_DEPTH_TEST);
+}
+
+void LineRenderer::warmUp() const {
+  GLuint vertexArray = 0, vertexBuffer = 0;
+  interleavedVertexArray(vertexArray, vertexBuffer, 2);
+  const float ends[] = {-1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1};
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer);
+  glBufferData(GL_ARRAY_BUFFER, sizeof ends, ends, GL_STATIC_DRAW);
+  glViewport(0, 0, 1, 1);
+  drawArrays(vertexArray, 2, warmUpCamera(), 1, 1);
+  glDeleteVertexArrays(1, &vertexArray);
+  glDeleteBuffers(1, &vertexBuffer);
 }
 
 }  // namespace sky::app

@@ -63,11 +63,16 @@ class MeshRenderer {
   void upload(const std::vector<float>& positions, const std::vector<std::int32_t>& triangles, const CornerColour& colour);
   void upload(const Mesh& mesh, const Eigen::Vector3f& colour);
   void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight, const ViewStyle& style) const;
+  // Draws a triangle at one pixel of the framebuffer bound, from buffers of its own (the mesh uploaded stays),
+  // so that a software renderer compiles the program's code for that target now rather than in a later frame.
+  void warmUp() const;
   int triangleCount() const { return vertexCount_ / 3; }
   // Counts the uploads: a picture of the scene kept from before one is stale (scene_cache.h).
   int version() const { return version_; }
 
  private:
+  void drawArrays(GLuint vertexArray, int vertexCount, const OrbitCamera& camera, int framebufferWidth,
+                  int framebufferHeight, const ViewStyle& style) const;
   GLuint program_ = 0;
   GLuint vertexArray_ = 0;
   GLuint vertexBuffer_ = 0;
@@ -89,10 +94,14 @@ class LineRenderer {
   // Six floats per end: x y z r g b; two ends per segment.
   void upload(const std::vector<float>& ends);
   void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight) const;
+  // A line at one pixel of the framebuffer bound (see MeshRenderer::warmUp).
+  void warmUp() const;
   int segmentCount() const { return vertexCount_ / 2; }
   int version() const { return version_; }  // counts the uploads
 
  private:
+  void drawArrays(GLuint vertexArray, int vertexCount, const OrbitCamera& camera, int framebufferWidth,
+                  int framebufferHeight) const;
   GLuint program_ = 0;
   GLuint vertexArray_ = 0;
   GLuint vertexBuffer_ = 0;

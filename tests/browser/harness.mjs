@@ -24,6 +24,26 @@ export const chromiumFlags = ['--no-sandbox', '--use-angle=swiftshader', '--enab
   '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update',
   '--disable-sync'];
 
+// Features of the browser's own UI turned off: Chromium 156's omnibox popup is a WebUI page that a new window
+// loads at once in a renderer of its own (a whole core for the first 5-6 s, traced), which on two cores took
+// the processor from the page starting beside it; a visitor's browser made it long before they opened the page.
+export const disabledFeatures = ['PreloadTopChromeWebUI', 'WebUIOmniboxPopup', 'WebUIOmniboxFullPopup',
+  'WebUIOmniboxAimPopup'];
+
+// Chromium reads only the last --disable-features, and Playwright passes its own list: ours joins that list,
+// read from the command line of a first launch (Playwright does not publish its defaults).
+async function launchChromium() {
+  const options = { executablePath: '/usr/bin/chromium', headless: true, args: chromiumFlags };
+  const probe = await chromium.launchServer(options);
+  const spawned = probe.process().spawnargs;
+  await probe.close();
+  const defaults = spawned.filter((arg) => arg.startsWith('--disable-features='));
+  const features = new Set(defaults.flatMap((arg) => arg.slice('--disable-features='.length).split(',')));
+  for (const feature of disabledFeatures) features.add(feature);
+  return chromium.launch({ ...options, ignoreDefaultArgs: defaults,
+    args: [...chromiumFlags, '--disable-features=' + [...features].filter(Boolean).join(',')] });
+}
+
 function freePort() {
   return new Promise((resolve, reject) => {
     const server = net.createServer();
@@ -63,7 +83,7 @@ export async function startApp() {
     stdio: ['ignore', 'ignore', 'inherit'],
   });
   await waitForServer(baseUrl, server);
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: chromiumFlags });
+  const browser = await launchChromium();
   return {
     baseUrl,
     browser,

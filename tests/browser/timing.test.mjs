@@ -146,6 +146,10 @@ describe('the page\'s figures', () => {
           medianCopyMs: median(kept.map((frame) => frame.copy)), medianPanelsPassMs: median(kept.map((frame) => frame.draw)),
           longestPictureMs: round(Math.max(0, ...redrawn.map((frame) => frame.picture))),
           longestPrintSliceMs: round(Math.max(0, ...list.map((frame) => frame.atlas))),
+          // What went onto the canvas: all of it, the parts that changed (panel_damage.h), or nothing.
+          presentedWhole: drawn.filter((frame) => frame.presented === 'whole').length,
+          presentedPartial: drawn.filter((frame) => frame.presented === 'partial').length,
+          presentedNone: drawn.filter((frame) => frame.presented === 'none').length,
           longest: list.reduce((best, frame) => (frame.ms > (best?.ms ?? -1) ? frame : best), null),
         };
       };
