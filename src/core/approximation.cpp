@@ -82,14 +82,19 @@ int TriangleTree::build(int first, int count) {
   return index;
 }
 
-double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint) const {
+double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint, double enough) const {
   double best = std::numeric_limits<double>::infinity();
   int bestTriangle = -1;
   if (nodes_.empty()) return best;
+  const double enoughSquared = enough > 0 ? enough * enough : -1;
   if (hint >= 0 && hint < static_cast<int>(triangles_.size())) {
     const Triangle& tri = triangles_[hint];
     best = (closestPointOnTriangle(point, positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]) - point).squaredNorm();
     bestTriangle = hint;
+    if (best <= enoughSquared) {
+      if (nearestTriangle) *nearestTriangle = bestTriangle;
+      return std::sqrt(best);
+    }
   }
   // Each entry carries its box's distance, computed once when its parent was opened.
   struct Entry {
@@ -112,6 +117,10 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint)
         if (d < best) {
           best = d;
           bestTriangle = order_[i];
+          if (best <= enoughSquared) {
+            top = 0;  // near enough: stop here
+            break;
+          }
         }
       }
       continue;

@@ -20,7 +20,9 @@ class TriangleTree {
   // triangle — e.g. the answer for the previous of a run of nearby points: its distance bounds the search
   // from the start, so most of the tree is pruned at once. The answer does not depend on the hint (up to
   // which of several equally near triangles is named).
-  double distance(const Vec3& point, int* nearestTriangle = nullptr, int hint = -1) const;
+  // `enough` (> 0 to use it): the search stops at the first triangle found within that distance and returns
+  // that triangle's distance — not the nearest then, but as good for asking whether the nearest is within it.
+  double distance(const Vec3& point, int* nearestTriangle = nullptr, int hint = -1, double enough = 0) const;
   bool empty() const { return nodes_.empty(); }
 
  private:

@@ -580,9 +580,11 @@ struct TriangleAdjacency {
   }
 };
 
-// The largest distance between a part's own triangles and its loft, both ways (`own` samples: vertices,
+// Whether a part's loft lies within `limit` of its own triangles, both ways (`own` samples: vertices,
 // centroids and edge quarter points; `loft` samples: centroids and edge eighth points; each vertex and each
-// edge sampled once, not once per triangle using it), stopping as soon as it passes `limit`. Both sets index
+// edge sampled once, not once per triangle using it): returns the largest distance sampled when that is above
+// `limit` (stopping at the first such sample), else a value at most `limit` (each sample's search stops at the
+// first triangle within `limit`, which answers the question without finding the nearest). Both sets index
 // `positions`; they are copied into a compact local frame first.
 double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Triangle>& own,
                         const std::vector<Triangle>& loft, double limit) {
@@ -615,16 +617,16 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
     edgeDone.reserve(2 * triangles.size());
     for (const Triangle& t : triangles) {
       const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
-      worst = std::max(worst, other.distance((a + b + c) / 3, &hint, hint));
+      worst = std::max(worst, other.distance((a + b + c) / 3, &hint, hint, limit));
       for (int k = 0; k < 3; ++k) {
         if (vertices && !vertexDone[t[k]]) {
           vertexDone[t[k]] = 1;
-          worst = std::max(worst, other.distance(compact[t[k]], &hint, hint));
+          worst = std::max(worst, other.distance(compact[t[k]], &hint, hint, limit));
         }
         if (!edgeDone.insert(edgeKey(t[k], t[(k + 1) % 3])).second) continue;
         const Vec3& from = compact[t[k]];
         const Vec3& to = compact[t[(k + 1) % 3]];
-        for (double f : steps) worst = std::max(worst, other.distance(from + f * (to - from), &hint, hint));
+        for (double f : steps) worst = std::max(worst, other.distance(from + f * (to - from), &hint, hint, limit));
       }
       if (worst > limit) return;
     }

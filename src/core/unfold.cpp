@@ -195,6 +195,65 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
   return loops;
 }
 
+namespace {
+
+// The occupied cells of a uniform grid, each holding the segments entered into it (latest first), in flat
+// arrays: an open-addressed table from cell key to the cell's latest entry, and per entry its segment and
+// the entry before it in the same cell. No allocation per cell, unlike a map of lists.
+class CellLists {
+ public:
+  explicit CellLists(size_t expected) {
+    size_t capacity = 16;
+    while (capacity < 2 * expected) capacity *= 2;
+    rehash(capacity);
+    segment_.reserve(expected);
+    next_.reserve(expected);
+  }
+  // The latest entry of the cell (−1 when empty); entries chain through next().
+  int first(long long key) const { return head_[find(key)]; }
+  int next(int entry) const { return next_[entry]; }
+  int segment(int entry) const { return segment_[entry]; }
+  void add(long long key, int segment) {
+    size_t slot = find(key);
+    if (head_[slot] < 0) {
+      if (2 * (used_ + 1) > keys_.size()) {
+        rehash(2 * keys_.size());
+        slot = find(key);
+      }
+      keys_[slot] = key;
+      ++used_;
+    }
+    segment_.push_back(segment);
+    next_.push_back(head_[slot]);
+    head_[slot] = static_cast<int>(segment_.size()) - 1;
+  }
+
+ private:
+  size_t find(long long key) const {
+    size_t slot = static_cast<size_t>((static_cast<unsigned long long>(key) * 0x9E3779B97F4A7C15ull) >> 17) & (keys_.size() - 1);
+    while (head_[slot] >= 0 && keys_[slot] != key) slot = (slot + 1) & (keys_.size() - 1);
+    return slot;
+  }
+  void rehash(size_t capacity) {
+    std::vector<long long> keys = std::move(keys_);
+    std::vector<int> heads = std::move(head_);
+    keys_.assign(capacity, 0);
+    head_.assign(capacity, -1);
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (heads[i] >= 0) {
+        const size_t slot = find(keys[i]);
+        keys_[slot] = keys[i];
+        head_[slot] = heads[i];
+      }
+  }
+  std::vector<long long> keys_;
+  std::vector<int> head_;
+  std::vector<int> segment_, next_;
+  size_t used_ = 0;
+};
+
+}  // namespace
+
 bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments,
                    double minimumDepth) {
   if (segments.size() < 2) return false;
@@ -209,7 +268,7 @@ bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array
   double cell = std::max(totalLength / segments.size(), scale / 2048);
   int columns = std::max(1, std::min(4096, static_cast<int>(std::ceil(box.sizes().x() / cell)) + 1));
   int rows = std::max(1, std::min(4096, static_cast<int>(std::ceil(box.sizes().y() / cell)) + 1));
-  std::unordered_map<long long, std::vector<int>> grid;
+  CellLists grid(2 * segments.size());
   auto cellOf = [&](const Vec2& p, int& cx, int& cy) {
     cx = std::min(columns - 1, std::max(0, static_cast<int>((p.x() - box.min().x()) / cell)));
     cy = std::min(rows - 1, std::max(0, static_cast<int>((p.y() - box.min().y()) / cell)));
@@ -241,10 +300,10 @@ bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array
     if (y0 > y1) std::swap(y0, y1);
     for (int x = x0; x <= x1; ++x)
       for (int y = y0; y <= y1; ++y) {
-        auto& list = grid[static_cast<long long>(x) * rows + y];
-        for (int j : list)
-          if (crosses(i, j)) return true;
-        list.push_back(i);
+        const long long key = static_cast<long long>(x) * rows + y;
+        for (int entry = grid.first(key); entry >= 0; entry = grid.next(entry))
+          if (crosses(i, grid.segment(entry))) return true;
+        grid.add(key, i);
       }
   }
   return false;
