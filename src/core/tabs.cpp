@@ -516,7 +516,9 @@ bool fitTab(const Run& run, const TabParams& params, double width, const PieceGe
     }
     return overlap;
   };
-  const ClipperLib::Paths wedge = run.seam >= 0 && params.wedgeKerf > 0 ? wedgeOf(run, piece, width) : ClipperLib::Paths{};
+  // The wedge is needed only once no whole tab fits at full width (most runs take one before).
+  const bool mayHaveWedge = run.seam >= 0 && params.wedgeKerf > 0;
+  ClipperLib::Paths wedge;
   std::vector<Polygon2> natural;  // the first shape at each width, to clip when nothing fits whole
   for (double widthFactor : widthFactors) {
     const double tabWidth = width * widthFactor;
@@ -536,6 +538,7 @@ bool fitTab(const Run& run, const TabParams& params, double width, const PieceGe
       out.narrowed = widthFactor < 1.0;
       return true;
     }
+    if (widthFactor == 1.0 && mayHaveWedge) wedge = wedgeOf(run, piece, width);
     if (widthFactor == 1.0 && !wedge.empty() && !natural.empty()) {
       // A slit: the wedge's own paper, attached along the fold, is the tab. Any flap that covers its fold is
       // worth keeping: the alternative is a loose strip.
