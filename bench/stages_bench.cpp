@@ -7,15 +7,20 @@
 //   cut, ring, fairing and the later stages run again: what a user dragging the cut slider waits for.
 // - resheet/MESH, repage/MESH: the model designed once, then each iteration changes the material sheet (500 × 750
 //   ↔ 600 × 800 mm) or the printer's page (A4 ↔ letter): only the pattern stages run again.
+// - layout/MESH: the model designed once, then the layout stage alone (layoutSheets on the design's pieces and
+//   sheet), CPU time; the counters (CPU ms, made again outside the timed part) split it into its tabs (glueTabs)
+//   and the rest (layoutSheets from those tabs: packing, labels, folds, cut lines).
 // Meshes come from ../shared/testdata (each benchmark is skipped with a message when it is absent).
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <vector>
 
 #include "core/cut.h"
+#include "core/layout.h"
 #include "core/pipeline.h"
 
 namespace {
@@ -118,6 +123,57 @@ void editPage(sky::DesignParams& params, int which, const sky::Design*) {
   params.page = *sky::paperSizeFromName(which == 0 ? "letter" : "a4");
 }
 
+// The layout stage alone, on the pieces and sheet of one design (its LayoutParams rebuilt as the pipeline makes
+// them from the default parameters).
+void layoutBenchmark(benchmark::State& state, const std::string& mesh) {
+  auto bytes = readTestMesh(mesh);
+  if (bytes.empty()) {
+    state.SkipWithError("../shared/testdata is absent");
+    return;
+  }
+  sky::Pipeline pipeline;
+  pipeline.setModel(mesh, bytes);
+  sky::DesignParams params;
+  auto design = pipeline.run(params);
+  if (!design) {
+    state.SkipWithError(design.error().message.c_str());
+    return;
+  }
+  const sky::PieceSet& pieces = (*design)->pieces.pieces;
+  const sky::Pattern& made = (*design)->pattern;
+  sky::LayoutParams layoutParams;
+  layoutParams.sheetWidth = made.sheetWidth;
+  layoutParams.sheetHeight = made.sheetHeight;
+  layoutParams.sheetMargin = made.sheetMargin;
+  layoutParams.printMode = params.printMode;
+  layoutParams.pageWidth = params.page.widthMm / 1000;
+  layoutParams.pageHeight = params.page.heightMm / 1000;
+  layoutParams.tabWidth = params.tabMm / 1000;
+  layoutParams.modelName = mesh;
+  double tabsMs = 0, restMs = 0;
+  for (auto _ : state) {
+    auto pattern = sky::layoutSheets(pieces, layoutParams);
+    if (!pattern) {
+      state.SkipWithError(pattern.error().message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(pattern->sheetCount);
+    state.PauseTiming();
+    // CPU time, like the benchmark's own (the machine is shared).
+    const std::clock_t start = std::clock();
+    auto tabs = sky::glueTabs(pieces, sky::tabParamsOf(layoutParams));
+    const std::clock_t made = std::clock();
+    auto again = sky::layoutSheets(pieces, *tabs, layoutParams);
+    const std::clock_t end = std::clock();
+    benchmark::DoNotOptimize(again->sheetCount);
+    tabsMs += 1000.0 * double(made - start) / CLOCKS_PER_SEC;
+    restMs += 1000.0 * double(end - made) / CLOCKS_PER_SEC;
+    state.ResumeTiming();
+  }
+  state.counters["tabs_ms"] = tabsMs / static_cast<double>(state.iterations());
+  state.counters["rest_ms"] = restMs / static_cast<double>(state.iterations());
+}
+
 void registerAll() {
   for (const char* mesh : {"penguin.obj", "spot.obj", "koala.obj"}) {
     benchmark::RegisterBenchmark((std::string("design/") + mesh).c_str(),
@@ -140,6 +196,11 @@ void registerAll() {
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond)
         ->Iterations(4);
+    benchmark::RegisterBenchmark((std::string("layout/") + mesh).c_str(),
+                                 [=](benchmark::State& state) { layoutBenchmark(state, mesh); })
+        ->MeasureProcessCPUTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
   }
 }
 
