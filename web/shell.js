@@ -573,6 +573,53 @@
   }
 
   // ---- the app module ----
+  // The blend state, answered from what the page set: Chromium keeps it only in the GPU process, so each
+  // query waits for it, and ImGui's backend asks for six values in every pass (to restore them after): 1-30 ms
+  // each while the worker designs on two cores (traced). Every blend call goes through here, so the answers
+  // are the context's own.
+  (function keepBlendState() {
+    const context = WebGL2RenderingContext.prototype;
+    const SRC_RGB = 0x80C9, DST_RGB = 0x80C8, SRC_ALPHA = 0x80CB, DST_ALPHA = 0x80CA;
+    const EQUATION_RGB = 0x8009, EQUATION_ALPHA = 0x883D;
+    const states = new WeakMap();
+    const stateOf = (gl) => {
+      let state = states.get(gl);
+      if (!state) {
+        state = { [SRC_RGB]: gl.ONE, [DST_RGB]: gl.ZERO, [SRC_ALPHA]: gl.ONE, [DST_ALPHA]: gl.ZERO,
+          [EQUATION_RGB]: gl.FUNC_ADD, [EQUATION_ALPHA]: gl.FUNC_ADD };
+        states.set(gl, state);
+      }
+      return state;
+    };
+    const wrap = (name, record) => {
+      const original = context[name];
+      context[name] = function (...values) {
+        record(stateOf(this), ...values);
+        return original.apply(this, values);
+      };
+    };
+    wrap('blendFunc', (state, source, destination) => {
+      state[SRC_RGB] = state[SRC_ALPHA] = source;
+      state[DST_RGB] = state[DST_ALPHA] = destination;
+    });
+    wrap('blendFuncSeparate', (state, sourceRgb, destinationRgb, sourceAlpha, destinationAlpha) => {
+      state[SRC_RGB] = sourceRgb;
+      state[DST_RGB] = destinationRgb;
+      state[SRC_ALPHA] = sourceAlpha;
+      state[DST_ALPHA] = destinationAlpha;
+    });
+    wrap('blendEquation', (state, mode) => { state[EQUATION_RGB] = state[EQUATION_ALPHA] = mode; });
+    wrap('blendEquationSeparate', (state, modeRgb, modeAlpha) => {
+      state[EQUATION_RGB] = modeRgb;
+      state[EQUATION_ALPHA] = modeAlpha;
+    });
+    const getParameter = context.getParameter;
+    context.getParameter = function (name) {
+      const state = states.get(this);
+      return state && name in state ? state[name] : getParameter.call(this, name);
+    };
+  })();
+
   // Its WebAssembly is fetched and compiled from the start, while the app's script still loads (the script
   // would otherwise fetch it only once it runs); index.html preloads both.
   const appWasm = (WebAssembly.compileStreaming

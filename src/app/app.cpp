@@ -579,15 +579,18 @@ void presentFrame(AppState& state, bool assembled, const Eigen::Vector3f& backgr
   } else if (damage.rects.empty()) {
     ++cost.unchanged;
   } else {
+    // The picture under every rectangle first, then the panels over all of them in one pass.
+    std::vector<CanvasRect> clips;
     for (const CanvasRect& rect : damage.rects) {
       state.lastPresentedShare += rect.area() / (surface.cssWidth * surface.cssHeight);
       CanvasRect clip;
       const PixelBox box = pixelBoxOf(rect, surface, clip);
       if (box.width == 0 || box.height == 0) continue;
       pictureUnder(&box);
-      glViewport(0, 0, width, height);
-      renderDrawDataIn(data, clip);
+      clips.push_back(clip);
     }
+    glViewport(0, 0, width, height);
+    if (!clips.empty()) renderDrawDataIn(data, clips);
     ++cost.partial;
   }
   state.panelDamage.shown(data);

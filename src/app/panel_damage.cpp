@@ -38,7 +38,10 @@ void addMerged(std::vector<CanvasRect>& rects, CanvasRect rect) {
     merged = false;
     for (std::size_t i = 0; i < rects.size(); ++i) {
       const CanvasRect united = unite(rects[i], rect);
-      if (overlap(rects[i], rect) || united.area() <= 1.5f * (rects[i].area() + rect.area())) {
+      // Near ones too: each is drawn a pixel or two wider (app.cpp), and the panels must not be drawn twice
+      // where two meet.
+      const CanvasRect wider{rect.left - 3.0f, rect.top - 3.0f, rect.right + 3.0f, rect.bottom + 3.0f};
+      if (overlap(rects[i], wider) || united.area() <= 1.5f * (rects[i].area() + rect.area())) {
         rect = united;
         rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(i));
         merged = true;
@@ -142,19 +145,23 @@ void PanelDamage::shown(const ImDrawData& data) {
   for (int index = 0; index < data.CmdListsCount; ++index) shown_.push_back(describe(*data.CmdLists[index]));
 }
 
-void renderDrawDataIn(ImDrawData& data, const CanvasRect& rect) {
-  std::vector<ImVec4> original;
-  for (int index = 0; index < data.CmdListsCount; ++index)
-    for (ImDrawCmd& command : data.CmdLists[index]->CmdBuffer) {
-      original.push_back(command.ClipRect);
-      const CanvasRect clipped = intersect({command.ClipRect.x, command.ClipRect.y, command.ClipRect.z, command.ClipRect.w}, rect);
-      // An empty clip rectangle is skipped by the backend.
-      command.ClipRect = clipped.empty() ? ImVec4(0, 0, 0, 0) : ImVec4(clipped.left, clipped.top, clipped.right, clipped.bottom);
-    }
+void renderDrawDataIn(ImDrawData& data, const std::vector<CanvasRect>& rects) {
+  std::vector<ImVector<ImDrawCmd>> original(static_cast<std::size_t>(data.CmdListsCount));
+  for (int index = 0; index < data.CmdListsCount; ++index) {
+    ImDrawList& list = *data.CmdLists[index];
+    original[static_cast<std::size_t>(index)].swap(list.CmdBuffer);
+    for (const CanvasRect& rect : rects)
+      for (const ImDrawCmd& command : original[static_cast<std::size_t>(index)]) {
+        const CanvasRect clipped =
+            intersect({command.ClipRect.x, command.ClipRect.y, command.ClipRect.z, command.ClipRect.w}, rect);
+        if (clipped.empty() && !command.UserCallback) continue;
+        ImDrawCmd narrowed = command;
+        narrowed.ClipRect = ImVec4(clipped.left, clipped.top, clipped.right, clipped.bottom);
+        list.CmdBuffer.push_back(narrowed);
+      }
+  }
   ImGui_ImplOpenGL3_RenderDrawData(&data);
-  std::size_t next = 0;
-  for (int index = 0; index < data.CmdListsCount; ++index)
-    for (ImDrawCmd& command : data.CmdLists[index]->CmdBuffer) command.ClipRect = original[next++];
+  for (int index = 0; index < data.CmdListsCount; ++index) data.CmdLists[index]->CmdBuffer.swap(original[static_cast<std::size_t>(index)]);
 }
 
 }  // namespace sky::app

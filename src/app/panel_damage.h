@@ -47,8 +47,9 @@ class PanelDamage {
   std::vector<ListOnScreen> shown_;
 };
 
-// Draws the draw data clipped to `rect` (display coordinates): each command's clip rectangle is narrowed to
-// it for the draw and restored after, so the data stays as ImGui made it.
-void renderDrawDataIn(ImDrawData& data, const CanvasRect& rect);
+// Draws the draw data clipped to `rects` (display coordinates, not overlapping) in one pass: each command is
+// drawn once per rectangle, its clip narrowed to it, and the data is left as ImGui made it. One pass, since
+// each pass of the backend uploads the vertices again and asks the context for its state.
+void renderDrawDataIn(ImDrawData& data, const std::vector<CanvasRect>& rects);
 
 }  // namespace sky::app
