@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -1666,6 +1667,11 @@ struct Inputs {
   double maxEdgeLength;                    // no paper triangle edge longer than this
   double splitAbove;                       // a band is split when its measured distance is above this
   double* assemblyMs = nullptr;            // adds the time spent making pieces from the strips, when not null
+  // Distances at most this are not needed exactly (0: all are): every decision compares a distance with 0.9
+  // of the tolerance or more, so a sample's search may stop at the first triangle within `enough` (an upper
+  // bound on its distance, itself at most `enough`). The RMS is then taken over every eighth sample, measured
+  // exactly; and a result whose largest distance is at most `enough` is measured again exactly.
+  double enough = 0;
 };
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -1726,16 +1732,21 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     const double value = refined.value[u];
     return value == refined.value[v] && std::binary_search(field.levels.begin(), field.levels.end(), value);
   };
+  long sampleCount = 0;  // samples taken so far: with `in.enough`, every eighth is measured exactly (the RMS)
+  auto exactSample = [&]() { return in.enough <= 0 || sampleCount++ % 8 == 0; };
   auto measureSurfacePoint = [&](const Vec3& p, int band) {
     if (settled(band)) return;
     int nearest = -1;
-    double d = developableTree.distance(p, &nearest, sampleHint);
+    const bool exact = exactSample();
+    double d = developableTree.distance(p, &nearest, sampleHint, exact ? 0 : in.enough);
     sampleHint = nearest;
     if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
     attempt.bandError[band] = std::max(attempt.bandError[band], d);
     result.hausdorff = std::max(result.hausdorff, d);
-    attempt.bandSquares[band] += d * d;
-    ++attempt.bandSamples[band];
+    if (exact) {
+      attempt.bandSquares[band] += d * d;
+      ++attempt.bandSamples[band];
+    }
   };
   for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
     double v = in.sampleValue[i];
@@ -1787,13 +1798,18 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     if (strip.kept) continue;
     const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
     if (settled(band)) continue;
+    // (With `in.enough`, a distance at most that is an upper bound: an eighth point may be measured that
+    // exact distances would skip, never one they would take.)
     auto measure = [&](const Vec3& p) {
-      double d = in.surfaceTree.distance(p, &surfaceHint, surfaceHint);
+      const bool exact = exactSample();
+      double d = in.surfaceTree.distance(p, &surfaceHint, surfaceHint, exact ? 0 : in.enough);
       attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
       attempt.bandError[band] = std::max(attempt.bandError[band], d);
       result.hausdorff = std::max(result.hausdorff, d);
-      attempt.bandSquares[band] += d * d;
-      ++attempt.bandSamples[band];
+      if (exact) {
+        attempt.bandSquares[band] += d * d;
+        ++attempt.bandSamples[band];
+      }
       return d;
     };
     measure((a + b + c) / 3);
@@ -2623,13 +2639,27 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   auto refineAndBuild = [&](FieldSpec field, const std::vector<double>& sampleValues, double span,
                             double tolerance) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
-                  0.9 * tolerance, &phases.assembly};
+                  0.9 * tolerance, &phases.assembly, 0.75 * tolerance};
     if (phases.setup == 0) phases.setup = millisecondsSince(stageStart);
     auto phaseStart = std::chrono::steady_clock::now();
     // Adds the time since the last call (or the start) to `phase`.
     auto lap = [&](double& phase) {
       phase += millisecondsSince(phaseStart);
       phaseStart = std::chrono::steady_clock::now();
+    };
+    // A result whose largest distance is at most `inputs.enough` holds upper bounds only: its strips (the same,
+    // building is deterministic) are measured again, every band and sample exactly.
+    auto measureExactlyIfSmall = [&](StripsResult& result, const FieldSpec& built,
+                                     const std::vector<char>* keepPart) -> std::optional<Error> {
+      if (result.hausdorff > inputs.enough) return std::nullopt;
+      Inputs exactly = inputs;
+      exactly.enough = 0;
+      Attempt measured = buildOnce(exactly, built, params, false, nullptr, keepPart, true);
+      if (!measured.ok) return measured.error;
+      result.hausdorff = measured.result.hausdorff;
+      result.rms = measured.result.rms;
+      lap(phases.check);
+      return std::nullopt;
     };
     Attempt attempt;
     // Bands keep their measures while their two levels stay; only split bands are built and measured again.
@@ -2812,6 +2842,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         exact.result.hausdorff = exactHausdorff;
         exact.result.rms = exactCount > 0 ? std::sqrt(exactSquares / exactCount) : 0;
         exact.result.tolerance = tolerance;
+        if (auto error = measureExactlyIfSmall(exact.result, field, &keepPart)) return *error;
         return exact.result;
       }
     }
@@ -2822,6 +2853,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     attempt.result.hausdorff = measuredHausdorff;
     attempt.result.rms = measuredCount > 0 ? std::sqrt(measuredSquares / measuredCount) : 0;
     attempt.result.tolerance = tolerance;
+    if (auto error = measureExactlyIfSmall(attempt.result, field, nullptr)) return *error;
     return attempt.result;
   };
   double radius = std::sqrt(surfaceArea(surface) / (4 * kPi));  // of a sphere of the same area
