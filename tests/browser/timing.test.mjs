@@ -180,7 +180,10 @@ describe('the page\'s figures', () => {
             const printed = () => {
               const timings = window.skylantern.timings;
               const after = (ms) => ms > timings.lastDesignShownMs;
-              if (state.stage !== 'done' || (after(timings.lanternPrintedMs) && after(timings.lastFilesArrivedMs))) resolve(state);
+              // The timings as they stand when the wait ends: the figures below come from them.
+              if (state.stage !== 'done' || (after(timings.lanternPrintedMs) && after(timings.lastFilesArrivedMs))) {
+                resolve({ ...state, timings: { ...timings } });
+              }
               else setTimeout(printed, 50);
             };
             window.skylantern.filesReady().then(printed, printed);
@@ -197,8 +200,12 @@ describe('the page\'s figures', () => {
     const report = await page.evaluate(() => window.skylantern.report());
     assert.equal(report.file, 'spot.obj');
     assert.ok(report.approximation.pieces > 20, `spot has ${report.approximation.pieces} pieces`);
-    const { timings } = result;
-    figures.spot = { designShownMs: timings.lastViewMs, filesMs: timings.lastFilesMs, workerMs: timings.lastDesignMs,
+    // The page's timings when the print and the files had come (those after the wait can tell of a later
+    // design); whether they are this design's is recorded, not assumed.
+    const timings = result.outcome.timings;
+    const waitedForThisDesign = timings.lanternPrintedMs > timings.lastDesignShownMs &&
+      timings.lastFilesArrivedMs > timings.lastDesignShownMs;
+    figures.spot = { waitedForThisDesign, designShownMs: timings.lastViewMs, filesMs: timings.lastFilesMs, workerMs: timings.lastDesignMs,
       printedAfterShownMs: timings.lanternPrintedMs - timings.lastDesignShownMs,
       pieces: report.approximation.pieces, sheets: report.pattern.sheets,
       longestFrameWhileDesigningMs: result.longestWhileDesigningMs, medianFrameWhileDesigningMs: result.medianWhileDesigningMs,
