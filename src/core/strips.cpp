@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <map>
@@ -417,6 +418,79 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   return result;
 }
 
+// Lofts already made, by the exact positions (and side bits) of their two chains: the loft depends on nothing
+// else, and a band whose two levels stay is sliced the same way again, so most of its parts' chains repeat
+// from one build to the next (the check and the final build make every strip). Each loft is kept as its
+// path of moves (along P or along Q) and replayed on the chains' current vertices.
+class LoftCache {
+ public:
+  std::vector<Triangle> loft(const std::vector<Vec3>& positions, const std::vector<int>& P, const std::vector<int>& Q,
+                             const std::vector<char>& sideOfP = {}, const std::vector<char>& sideOfQ = {}) {
+    Key key;
+    key.points.reserve(P.size() + Q.size());
+    for (int v : P) key.points.push_back(positions[v]);
+    for (int v : Q) key.points.push_back(positions[v]);
+    key.split = P.size();
+    key.sides.assign(sideOfP.begin(), sideOfP.end());
+    key.sides.push_back(2);  // between the two lists (their bits are 0 or 1)
+    key.sides.insert(key.sides.end(), sideOfQ.begin(), sideOfQ.end());
+    std::uint64_t hash = 1469598103934665603ull;
+    auto mix = [&](const void* data, size_t bytes) {
+      const unsigned char* byte = static_cast<const unsigned char*>(data);
+      for (size_t b = 0; b < bytes; ++b) hash = (hash ^ byte[b]) * 1099511628211ull;
+    };
+    mix(&key.split, sizeof key.split);
+    for (const Vec3& point : key.points) mix(point.data(), 3 * sizeof(double));
+    mix(key.sides.data(), key.sides.size());
+    auto& bucket = entries_[hash];
+    for (const Entry& entry : bucket)
+      if (entry.key.split == key.split && entry.key.points == key.points && entry.key.sides == key.sides)
+        return replay(entry.alongQ, P, Q);
+    std::vector<Triangle> triangles = loftChains(positions, P, Q, sideOfP, sideOfQ);
+    Entry entry;
+    entry.key = std::move(key);
+    // The path: each triangle is the move along P, (P_i, P_i+1, Q_j), or along Q, (P_i, Q_j+1, Q_j).
+    size_t i = 0, j = 0;
+    for (const Triangle& t : triangles) {
+      const bool alongP = i + 1 < P.size() && t == Triangle{P[i], P[i + 1], Q[j]};
+      entry.alongQ.push_back(alongP ? 0 : 1);
+      (alongP ? i : j) += 1;
+    }
+    // Kept only when the path gives the loft back (chains sharing a vertex could make a move ambiguous).
+    if (replay(entry.alongQ, P, Q) == triangles) bucket.push_back(std::move(entry));
+    return triangles;
+  }
+
+ private:
+  struct Key {
+    std::vector<Vec3> points;  // P's then Q's
+    size_t split = 0;          // P's length
+    std::vector<char> sides;
+  };
+  struct Entry {
+    Key key;
+    std::vector<char> alongQ;  // per triangle of the loft: 0 a move along P, 1 along Q
+  };
+  static std::vector<Triangle> replay(const std::vector<char>& alongQ, const std::vector<int>& P,
+                                      const std::vector<int>& Q) {
+    std::vector<Triangle> triangles;
+    triangles.reserve(alongQ.size());
+    size_t i = 0, j = 0;
+    for (char move : alongQ) {
+      if (i >= P.size() || j >= Q.size() || (move == 0 ? i + 1 >= P.size() : j + 1 >= Q.size())) return {};
+      if (move == 0) {
+        triangles.push_back({P[i], P[i + 1], Q[j]});
+        ++i;
+      } else {
+        triangles.push_back({P[i], Q[j + 1], Q[j]});
+        ++j;
+      }
+    }
+    return triangles;
+  }
+  std::unordered_map<std::uint64_t, std::vector<Entry>> entries_;
+};
+
 // The vertex of a loop that lies furthest towards the back (−Y) as seen from the loop's centre.
 int backMost(const std::vector<Vec3>& positions, const std::vector<int>& loop) {
   Vec3 centre = Vec3::Zero();
@@ -644,7 +718,7 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
 // `onlyBands` (may be null: all) limits the work to the parts of the bands flagged (a refinement round measures
 // only those).
 PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
-                      double maxEdgeLength, const std::vector<char>* keepPart = nullptr,
+                      double maxEdgeLength, LoftCache& lofts, const std::vector<char>* keepPart = nullptr,
                       const std::vector<char>* onlyBands = nullptr, double windowLimit = 0) {
   PartBuild build;
   Mesh mesh;
@@ -694,7 +768,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       std::vector<int> P, Q;
       std::vector<char> sideOfP, sideOfQ;
       if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ)) {
-        std::vector<Triangle> loft = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
+        std::vector<Triangle> loft = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ);
         if (usableLoft(loft) && partLoftDistance(refined.positions, own, loft, windowLimit) <= windowLimit) {
           piece.triangles = std::move(loft);
           build.strips.push_back(std::move(piece));
@@ -863,7 +937,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       std::vector<Triangle> loft;
       if (pieceCycles.size() == 1 &&
           levelChains(refined, field, piece.band, pieceCycles[0], &P, &Q, &sideOfP, &sideOfQ))
-        loft = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
+        loft = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ);
       if (usableLoft(loft)) {
         piece.triangles = std::move(loft);
       } else {
@@ -978,7 +1052,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       for (size_t i = 0; i <= lower.size(); ++i) P.push_back(lower[(start + i) % lower.size()]);
       for (size_t j = 0; j <= reversedUpper.size(); ++j)
         Q.push_back(reversedUpper[(startUpper + j) % reversedUpper.size()]);
-      strip.triangles = loftChains(refined.positions, P, Q);
+      strip.triangles = lofts.loft(refined.positions, P, Q);
       strip.forcedCuts.push_back({P[0], Q[0]});
     };
     // A closed band: two loops, one on each level (a part with an island inside keeps its own triangles).
@@ -1111,7 +1185,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         std::vector<int> P, Q;
         std::vector<char> sideOfP, sideOfQ;
         if (levelChains(refined, field, strip.band, cycle, &P, &Q, &sideOfP, &sideOfQ)) {
-          strip.triangles = loftChains(refined.positions, P, Q, sideOfP, sideOfQ);
+          strip.triangles = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ);
           emit();
           continue;
         }
@@ -1672,6 +1746,7 @@ struct Inputs {
   // bound on its distance, itself at most `enough`). The RMS is then taken over every eighth sample, measured
   // exactly; and a result whose largest distance is at most `enough` is measured again exactly.
   double enough = 0;
+  LoftCache* lofts = nullptr;  // lofts made so far (not null)
 };
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -1690,7 +1765,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   Attempt attempt;
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
-  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, keepPart,
+  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
                                 withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0);
   attempt.stripError.assign(parts.strips.size(), 0);
   for (const Strip& strip : parts.strips) {
@@ -2568,6 +2643,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   if (!(params.tolerance > 0)) return badArgument("the tolerance must be positive (for example 2 mm)");
   const auto stageStart = std::chrono::steady_clock::now();
   StripsResult::Phases phases;
+  LoftCache lofts;
   std::vector<char> inputFeatures = featureEdgeIn;
   {
     EdgeTopology inputTopology = edgeTopology(inputSurface);
@@ -2639,7 +2715,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   auto refineAndBuild = [&](FieldSpec field, const std::vector<double>& sampleValues, double span,
                             double tolerance) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
-                  0.9 * tolerance, &phases.assembly, 0.75 * tolerance};
+                  0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts};
     if (phases.setup == 0) phases.setup = millisecondsSince(stageStart);
     auto phaseStart = std::chrono::steady_clock::now();
     // Adds the time since the last call (or the start) to `phase`.
