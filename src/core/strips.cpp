@@ -321,15 +321,18 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     bool degenerate = false;
   };
   const double degenerateArea = 1e-12 * meanRung * meanRung;
-  auto moveOf = [&](int i, int j, int move) {
+  // A move's triangle from its two edges out of P_i: (P_i+1 − P_i, Q_j − P_i) along P, (Q_j+1 − P_i,
+  // Q_j − P_i) along Q — the differences to P_i computed once per rung and shared by the moves using them.
+  auto moveOf = [&](const Vec3& first, const Vec3& second) {
     Move out;
-    Triangle t = triangleFor(i, j, move);
-    Vec3 normal = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    Vec3 normal = first.cross(second);
     const double area = normal.norm();
     out.normal = area > 0 ? Vec3(normal / area) : Vec3(Vec3::Zero());
     out.degenerate = area < degenerateArea;
     return out;
   };
+  std::vector<Vec3> toQ(m + 1);       // per column of the row: Q_j − P_i
+  std::vector<double> rungOf(m + 1);  // per column of the row: |P_i − Q_j| / meanRung
   std::vector<std::vector<Move>> alongP(3, std::vector<Move>(m + 1)), alongQ(2, std::vector<Move>(m + 1));
   std::vector<double> cost[2][2];  // [row parity][move][j]; a row reads the one before only inside its corridor
   for (auto& row : cost)
@@ -343,15 +346,22 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     const std::vector<Move>& qUp = alongQ[(i + 1) % 2];       // row i − 1
     std::vector<double>* here = cost[i % 2];
     const std::vector<double>* up = cost[(i + 1) % 2];
+    const Vec3& start = positions[P[i]];
+    const int lastNeeded = std::min(m, lastColumn[i] + 1);
+    for (int j = firstColumn[i]; j <= lastNeeded; ++j) {
+      toQ[j] = positions[Q[j]] - start;
+      rungOf[j] = (start - positions[Q[j]]).norm() / meanRung;
+    }
+    const Vec3 alongEdge = i < n ? Vec3(positions[P[i + 1]] - start) : Vec3(Vec3::Zero());
     for (int j = firstColumn[i]; j <= lastColumn[i]; ++j) {
-      if (i < n) pHere[j] = moveOf(i, j, 0);
-      if (j < m) qHere[j] = moveOf(i, j, 1);
+      if (i < n) pHere[j] = moveOf(alongEdge, toQ[j]);
+      if (j < m) qHere[j] = moveOf(toQ[j + 1], toQ[j]);
     }
     for (int j = firstColumn[i]; j <= lastColumn[i]; ++j) {
       double best[2] = {infinity, infinity};
       const size_t c = cell(i, j);
       if (!sameSide(i, j) && (i > 0 || j > 0)) {
-        const double rung = (positions[P[i]] - positions[Q[j]]).norm() / meanRung;
+        const double rung = rungOf[j];
         // Along P, from (i − 1, j).
         if (i > 0 && inRow(i - 1, j)) {
           const Move& move = pUp[j];
