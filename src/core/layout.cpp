@@ -29,20 +29,12 @@ double distanceToSegment(const Vec2& point, const Vec2& a, const Vec2& b) {
   return (point - (a + t * along)).norm();
 }
 
-// The nearest of the segments by squared distance, one square root at the end: the same value as the least
-// of the distances (the square root is correctly rounded and never decreasing).
 double distanceToOutline(const Polygon2& polygon, const Vec2& point) {
   double nearest = 1e300;
-  const std::size_t count = polygon.size();
-  for (std::size_t i = 0; i < count; ++i) {
-    const Vec2& a = polygon[i];
-    const Vec2& b = polygon[i + 1 < count ? i + 1 : 0];
-    const Vec2 along = b - a;
-    const double lengthSquared = along.squaredNorm();
-    const double t = lengthSquared > 0 ? std::clamp((point - a).dot(along) / lengthSquared, 0.0, 1.0) : 0.0;
-    nearest = std::min(nearest, (point - (a + t * along)).squaredNorm());
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    nearest = std::min(nearest, distanceToSegment(point, polygon[i], polygon[(i + 1) % polygon.size()]));
   }
-  return nearest < 1e300 ? std::sqrt(nearest) : nearest;
+  return nearest;
 }
 
 // Signed clearance: distance to the outline inside, negative outside.

@@ -297,19 +297,6 @@ void finishRaster(Raster& raster) {
   }
 }
 
-// A 64 × 64 bit matrix transposed in place: bit c of word r moves to bit r of word c (swapping ever smaller
-// off-diagonal blocks, Hacker's Delight 7-3).
-void transposeBits(std::uint64_t* matrix) {
-  std::uint64_t mask = 0x00000000FFFFFFFFull;
-  for (int size = 32; size != 0; size >>= 1, mask ^= (mask << size)) {
-    for (int k = 0; k < 64; k = ((k | size) + 1) & ~size) {
-      const std::uint64_t swapped = ((matrix[k] >> size) ^ matrix[k | size]) & mask;
-      matrix[k] ^= swapped << size;
-      matrix[k | size] ^= swapped;
-    }
-  }
-}
-
 // The raster of the same polygons turned a quarter turn further (p → (−y, x)), from the raster's cells
 // instead of the polygons: cell (column i, row j) becomes (column H − 1 − j, row i). The cells cover the turned
 // polygons exactly as the originals covered them (the grid is the original one turned), so the cover stays
@@ -320,31 +307,14 @@ Raster quarterTurned(const Raster& raster, double cellSize) {
   turned.width = raster.height;
   turned.height = raster.width;
   turned.origin = Vec2(-(raster.origin.y() + raster.height * cellSize), raster.origin.x());
-  // Cell (i, j) of the original sets bit H − 1 − j of new row i, in a bitmap read off like rasterize's: the
-  // original's rows drawn bottom row first into 64 × 64 blocks, each block transposed as a bit matrix.
+  // Cell (i, j) of the original sets bit H − 1 − j of new row i, in a bitmap read off like rasterize's.
   const int words = (turned.width + 63) / 64;
   std::vector<std::uint64_t> bits(std::size_t(turned.height) * words, 0);
-  std::uint64_t block[64];
-  for (int blockColumn = 0; blockColumn < words; ++blockColumn) {      // 64 new columns: original rows H-1-c
-    for (int blockRow = 0; blockRow * 64 < turned.height; ++blockRow) {  // 64 new rows: original columns
-      const int firstCell = blockRow * 64, lastCell = std::min(turned.height, firstCell + 64) - 1;
-      bool any = false;
-      for (int k = 0; k < 64; ++k) {
-        block[k] = 0;
-        const int column = blockColumn * 64 + k;  // the new column, the original row H − 1 − column
-        if (column >= turned.width) continue;
-        for (const auto& [first, last] : raster.row(raster.height - 1 - column)) {
-          const int from = std::max(first, firstCell), to = std::min(last, lastCell);
-          if (from > to) continue;
-          block[k] |= (~std::uint64_t(0) << (from - firstCell)) & (~std::uint64_t(0) >> (63 - (to - firstCell)));
-        }
-        any = any || block[k];
-      }
-      if (!any) continue;
-      transposeBits(block);
-      for (int k = 0; k < 64 && firstCell + k < turned.height; ++k) {
-        bits[std::size_t(firstCell + k) * words + blockColumn] = block[k];
-      }
+  for (int j = 0; j < raster.height; ++j) {
+    const int column = raster.height - 1 - j;
+    const std::uint64_t bit = std::uint64_t(1) << (column & 63);
+    for (const auto& [first, last] : raster.row(j)) {
+      for (int i = first; i <= last; ++i) bits[std::size_t(i) * words + (column >> 6)] |= bit;
     }
   }
   spansFromBits(bits, turned);
