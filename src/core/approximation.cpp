@@ -58,18 +58,20 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
 int TriangleTree::build(int first, int count) {
   int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
-  Eigen::AlignedBox3d box, centroidBox;
-  for (int i = first; i < first + count; ++i) {
-    const Triangle& tri = triangles_[order_[i]];
-    for (int k = 0; k < 3; ++k) box.extend(positions_[tri[k]]);
-    centroidBox.extend(centroids_[order_[i]]);
-  }
-  nodes_[index].box = box;
   if (count <= 4) {
+    Eigen::AlignedBox3d box;
+    for (int i = first; i < first + count; ++i) {
+      const Triangle& tri = triangles_[order_[i]];
+      for (int k = 0; k < 3; ++k) box.extend(positions_[tri[k]]);
+    }
+    nodes_[index].box = box;
     nodes_[index].first = first;
     nodes_[index].count = count;
     return index;
   }
+  // An inner node's box is its children's together (the same corners exactly), made after them.
+  Eigen::AlignedBox3d centroidBox;
+  for (int i = first; i < first + count; ++i) centroidBox.extend(centroids_[order_[i]]);
   int axis;
   centroidBox.sizes().maxCoeff(&axis);
   int middle = first + count / 2;
@@ -79,6 +81,7 @@ int TriangleTree::build(int first, int count) {
   int right = build(middle, first + count - middle);
   nodes_[index].left = left;
   nodes_[index].right = right;
+  nodes_[index].box = nodes_[left].box.merged(nodes_[right].box);
   return index;
 }
 
