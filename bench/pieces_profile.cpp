@@ -13,18 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "profile_support.h"
 #include "core/layout.h"
 #include "core/pipeline.h"
 #include "core/strips.h"
 
-namespace {
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values.empty() ? 0 : values[values.size() / 2];
-}
-
-}  // namespace
+using skybench::median;
 
 int main(int argc, char** argv) {
   if (argc < 2) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "profile_support.h"
 #include "core/cut.h"
 #include "core/fairing.h"
 #include "core/intake.h"
@@ -28,10 +29,7 @@ struct Clock {
   double cpuMs() const { return 1000.0 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC; }
 };
 
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values.empty() ? 0 : values[values.size() / 2];
-}
+using skybench::median;
 
 }  // namespace
 

@@ -30,6 +30,18 @@ std::vector<std::uint8_t> readTestMesh(const std::string& name) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// Gives `pipeline` the test mesh `name`; false (the benchmark skipped, saying why) when ../shared/testdata is
+// absent.
+bool openTestMesh(benchmark::State& state, const std::string& name, sky::Pipeline& pipeline) {
+  auto bytes = readTestMesh(name);
+  if (bytes.empty()) {
+    state.SkipWithError("../shared/testdata is absent");
+    return false;
+  }
+  pipeline.setModel(name, bytes);
+  return true;
+}
+
 // Adds this run's stage times to the counters; returns the milliseconds of the stages that really ran.
 double recordStages(const sky::Design& design, std::map<std::string, double>& sums) {
   double total = 0;
@@ -81,13 +93,8 @@ void designBenchmark(benchmark::State& state, const std::string& mesh) {
 using Edit = void (*)(sky::DesignParams&, int which, const sky::Design* first);
 
 void changeBenchmark(benchmark::State& state, const std::string& mesh, Edit edit) {
-  auto bytes = readTestMesh(mesh);
-  if (bytes.empty()) {
-    state.SkipWithError("../shared/testdata is absent");
-    return;
-  }
   sky::Pipeline pipeline;
-  pipeline.setModel(mesh, bytes);
+  if (!openTestMesh(state, mesh, pipeline)) return;
   sky::DesignParams params;
   edit(params, -1, nullptr);
   auto first = pipeline.run(params);
@@ -126,13 +133,8 @@ void editPage(sky::DesignParams& params, int which, const sky::Design*) {
 // The layout stage alone, on the pieces and sheet of one design (its LayoutParams rebuilt as the pipeline makes
 // them from the default parameters).
 void layoutBenchmark(benchmark::State& state, const std::string& mesh) {
-  auto bytes = readTestMesh(mesh);
-  if (bytes.empty()) {
-    state.SkipWithError("../shared/testdata is absent");
-    return;
-  }
   sky::Pipeline pipeline;
-  pipeline.setModel(mesh, bytes);
+  if (!openTestMesh(state, mesh, pipeline)) return;
   sky::DesignParams params;
   auto design = pipeline.run(params);
   if (!design) {

@@ -555,14 +555,7 @@ void presentFrame(AppState& state, bool assembled, const Eigen::Vector3f& backgr
       cache.present(width, height, box);
       return;
     }
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, width, height);
-    if (box) {
-      glEnable(GL_SCISSOR_TEST);
-      glScissor(box->x, box->y, box->width, box->height);
-    } else {
-      glDisable(GL_SCISSOR_TEST);
-    }
+    bindCanvas(width, height, box);
     glClearColor(background.x(), background.y(), background.z(), 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     drawSceneContent(state, assembled);

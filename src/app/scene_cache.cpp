@@ -147,9 +147,7 @@ void SceneCache::endPicture(const SceneKey& key) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-// A textured triangle rather than glBlitFramebuffer: in headless Chromium on SwiftShader a blit from this
-// framebuffer onto the canvas's (which has no alpha) left the 3D view black in the views after the first.
-void SceneCache::present(int width, int height, const PixelBox* box) const {
+void bindCanvas(int width, int height, const PixelBox* box) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, width, height);
   if (box) {
@@ -158,6 +156,12 @@ void SceneCache::present(int width, int height, const PixelBox* box) const {
   } else {
     glDisable(GL_SCISSOR_TEST);
   }
+}
+
+// A textured triangle rather than glBlitFramebuffer: in headless Chromium on SwiftShader a blit from this
+// framebuffer onto the canvas's (which has no alpha) left the 3D view black in the views after the first.
+void SceneCache::present(int width, int height, const PixelBox* box) const {
+  bindCanvas(width, height, box);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);

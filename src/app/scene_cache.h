@@ -22,6 +22,10 @@ struct PixelBox {
   int x = 0, y = 0, width = 0, height = 0;
 };
 
+// Draws onto the canvas (the default framebuffer) over its whole `width` × `height`, only within `box` when
+// given (the scissor test on), everywhere otherwise.
+void bindCanvas(int width, int height, const PixelBox* box);
+
 // What one picture of the scene depends on, as numbers: equal keys give the same picture.
 struct SceneKey {
   std::vector<double> values;
