@@ -332,7 +332,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     return out;
   };
   std::vector<Vec3> toQ(m + 1);       // per column of the row: Q_j − P_i
-  std::vector<double> rungOf(m + 1);  // per column of the row: |P_i − Q_j| / meanRung
+  std::vector<double> rungOf(m + 1);  // per column of the row: |Q_j − P_i| / meanRung
   std::vector<std::vector<Move>> alongP(3, std::vector<Move>(m + 1)), alongQ(2, std::vector<Move>(m + 1));
   std::vector<double> cost[2][2];  // [row parity][move][j]; a row reads the one before only inside its corridor
   for (auto& row : cost)
@@ -350,7 +350,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     const int lastNeeded = std::min(m, lastColumn[i] + 1);
     for (int j = firstColumn[i]; j <= lastNeeded; ++j) {
       toQ[j] = positions[Q[j]] - start;
-      rungOf[j] = (start - positions[Q[j]]).norm() / meanRung;
+      rungOf[j] = toQ[j].norm() / meanRung;
     }
     const Vec3 alongEdge = i < n ? Vec3(positions[P[i + 1]] - start) : Vec3(Vec3::Zero());
     for (int j = firstColumn[i]; j <= lastColumn[i]; ++j) {
