@@ -36,6 +36,10 @@ if(TARGET sky::hpdf)
 endif()
 if(NOT SKY_WEB)
   target_compile_options(skycore PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  # Natively the pieces stage lofts and measures on threads (src/core/parallel.h); the wasm build has none.
+  set(THREADS_PREFER_PTHREAD_FLAG ON)
+  find_package(Threads REQUIRED)
+  target_link_libraries(skycore PUBLIC Threads::Threads)
 endif()
 
 # ---- the command-line tool ----

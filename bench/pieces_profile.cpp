@@ -2,8 +2,9 @@
 // the model is designed once through sky::Pipeline, then the stage runs again N times on the same optimized
 // surface, at the same size and with the same parameters the pipeline gave it. Prints the median CPU and wall
 // milliseconds of the whole stage and the median wall milliseconds of each phase (StripsResult::phasesMs).
-// CPU time is what to compare on a shared machine. Usage: pieces_profile MODEL [--runs N]; also the target
-// for callgrind (`valgrind --tool=callgrind bench/pieces_profile MODEL --runs 1`).
+// CPU time is what to compare on a shared machine with one thread; with more, the wall time (the stage lofts
+// and measures on every hardware thread by default). Usage: pieces_profile MODEL [--runs N] [--threads N];
+// also the target for callgrind (`valgrind --tool=callgrind bench/pieces_profile MODEL --runs 1 --threads 1`).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -22,13 +23,15 @@ using skybench::median;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: pieces_profile MODEL [--runs N]\n");
+    std::fprintf(stderr, "usage: pieces_profile MODEL [--runs N] [--threads N]\n");
     return 2;
   }
   const std::string path = argv[1];
-  int runs = 3;
-  for (int i = 2; i + 1 < argc; i += 2)
+  int runs = 3, threads = 0;
+  for (int i = 2; i + 1 < argc; i += 2) {
     if (std::string(argv[i]) == "--runs") runs = std::max(1, std::atoi(argv[i + 1]));
+    if (std::string(argv[i]) == "--threads") threads = std::max(0, std::atoi(argv[i + 1]));
+  }
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (bytes.empty()) {
@@ -67,6 +70,7 @@ int main(int argc, char** argv) {
   strips.sheetMargin = 0;
   strips.tabWidth = 0;
   strips.featureAngle = params.fairing.featureAngle;
+  strips.threads = threads;
   sky::Mesh surface = d.fairing.surface;
   for (auto& p : surface.positions) p *= d.flight.scale;
   std::vector<double> wall, cpu, setup, refinement, check, build, assembly;
@@ -94,7 +98,9 @@ int main(int argc, char** argv) {
               "Hausdorff %.3f mm\n",
               surface.triangles.size(), d.flight.scale, last.pieceCount, d.pieces.pieceCount, last.stripCount,
               last.levels, last.hausdorff * 1000);
-  std::printf("median of %d runs: %.1f ms cpu, %.1f ms wall\n", runs, median(cpu), median(wall));
+  std::printf("median of %d runs on %s: %.1f ms cpu, %.1f ms wall\n", runs,
+              threads == 0 ? "every hardware thread" : (std::to_string(threads) + " thread(s)").c_str(), median(cpu),
+              median(wall));
   std::printf("%-12s %8s\n", "phase", "wall ms");
   std::printf("%-12s %8.1f  subdivision, segmentation, fields, search tree\n", "setup", median(setup));
   std::printf("%-12s %8.1f  levels split band by band until within the tolerance\n", "refinement", median(refinement));

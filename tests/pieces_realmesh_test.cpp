@@ -158,6 +158,38 @@ TEST(PiecesRealMesh, SpotCowAboveItsLegs) {
   EXPECT_EQ(result.fallbackParts, 0);
 }
 
+// The stage lofts parts and measures samples on several threads natively (one in the browser): the pieces,
+// their flattening and the measures must be the same, bit for bit, whatever the number of threads.
+TEST(PiecesRealMesh, TheThreadCountDoesNotChangeThePieces) {
+  SKY_REQUIRE_TESTDATA();
+  Lantern lantern = spotAboveItsLegs();
+  ASSERT_GT(lantern.surface.triangleCount(), 0);
+  sky::StripParams params;
+  params.threads = 1;
+  auto one = sky::developablePieces(lantern.surface, lantern.opening, {}, params);
+  params.threads = 3;
+  auto three = sky::developablePieces(lantern.surface, lantern.opening, {}, params);
+  ASSERT_TRUE(one.ok() && three.ok());
+  EXPECT_EQ(one->hausdorff, three->hausdorff);
+  EXPECT_EQ(one->rms, three->rms);
+  EXPECT_EQ(one->stripCount, three->stripCount);
+  ASSERT_EQ(one->pieces.pieces.size(), three->pieces.pieces.size());
+  EXPECT_GT(one->pieces.pieces.size(), 10u);
+  for (size_t i = 0; i < one->pieces.pieces.size(); ++i) {
+    const sky::Piece& a = one->pieces.pieces[i];
+    const sky::Piece& b = three->pieces.pieces[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.triangles, b.triangles) << a.name;
+    EXPECT_EQ(a.outline, b.outline) << a.name;
+    EXPECT_EQ(a.outlineSeam, b.outlineSeam) << a.name;
+    EXPECT_EQ(a.positions3d, b.positions3d) << a.name;
+    EXPECT_EQ(a.positions2d, b.positions2d) << a.name;
+  }
+  ASSERT_EQ(one->pieces.seams.size(), three->pieces.seams.size());
+  for (size_t i = 0; i < one->pieces.seams.size(); ++i)
+    EXPECT_EQ(one->pieces.seams[i].length, three->pieces.seams[i].length);
+}
+
 // Scraps of a few square centimetres (what is left where a saddle's own triangles would not flatten whole)
 // are dissolved into their neighbours: fewer pieces, fewer scraps, and the pieces still valid and within the
 // tolerance.

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -17,6 +18,7 @@
 
 #include "core/approximation.h"
 #include "core/geodesic.h"
+#include "core/parallel.h"
 #include "core/segment.h"
 #include "core/unfold.h"
 
@@ -452,10 +454,16 @@ class LoftCache {
     mix(&key.split, sizeof key.split);
     for (const Vec3& point : key.points) mix(point.data(), 3 * sizeof(double));
     mix(key.sides.data(), key.sides.size());
-    auto& bucket = entries_[hash];
-    for (const Entry& entry : bucket)
-      if (entry.key.split == key.split && entry.key.points == key.points && entry.key.sides == key.sides)
-        return replay(entry.alongQ, P, Q);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto found = entries_.find(hash);
+      if (found != entries_.end())
+        for (const Entry& entry : found->second)
+          if (entry.key.split == key.split && entry.key.points == key.points && entry.key.sides == key.sides)
+            return replay(entry.alongQ, P, Q);
+    }
+    // Made outside the lock: parts are lofted in parallel. Two threads may make the same loft at once; both
+    // get the same triangles, and one copy is kept.
     std::vector<Triangle> triangles = loftChains(positions, P, Q, sideOfP, sideOfQ);
     Entry entry;
     entry.key = std::move(key);
@@ -467,7 +475,15 @@ class LoftCache {
       (alongP ? i : j) += 1;
     }
     // Kept only when the path gives the loft back (chains sharing a vertex could make a move ambiguous).
-    if (replay(entry.alongQ, P, Q) == triangles) bucket.push_back(std::move(entry));
+    if (replay(entry.alongQ, P, Q) == triangles) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto& bucket = entries_[hash];
+      bool known = false;
+      for (const Entry& other : bucket)
+        known = known || (other.key.split == entry.key.split && other.key.points == entry.key.points &&
+                          other.key.sides == entry.key.sides);
+      if (!known) bucket.push_back(std::move(entry));
+    }
     return triangles;
   }
 
@@ -499,6 +515,7 @@ class LoftCache {
     return triangles;
   }
   std::unordered_map<std::uint64_t, std::vector<Entry>> entries_;
+  std::mutex mutex_;
 };
 
 // The vertex of a loop that lies furthest towards the back (−Y) as seen from the loop's centre.
@@ -726,11 +743,11 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
 // Turns every part (connected triangles of one band and region) into a strip.
 // `keepPart` (may be null) flags the parts that keep their own triangles, by their lowest refined triangle.
 // `onlyBands` (may be null: all) limits the work to the parts of the bands flagged (a refinement round measures
-// only those).
+// only those). The parts are built on up to `threads` threads; the strips come out in the same order, and the
+// same, whatever that number.
 PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
                       double maxEdgeLength, LoftCache& lofts, const std::vector<char>* keepPart = nullptr,
-                      const std::vector<char>* onlyBands = nullptr, double windowLimit = 0) {
-  PartBuild build;
+                      const std::vector<char>* onlyBands = nullptr, double windowLimit = 0, int threads = 1) {
   Mesh mesh;
   mesh.positions = refined.positions;
   std::vector<int> bandOf, regionOf, originalOf;  // per triangle of `mesh`
@@ -764,8 +781,8 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   };
   // Lofts a part (triangles of `mesh`, ascending) in windows between natural rungs (see the caller).
   // `whole`: the part itself, whose loft is known to miss (it is not tried again).
-  std::function<void(const std::vector<int>&, const Strip&, bool)> windowPart = [&](const std::vector<int>& list,
-                                                                                   const Strip& of, bool whole) {
+  std::function<void(const std::vector<int>&, const Strip&, bool, PartBuild&)> windowPart =
+      [&](const std::vector<int>& list, const Strip& of, bool whole, PartBuild& build) {
     Strip piece;
     piece.region = of.region;
     piece.band = of.band;
@@ -842,7 +859,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       std::vector<int> half;
       for (size_t i = 0; i < list.size(); ++i)
         if (component[i] == c) half.push_back(list[i]);
-      windowPart(half, of, false);
+      windowPart(half, of, false, build);
     }
   };
   // A part with sides whose border touches the levels in three or more runs (a saddle of the field between
@@ -850,7 +867,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   // from its centre (the inner vertex nearest all runs at once) to each run, into pieces that each touch at
   // most one run of each level, each lofted (or, where that fails, keeping its own triangles). Returns false
   // (nothing built) when the part is not of that kind.
-  auto splitAtSaddle = [&](const std::vector<int>& list, const Strip& of) -> bool {
+  auto splitAtSaddle = [&](const std::vector<int>& list, const Strip& of, PartBuild& build) -> bool {
     std::vector<Triangle> own;
     for (int t : list) own.push_back(mesh.triangles[t]);
     auto cycles = patchBoundary(own, mesh.vertexCount());
@@ -958,7 +975,8 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     }
     return true;
   };
-  for (auto& [root, list] : members) {
+  // One part: its strips go to `build` (the part's own; parts are built independently, in parallel).
+  auto buildPart = [&](const std::vector<int>& list, PartBuild& build) {
     Strip strip;
     strip.region = regionOf[list[0]];
     strip.firstTriangle = originalOf[list[0]];  // `list` ascends, and so does originalOf
@@ -1016,15 +1034,15 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       for (int v : interior) bending += std::abs(defect[v]);
       if (windowLimit > 0 && bending >= 0.1) {
         ++build.windowedParts;
-        windowPart(list, strip, true);
-        continue;
+        windowPart(list, strip, true, build);
+        return;
       }
       keep(true);
-      continue;
+      return;
     }
     if (interior.empty() || flat || cycles.empty()) {
       keep(false);
-      continue;
+      return;
     }
     // Low/high classification of boundary vertices relative to the middle of the part's band.
     double bandMiddle = 0;
@@ -1070,7 +1088,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       const bool firstLow = wholeLoopOn(cycles[0]) == 1;
       loftAnnulus(firstLow ? cycles[0] : cycles[1], firstLow ? cycles[1] : cycles[0]);
       emit();
-      continue;
+      return;
     }
     // A saddle of the field in a closed band: a pair of pants (one loop on one level, two on the other), or
     // two loops on each. It is slit from loop to loop on the same level along the shortest path through its
@@ -1153,7 +1171,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
           loftAnnulus(lower, upper);
           for (const auto& edge : slitEdges) strip.forcedCuts.push_back(edge);
           emit();
-          continue;
+          return;
         }
       }
     }
@@ -1184,7 +1202,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         for (int i = 0; i < n; ++i) strip.triangles.push_back({cycle[i], cycle[(i + 1) % n], apex});
         strip.forcedCuts.push_back({apex, cycle[backMost(refined.positions, cycle)]});
         emit();
-        continue;
+        return;
       }
       if (transitions == 2) {
         // A band crossing the region: its border is the low level run, a side (region border or ring), the
@@ -1197,14 +1215,27 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
         if (levelChains(refined, field, strip.band, cycle, &P, &Q, &sideOfP, &sideOfQ)) {
           strip.triangles = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ);
           emit();
-          continue;
+          return;
         }
         // Otherwise (a level touched in several runs, or no level at all) the part keeps its own triangles:
         // splitting its border at the band's middle would put rungs along its sides.
       }
-      if (splitAtSaddle(list, strip)) continue;
+      if (splitAtSaddle(list, strip, build)) return;
     }
     keep(true);
+  };
+  // Each part's strips in the parts' order (by their lowest triangle), whichever thread built them.
+  std::vector<const std::vector<int>*> lists;
+  lists.reserve(members.size());
+  for (const auto& [root, list] : members) lists.push_back(&list);
+  std::vector<PartBuild> built(lists.size());
+  parallelFor(static_cast<int>(lists.size()), threads, [&](int part) { buildPart(*lists[part], built[part]); });
+  PartBuild build;
+  for (PartBuild& part : built) {
+    for (Strip& strip : part.strips) build.strips.push_back(std::move(strip));
+    build.fallbackParts += part.fallbackParts;
+    build.windowedParts += part.windowedParts;
+    build.keptWindows += part.keptWindows;
   }
   return build;
 }
@@ -1757,6 +1788,7 @@ struct Inputs {
   // exactly; and a result whose largest distance is at most `enough` is measured again exactly.
   double enough = 0;
   LoftCache* lofts = nullptr;  // lofts made so far (not null)
+  int threads = 1;             // for the parts' lofts and the measure's samples
 };
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -1776,7 +1808,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   StripsResult& result = attempt.result;
   Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
   PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
-                                withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0);
+                                withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0,
+                                in.threads);
   attempt.stripError.assign(parts.strips.size(), 0);
   for (const Strip& strip : parts.strips) {
     attempt.stripBand.push_back(strip.band);
@@ -1800,117 +1833,156 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   const std::vector<Vec3>& positions = refined.positions;
   // Measured error per band, both directions.
   const int bandCount = static_cast<int>(field.levels.size()) - 1;
-  attempt.bandError.assign(std::max(bandCount, 1), 0);
-  attempt.bandSquares.assign(std::max(bandCount, 1), 0);
-  attempt.bandSamples.assign(std::max(bandCount, 1), 0);
+  const int bandSlots = std::max(bandCount, 1);
+  attempt.bandError.assign(bandSlots, 0);
+  attempt.bandSquares.assign(bandSlots, 0);
+  attempt.bandSamples.assign(bandSlots, 0);
   bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
   TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{});
-  int sampleHint = -1;  // the nearest triangle of the previous sample: consecutive samples lie close together
-  // The distance from a point of the surface (in `band`) to the developable triangles, kept per band and
-  // per strip (the strip of the nearest triangle).
-  auto settled = [&](int band) {
-    return settleAt && (*settleAt)[band] > 0 && attempt.bandError[band] > (*settleAt)[band];
-  };
   // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
   // both surfaces exactly, so nothing to measure there.
   auto onLevel = [&](int u, int v) {
     const double value = refined.value[u];
     return value == refined.value[v] && std::binary_search(field.levels.begin(), field.levels.end(), value);
   };
-  long sampleCount = 0;  // samples taken so far: with `in.enough`, every eighth is measured exactly (the RMS)
-  auto exactSample = [&]() { return in.enough <= 0 || sampleCount++ % 8 == 0; };
-  auto measureSurfacePoint = [&](const Vec3& p, int band) {
-    if (settled(band)) return;
-    int nearest = -1;
-    const bool exact = exactSample();
-    double d = developableTree.distance(p, &nearest, sampleHint, exact ? 0 : in.enough);
-    sampleHint = nearest;
-    if (nearest >= 0) attempt.stripError[stripOfTriangle[nearest]] = std::max(attempt.stripError[stripOfTriangle[nearest]], d);
-    attempt.bandError[band] = std::max(attempt.bandError[band], d);
-    result.hausdorff = std::max(result.hausdorff, d);
+  // The measure is cut into runs of work of a fixed size (surface samples, refined triangles, developable
+  // triangles), each with its own partial measures, search hint (the nearest triangle of its previous sample:
+  // consecutive samples lie close together) and count of samples (with `in.enough`, every eighth of a run's
+  // samples is measured exactly: the RMS). The runs are measured in parallel and their measures combined in
+  // order, so the result is the same whatever the number of threads.
+  struct Partial {
+    std::vector<double> bandError, bandSquares, stripError;
+    std::vector<long> bandSamples;
+    long count = 0;
+    int hint = -1;
+  };
+  enum class RunKind { SurfaceSamples, RefinedTriangles, DevelopableTriangles };
+  struct Run {
+    RunKind kind;
+    size_t begin, end;
+  };
+  std::vector<Run> runs;
+  if (anyMeasured) {
+    constexpr size_t kRunLength = 1024;
+    auto addRuns = [&](RunKind kind, size_t total) {
+      for (size_t first = 0; first < total; first += kRunLength) runs.push_back({kind, first, std::min(total, first + kRunLength)});
+    };
+    addRuns(RunKind::SurfaceSamples, in.surfaceSamples.size());
+    addRuns(RunKind::RefinedTriangles, refined.triangles.size());
+    addRuns(RunKind::DevelopableTriangles, triangles.size());
+  }
+  // A band whose error in this run has passed its `settleAt` is not measured further in the run.
+  auto settled = [&](const Partial& part, int band) {
+    return settleAt && (*settleAt)[band] > 0 && part.bandError[band] > (*settleAt)[band];
+  };
+  auto record = [&](Partial& part, int band, int strip, double d, bool exact) {
+    if (strip >= 0) part.stripError[strip] = std::max(part.stripError[strip], d);
+    part.bandError[band] = std::max(part.bandError[band], d);
     if (exact) {
-      attempt.bandSquares[band] += d * d;
-      ++attempt.bandSamples[band];
+      part.bandSquares[band] += d * d;
+      ++part.bandSamples[band];
     }
   };
-  for (size_t i = 0; i < in.surfaceSamples.size(); ++i) {
-    double v = in.sampleValue[i];
-    if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
-    int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
-    band = std::max(0, std::min(bandCount - 1, band));
-    if (measureBand && !(*measureBand)[band]) continue;
-    measureSurfacePoint(in.surfaceSamples[i], band);
-  }
-  // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
-  // points along their edges. The input's own vertices and centroids alone miss the farthest points where an
-  // input triangle is larger than a band (the distance peaks part way along an edge, where a rung passes).
-  {
-    for (size_t t = 0; t < refined.triangles.size(); ++t) {
-      int band = refined.band[t];
-      if (band < 0 || band >= bandCount) continue;
-      if (measureBand && !(*measureBand)[band]) continue;
-      const Triangle& tri = refined.triangles[t];
-      const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-      auto measure = [&](const Vec3& p) { measureSurfacePoint(p, band); };
-      // A triangle no level cut is one of the input's, whose centroid was measured above.
-      const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
-                         refined.parentVertex[tri[2]] >= 0;
-      if (!uncut) measure((a + b + c) / 3);
-      for (int k = 0; k < 3; ++k) {
-        // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
-        // or a level, both on the pieces too).
-        if (tri[k] > tri[(k + 1) % 3]) continue;
-        // An edge along a level (or the ring, the first level) is a strip border: on the pieces exactly.
-        if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
-        const Vec3& from = positions[tri[k]];
-        const Vec3& to = positions[tri[(k + 1) % 3]];
-        for (double f : {0.25, 0.5, 0.75}) measure(from + f * (to - from));
+  // The distance from a point of the surface (in `band`) to the developable triangles, kept per band and
+  // per strip (the strip of the nearest triangle).
+  auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band) {
+    if (settled(part, band)) return;
+    int nearest = -1;
+    const bool exact = in.enough <= 0 || part.count++ % 8 == 0;
+    double d = developableTree.distance(p, &nearest, part.hint, exact ? 0 : in.enough);
+    part.hint = nearest;
+    record(part, band, nearest >= 0 ? stripOfTriangle[nearest] : -1, d, exact);
+  };
+  auto measureRun = [&](const Run& run, Partial& part) {
+    part.bandError.assign(bandSlots, 0);
+    part.bandSquares.assign(bandSlots, 0);
+    part.bandSamples.assign(bandSlots, 0);
+    part.stripError.assign(parts.strips.size(), 0);
+    if (run.kind == RunKind::SurfaceSamples) {
+      for (size_t i = run.begin; i < run.end; ++i) {
+        double v = in.sampleValue[i];
+        if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
+        int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
+        band = std::max(0, std::min(bandCount - 1, band));
+        if (measureBand && !(*measureBand)[band]) continue;
+        measureSurfacePoint(part, in.surfaceSamples[i], band);
+      }
+    } else if (run.kind == RunKind::RefinedTriangles) {
+      // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
+      // points along their edges. The input's own vertices and centroids alone miss the farthest points where
+      // an input triangle is larger than a band (the distance peaks part way along an edge, where a rung
+      // passes).
+      for (size_t t = run.begin; t < run.end; ++t) {
+        int band = refined.band[t];
+        if (band < 0 || band >= bandCount) continue;
+        if (measureBand && !(*measureBand)[band]) continue;
+        const Triangle& tri = refined.triangles[t];
+        const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+        // A triangle no level cut is one of the input's, whose centroid was measured with the samples.
+        const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
+                           refined.parentVertex[tri[2]] >= 0;
+        if (!uncut) measureSurfacePoint(part, (a + b + c) / 3, band);
+        for (int k = 0; k < 3; ++k) {
+          // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
+          // or a level, both on the pieces too).
+          if (tri[k] > tri[(k + 1) % 3]) continue;
+          // An edge along a level (or the ring, the first level) is a strip border: on the pieces exactly.
+          if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
+          const Vec3& from = positions[tri[k]];
+          const Vec3& to = positions[tri[(k + 1) % 3]];
+          for (double f : {0.25, 0.5, 0.75}) measureSurfacePoint(part, from + f * (to - from), band);
+        }
+      }
+    } else {
+      // The developable triangles: centroids and points every quarter along each edge, and every eighth where
+      // the distance could exceed the split threshold between quarters (a rung's distance to the surface peaks
+      // where it passes over an edge of the input, anywhere along it). The distance is 1-Lipschitz and zero at
+      // the ends (on the surface), so between samples a and b, δ apart, it stays below (a + b + δ)/2: an eighth
+      // point is skipped only when it cannot change a split. A part that keeps its own triangles lies on the
+      // surface: nothing to measure there.
+      for (size_t t = run.begin; t < run.end; ++t) {
+        const Triangle& tri = triangles[t];
+        const int strip = stripOfTriangle[t];
+        const int band = parts.strips[strip].band;
+        if (measureBand && !(*measureBand)[band]) continue;
+        if (parts.strips[strip].kept) continue;
+        if (settled(part, band)) continue;
+        const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+        // (With `in.enough`, a distance at most that is an upper bound: an eighth point may be measured that
+        // exact distances would skip, never one they would take.)
+        auto measure = [&](const Vec3& p) {
+          const bool exact = in.enough <= 0 || part.count++ % 8 == 0;
+          double d = in.surfaceTree.distance(p, &part.hint, part.hint, exact ? 0 : in.enough);
+          record(part, band, strip, d, exact);
+          return d;
+        };
+        measure((a + b + c) / 3);
+        for (int k = 0; k < 3; ++k) {
+          // Each inner edge once; a strip's border edges along a level or the ring lie on the surface.
+          if (tri[k] > tri[(k + 1) % 3]) continue;
+          if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
+          const Vec3& from = positions[tri[k]];
+          const Vec3& to = positions[tri[(k + 1) % 3]];
+          const double quarter = 0.25 * (to - from).norm();
+          double value[5] = {0, 0, 0, 0, 0};
+          for (int step = 1; step < 4; ++step) value[step] = measure(from + (step / 4.0) * (to - from));
+          for (int step = 0; step < 4; ++step)
+            if (0.5 * (value[step] + value[step + 1] + quarter) > in.splitAbove)
+              measure(from + ((2 * step + 1) / 8.0) * (to - from));
+        }
       }
     }
-  }
-  // The developable triangles: centroids and points every quarter along each edge, and every eighth where
-  // the distance could exceed the split threshold between quarters (a rung's distance to the surface peaks
-  // where it passes over an edge of the input, anywhere along it). The distance is 1-Lipschitz and zero at
-  // the ends (on the surface), so between samples a and b, δ apart, it stays below (a + b + δ)/2: an eighth
-  // point is skipped only when it cannot change a split. A part that keeps its own triangles lies on the
-  // surface: nothing to measure there.
-  int surfaceHint = -1;
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    const Triangle& tri = triangles[t];
-    const Strip& strip = parts.strips[stripOfTriangle[t]];
-    int band = strip.band;
-    if (measureBand && !(*measureBand)[band]) continue;
-    if (strip.kept) continue;
-    const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-    if (settled(band)) continue;
-    // (With `in.enough`, a distance at most that is an upper bound: an eighth point may be measured that
-    // exact distances would skip, never one they would take.)
-    auto measure = [&](const Vec3& p) {
-      const bool exact = exactSample();
-      double d = in.surfaceTree.distance(p, &surfaceHint, surfaceHint, exact ? 0 : in.enough);
-      attempt.stripError[stripOfTriangle[t]] = std::max(attempt.stripError[stripOfTriangle[t]], d);
-      attempt.bandError[band] = std::max(attempt.bandError[band], d);
-      result.hausdorff = std::max(result.hausdorff, d);
-      if (exact) {
-        attempt.bandSquares[band] += d * d;
-        ++attempt.bandSamples[band];
-      }
-      return d;
-    };
-    measure((a + b + c) / 3);
-    for (int k = 0; k < 3; ++k) {
-      // Each inner edge once; a strip's border edges along a level or the ring lie on the surface.
-      if (tri[k] > tri[(k + 1) % 3]) continue;
-      if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
-      const Vec3& from = positions[tri[k]];
-      const Vec3& to = positions[tri[(k + 1) % 3]];
-      const double quarter = 0.25 * (to - from).norm();
-      double value[5] = {0, 0, 0, 0, 0};
-      for (int step = 1; step < 4; ++step) value[step] = measure(from + (step / 4.0) * (to - from));
-      for (int step = 0; step < 4; ++step)
-        if (0.5 * (value[step] + value[step + 1] + quarter) > in.splitAbove)
-          measure(from + ((2 * step + 1) / 8.0) * (to - from));
+  };
+  std::vector<Partial> partials(runs.size());
+  parallelFor(static_cast<int>(runs.size()), in.threads, [&](int r) { measureRun(runs[r], partials[r]); });
+  for (const Partial& part : partials) {
+    for (int k = 0; k < bandSlots; ++k) {
+      attempt.bandError[k] = std::max(attempt.bandError[k], part.bandError[k]);
+      attempt.bandSquares[k] += part.bandSquares[k];
+      attempt.bandSamples[k] += part.bandSamples[k];
+      result.hausdorff = std::max(result.hausdorff, part.bandError[k]);
     }
+    for (size_t k = 0; k < part.stripError.size(); ++k) attempt.stripError[k] = std::max(attempt.stripError[k], part.stripError[k]);
   }
   {
     double squares = 0;
@@ -1979,10 +2051,17 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     std::vector<std::vector<int>> linksOfStrip(parts.strips.size());
     for (size_t l = 0; l < graph.links.size(); ++l)
       if (graph.links[l].kind == 0) linksOfStrip[stripOfTriangle[graph.links[l].a]].push_back(static_cast<int>(l));
-    DisjointSets forest(static_cast<int>(triangles.size()));
-    std::vector<Work> pending;
-    for (size_t s = 0; s < parts.strips.size(); ++s) {
-      if (trianglesOfStrip[s].empty()) continue;
+    DisjointSets forest(static_cast<int>(triangles.size()));  // strips hold disjoint triangles: one forest
+    // Each strip on its own (in parallel: a worker's builder has its own scratch): its tree unfolded, then
+    // split along tree links until every part of it flattens without overlap and fits. The works come out
+    // in the order one stack of every strip gave before (the last strip first, each depth first).
+    const int stripCount = static_cast<int>(parts.strips.size());
+    std::vector<PieceBuilder> scratch(workerCount(stripCount, in.threads), builder);
+    std::vector<std::vector<Work>> worksOfStrip(stripCount);
+    std::vector<std::optional<Error>> errorOfStrip(stripCount);
+    parallelForWorkers(stripCount, in.threads, [&](int s, int worker) {
+      if (trianglesOfStrip[s].empty()) return;
+      PieceBuilder& local = scratch[worker];
       auto& links = linksOfStrip[s];
       std::sort(links.begin(), links.end(),
                 [&](int a, int b) { return graph.links[a].weight < graph.links[b].weight; });
@@ -1990,41 +2069,48 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       work.triangles = trianglesOfStrip[s];
       for (int l : links)
         if (forest.unite(graph.links[l].a, graph.links[l].b)) work.tree.push_back(l);
-      std::vector<Triangle> local;
+      std::vector<Triangle> own;
       std::unordered_map<int, int> localIndex;
       for (size_t i = 0; i < work.triangles.size(); ++i) {
         localIndex[work.triangles[i]] = static_cast<int>(i);
-        local.push_back(triangles[work.triangles[i]]);
+        own.push_back(triangles[work.triangles[i]]);
       }
       std::vector<std::array<int, 2>> hinges;
       for (int l : work.tree) hinges.push_back({localIndex[graph.links[l].a], localIndex[graph.links[l].b]});
-      work.corners = unfoldAcrossHinges(positions, local, hinges);
+      work.corners = unfoldAcrossHinges(positions, own, hinges);
+      std::vector<Work> pending;
       pending.push_back(std::move(work));
-    }
-    // Split along tree links until every strip part flattens without overlap and fits.
-    while (!pending.empty()) {
-      Work work = std::move(pending.back());
-      pending.pop_back();
-      Assembled assembled;
-      const bool good = builder.acceptable(work, &assembled);
-      if (good || work.triangles.size() <= 1) {
-        if (!good) {
-          std::string why = overlapsOrLeaks(assembled) ? " (it is degenerate)" : "";
-          attempt.error = cannotBuild("a single paper triangle does not fit the sheet" + why + "; use a larger sheet or a "
-                                      "finer working resolution");
-          return attempt;
+      while (!pending.empty()) {
+        Work next = std::move(pending.back());
+        pending.pop_back();
+        Assembled assembled;
+        const bool good = local.acceptable(next, &assembled);
+        if (good || next.triangles.size() <= 1) {
+          if (!good) {
+            std::string why = overlapsOrLeaks(assembled) ? " (it is degenerate)" : "";
+            errorOfStrip[s] = cannotBuild("a single paper triangle does not fit the sheet" + why + "; use a larger sheet "
+                                          "or a finer working resolution");
+            return;
+          }
+          next.rim = local.rimOf(next, assembled);
+          worksOfStrip[s].push_back(std::move(next));
+          continue;
         }
-        work.rim = builder.rimOf(work, assembled);
-        works.push_back(std::move(work));
-        continue;
+        auto halves = local.split(next);
+        if (halves.first.triangles.empty() || halves.second.triangles.empty()) {
+          worksOfStrip[s].push_back(std::move(next));
+          continue;
+        }
+        pending.push_back(std::move(halves.first));
+        pending.push_back(std::move(halves.second));
       }
-      auto halves = builder.split(work);
-      if (halves.first.triangles.empty() || halves.second.triangles.empty()) {
-        works.push_back(std::move(work));
-        continue;
+    });
+    for (int s = stripCount - 1; s >= 0; --s) {
+      if (errorOfStrip[s]) {
+        attempt.error = *errorOfStrip[s];
+        return attempt;
       }
-      pending.push_back(std::move(halves.first));
-      pending.push_back(std::move(halves.second));
+      for (Work& work : worksOfStrip[s]) works.push_back(std::move(work));
     }
   }
   // Merge neighbouring works through single hinge links while the union stays a simple piece on the sheet.
@@ -2725,7 +2811,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   auto refineAndBuild = [&](FieldSpec field, const std::vector<double>& sampleValues, double span,
                             double tolerance) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
-                  0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts};
+                  0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts,
+                  params.threads > 0 ? params.threads : availableThreads()};
     if (phases.setup == 0) phases.setup = millisecondsSince(stageStart);
     auto phaseStart = std::chrono::steady_clock::now();
     // Adds the time since the last call (or the start) to `phase`.

@@ -95,6 +95,9 @@ struct StripParams {
   // triangle, where every triangle finds a neighbour to hang on: scraps of a few square centimetres are
   // fiddly to cut out and glue.
   double smallPieceArea = 0.001;
+  // Threads for the independent work (the parts' lofts, the measure's samples): 0 for every hardware thread
+  // there is (1 in a wasm build without threads). The pieces are the same, bit for bit, whatever it is.
+  int threads = 0;
 };
 
 struct StripsResult {
