@@ -665,7 +665,7 @@
       } else if (event === 'lantern-printed') {
         onLanternPrinted();
       } else if (event === 'open-file') {
-        fileInput.click();
+        openChooser();
       } else if (event === 'run') {
         paramsChanged();
         if (acceptedModel || current) run();
@@ -689,6 +689,18 @@
       rejectReady(new Error(text));
     },
   };
+
+  // The Model panel's "Open model..." button. The browser opens a file chooser only within a few seconds of
+  // a click or a key press (a user activation), and the app asks for it from the frame after the click: a
+  // page held up that long would otherwise ignore the click without a word.
+  function openChooser() {
+    if (navigator.userActivation && !navigator.userActivation.isActive) {
+      showNotice('The browser did not open the file chooser: the click came too long before the page could ' +
+        'answer it. Click Open model\u2026 again, or drop a model on the page.');
+      return;
+    }
+    fileInput.click();
+  }
 
   // ---- start-up: what the address asks for, else the last session, else the sample ----
 

@@ -671,6 +671,24 @@ describe('skylantern web app', () => {
   });
 
   test('the panels\' buttons work with the mouse: Save report downloads, Open model opens the chooser', async () => {
+    // Playwright intercepts file choosers only once its first 'filechooser' listener has reached the page
+    // (Page.setInterceptFileChooserDialog, sent but not awaited when the listener is added); the renderer
+    // applies it on its main thread after the frames before it, while the click's input events go ahead
+    // of them: under load a chooser opened by the frame after the click was shown (headless: cancelled at
+    // once) instead of reported (traced: the command answered 0.1 s after the chooser opened). The
+    // listener is added first and an evaluation round trip, queued behind the command, made before the click.
+    const choosers = [];
+    let chooserArrived = () => {};
+    const onChooser = (chooser) => {
+      choosers.push(chooser);
+      chooserArrived();
+    };
+    page.on('filechooser', onChooser);
+    await api(() => {
+      window.fileInputEvents = [];
+      const input = document.getElementById('file-input');
+      for (const type of ['click', 'cancel']) input.addEventListener(type, () => window.fileInputEvents.push(type));
+    });
     const panels = await openPanel('Model');
     const model = panels.Model;
     const [download] = await Promise.all([
@@ -684,12 +702,33 @@ describe('skylantern web app', () => {
     delete shown.file;
     delete shown.timings.stages;
     assert.deepEqual(saved, shown);
-    const [chooser] = await Promise.all([
-      page.waitForEvent('filechooser'),
-      page.mouse.click(...centreOf(model.widgets['Open model...'])),
-    ]);
-    assert.equal(chooser.isMultiple(), true);
-    await chooser.setFiles([]);
+    const arrived = new Promise((resolve) => { chooserArrived = resolve; });
+    await page.mouse.click(...centreOf(model.widgets['Open model...']));
+    const timedOut = await Promise.race([arrived.then(() => false),
+      new Promise((resolve) => setTimeout(() => resolve(true), 20000))]);
+    page.off('filechooser', onChooser);
+    // 'click' without a chooser: the page asked for it and it was not intercepted ('cancel': shown, closed).
+    const inputEvents = await api(() => window.fileInputEvents);
+    assert.ok(!timedOut, `no file chooser 20 s after clicking Open model... (the file input saw: ${inputEvents.join(', ') || 'nothing'})`);
+    assert.equal(choosers.length, 1);
+    assert.deepEqual(inputEvents, ['click']);
+    assert.equal(choosers[0].isMultiple(), true);
+    await choosers[0].setFiles([]);
+
+    // The app asking for the chooser after the click's user activation has expired (5 s in Chromium; an
+    // evaluation counts as a gesture when it starts): the page says so instead of ignoring the click.
+    const late = await api(() => new Promise((resolve) => setTimeout(() => {
+      const active = navigator.userActivation.isActive;
+      window.Module.onSkylanternEvent('open-file');
+      const notice = document.getElementById('notice');
+      resolve({ active, shown: !notice.hidden, text: notice.textContent, input: window.fileInputEvents.slice() });
+    }, 5500)));
+    assert.equal(late.active, false);
+    assert.ok(late.shown, 'no notice when the file chooser could not open');
+    assert.match(late.text, /did not open the file chooser.*Click Open model/);
+    assert.deepEqual(late.input, ['click'], 'the file input was clicked without a user activation');
+    await page.click('#notice button');
+    assert.equal(await api(() => document.getElementById('notice').hidden), true);
   });
 
   test('a high-DPI screen gets a framebuffer at its pixel ratio', { timeout: 180000 }, async () => {
