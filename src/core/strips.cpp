@@ -682,6 +682,88 @@ struct TriangleAdjacency {
   }
 };
 
+// The segments of a window cut along all its rungs, as a tree whose edges are the rungs from `firstRung` on
+// (a closed band's first rung is cut anyway), rooted at the segment of the window's first triangle: per
+// triangle its segment, per rung the segment below it, per segment the area of its subtree (`area` per
+// triangle) and its depth-first interval. Not `valid` when those rungs do not form a tree over the segments
+// (a rung with one segment on both sides, two rungs between the same two, or segments left unconnected).
+struct RungTree {
+  bool valid = false;
+  std::vector<int> segmentOf, childOf;
+  std::vector<double> subtreeArea;
+  std::vector<int> enter, leave;
+  bool inSubtree(int root, int segment) const { return enter[root] <= enter[segment] && leave[segment] <= leave[root]; }
+};
+RungTree rungTree(const TriangleAdjacency& adjacency, const std::vector<long long>& rungs,
+                  const std::vector<std::pair<long long, std::array<int, 2>>>& rungSides, size_t firstRung,
+                  const std::vector<double>& area) {
+  RungTree tree;
+  const int count = static_cast<int>(adjacency.across.size());
+  if (count == 0) return tree;
+  // Segments: flood fill that never crosses a rung (`rungs` is sorted).
+  tree.segmentOf.assign(count, -1);
+  int segments = 0;
+  std::vector<int> stack;
+  for (int seed = 0; seed < count; ++seed) {
+    if (tree.segmentOf[seed] >= 0) continue;
+    tree.segmentOf[seed] = segments;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const int other = adjacency.across[i][k];
+        if (other < 0 || tree.segmentOf[other] >= 0) continue;
+        if (std::binary_search(rungs.begin(), rungs.end(), adjacency.key[i][k])) continue;
+        tree.segmentOf[other] = segments;
+        stack.push_back(other);
+      }
+    }
+    ++segments;
+  }
+  if (rungs.size() - firstRung != static_cast<size_t>(segments - 1)) return tree;
+  std::vector<std::vector<std::pair<int, int>>> next(segments);  // (segment, rung)
+  for (size_t r = firstRung; r < rungs.size(); ++r) {
+    const int a = tree.segmentOf[rungSides[r].second[0]], b = tree.segmentOf[rungSides[r].second[1]];
+    if (a == b) return tree;
+    next[a].push_back({b, static_cast<int>(r)});
+    next[b].push_back({a, static_cast<int>(r)});
+  }
+  // Depth first from the first triangle's segment (0): with segments − 1 edges, reaching every segment once
+  // means a tree.
+  tree.childOf.assign(rungs.size(), -1);
+  tree.subtreeArea.assign(segments, 0);
+  for (int i = 0; i < count; ++i) tree.subtreeArea[tree.segmentOf[i]] += area[i];
+  tree.enter.assign(segments, -1);
+  tree.leave.assign(segments, -1);
+  std::vector<int> parentOf(segments, -1), parentRung(segments, -1), order;
+  std::vector<std::pair<int, size_t>> path{{0, 0}};
+  int clock = 0;
+  tree.enter[0] = clock++;
+  while (!path.empty()) {
+    auto& [segment, nextEdge] = path.back();
+    if (nextEdge < next[segment].size()) {
+      const auto [other, rung] = next[segment][nextEdge++];
+      if (rung == parentRung[segment]) continue;  // the rung it was entered by
+      if (tree.enter[other] >= 0) return tree;    // met again: not a tree
+      parentOf[other] = segment;
+      parentRung[other] = rung;
+      tree.childOf[rung] = other;
+      tree.enter[other] = clock++;
+      path.push_back({other, 0});
+    } else {
+      tree.leave[segment] = clock++;
+      order.push_back(segment);
+      path.pop_back();
+    }
+  }
+  if (static_cast<int>(order.size()) != segments) return tree;
+  for (int segment : order)
+    if (parentOf[segment] >= 0) tree.subtreeArea[parentOf[segment]] += tree.subtreeArea[segment];
+  tree.valid = true;
+  return tree;
+}
+
 // Whether a part's loft lies within `limit` of its own triangles, both ways (`own` samples: vertices,
 // centroids and edge quarter points; `loft` samples: centroids and edge eighth points; each vertex and each
 // edge sampled once, not once per triangle using it): returns the largest distance sampled when that is above
@@ -812,12 +894,16 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
     std::vector<char> kindList = levelKinds(refined, field, piece.band, vertices);
     auto kindOf = [&](int v) { return kindList[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()]; };
-    std::vector<long long> rungs;
+    // Each rung with the two triangles beside it, in the order of their edge keys.
+    std::vector<std::pair<long long, std::array<int, 2>>> rungSides;
     for (size_t i = 0; i < own.size(); ++i)
       for (int k = 0; k < 3; ++k)
         if (adjacency.across[i][k] > static_cast<int>(i) && kindOf(own[i][k]) * kindOf(own[i][(k + 1) % 3]) == 2)
-          rungs.push_back(adjacency.key[i][k]);
-    std::sort(rungs.begin(), rungs.end());
+          rungSides.push_back({adjacency.key[i][k], {static_cast<int>(i), adjacency.across[i][k]}});
+    std::sort(rungSides.begin(), rungSides.end());
+    std::vector<long long> rungs;
+    rungs.reserve(rungSides.size());
+    for (const auto& rung : rungSides) rungs.push_back(rung.first);
     std::vector<double> area(list.size());
     double total = 0;
     for (size_t i = 0; i < list.size(); ++i) {
@@ -833,14 +919,30 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     const size_t stride = std::max<size_t>(1, rungs.size() / 48);
     std::vector<long long> firstCut;
     if (closed && !rungs.empty()) firstCut.push_back(rungs[0]);
+    // The window cut along every rung falls into segments. Where the segments and the rungs between them
+    // (but a closed band's first cut) form a tree, as they do when each rung joins two segments once, cutting
+    // a rung leaves two pieces: the subtree below it, and the rest with the window's first triangle. A subtree's
+    // area then estimates each candidate's balance, and only a candidate whose estimate could beat the best so
+    // far is summed exactly, triangle by triangle in the same order as a component search gives: the same cut
+    // as a search per candidate would choose, without the searches.
+    const RungTree tree = rungTree(adjacency, rungs, rungSides, closed ? 1 : 0, area);
+    const double margin = 1e-9 * total;  // far above the rounding of either sum
     for (size_t r = closed ? 1 : 0; r < rungs.size(); r += stride) {
       std::vector<long long> cut = firstCut;
       cut.push_back(rungs[r]);
-      auto [count, component] = components(cut);
-      if (count != 2) continue;
       double first = 0;
-      for (size_t i = 0; i < list.size(); ++i)
-        if (component[i] == 0) first += area[i];
+      if (tree.valid) {
+        const int below = tree.childOf[r];
+        const double estimate = total - tree.subtreeArea[below];
+        if (bestBalance >= 0 && std::min(estimate, total - estimate) + margin < bestBalance) continue;
+        for (size_t i = 0; i < list.size(); ++i)
+          if (!tree.inSubtree(below, tree.segmentOf[i])) first += area[i];
+      } else {
+        auto [count, component] = components(cut);
+        if (count != 2) continue;
+        for (size_t i = 0; i < list.size(); ++i)
+          if (component[i] == 0) first += area[i];
+      }
       double balance = std::min(first, total - first);
       if (balance > bestBalance) {
         bestBalance = balance;
@@ -1848,8 +1950,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   // The measure is cut into runs of work of a fixed size (surface samples, refined triangles, developable
   // triangles), each with its own partial measures, search hint (the nearest triangle of its previous sample:
   // consecutive samples lie close together) and count of samples (with `in.enough`, every eighth of a run's
-  // samples is measured exactly: the RMS). The runs are measured in parallel and their measures combined in
-  // order, so the result is the same whatever the number of threads.
+  // samples is measured exactly: the RMS). The runs are measured in parallel (in waves, below) and their
+  // measures combined in order, so the result is the same whatever the number of threads.
   struct Partial {
     std::vector<double> bandError, bandSquares, stripError;
     std::vector<long> bandSamples;
@@ -1871,9 +1973,11 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     addRuns(RunKind::RefinedTriangles, refined.triangles.size());
     addRuns(RunKind::DevelopableTriangles, triangles.size());
   }
-  // A band whose error in this run has passed its `settleAt` is not measured further in the run.
+  // A band whose error has passed its `settleAt`, in this run or in an earlier wave of runs, is not measured
+  // further.
+  std::vector<char> settledBefore(bandSlots, 0);
   auto settled = [&](const Partial& part, int band) {
-    return settleAt && (*settleAt)[band] > 0 && part.bandError[band] > (*settleAt)[band];
+    return settleAt && (*settleAt)[band] > 0 && (settledBefore[band] || part.bandError[band] > (*settleAt)[band]);
   };
   auto record = [&](Partial& part, int band, int strip, double d, bool exact) {
     if (strip >= 0) part.stripError[strip] = std::max(part.stripError[strip], d);
@@ -1973,8 +2077,18 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       }
     }
   };
+  // The runs go in waves of a fixed number (whatever the thread count), so a band settled in one wave is
+  // skipped by the next.
   std::vector<Partial> partials(runs.size());
-  parallelFor(static_cast<int>(runs.size()), in.threads, [&](int r) { measureRun(runs[r], partials[r]); });
+  constexpr int kWave = 8;
+  for (int first = 0; first < static_cast<int>(runs.size()); first += kWave) {
+    const int size = std::min(kWave, static_cast<int>(runs.size()) - first);
+    parallelFor(size, in.threads, [&](int r) { measureRun(runs[first + r], partials[first + r]); });
+    if (settleAt)
+      for (int r = first; r < first + size; ++r)
+        for (int k = 0; k < bandSlots; ++k)
+          if ((*settleAt)[k] > 0 && partials[r].bandError[k] > (*settleAt)[k]) settledBefore[k] = 1;
+  }
   for (const Partial& part : partials) {
     for (int k = 0; k < bandSlots; ++k) {
       attempt.bandError[k] = std::max(attempt.bandError[k], part.bandError[k]);
