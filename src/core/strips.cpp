@@ -2501,8 +2501,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   std::vector<Assembled> assembled(works.size());
   std::vector<int> pieceOfTriangle(triangles.size(), -1);
   std::vector<char> joinedLink(graph.links.size(), 0);
+  {
+    const int workCount = static_cast<int>(works.size());
+    std::vector<PieceBuilder> scratch(workerCount(workCount, in.threads), builder);
+    parallelForWorkers(workCount, in.threads,
+                       [&](int w, int worker) { scratch[worker].acceptable(works[w], &assembled[w]); });
+  }
   for (size_t w = 0; w < works.size(); ++w) {
-    builder.acceptable(works[w], &assembled[w]);
     for (int l : assembled[w].joinedLinks) joinedLink[l] = 1;
     for (int t : works[w].triangles) pieceOfTriangle[t] = static_cast<int>(w);
   }
@@ -2550,12 +2555,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       }
     }
   }
-  // Piece records.
+  // Piece records, each turned the way it fits its sheet best.
+  std::vector<double> angleOf(works.size(), 0);
+  parallelFor(static_cast<int>(works.size()), in.threads,
+              [&](int w) { fitOnSheet(assembled[w].positions2d, sheet, &angleOf[w]); });
   for (size_t w = 0; w < works.size(); ++w) {
     Assembled& a = assembled[w];
-    double angle = 0;
-    fitOnSheet(a.positions2d, sheet, &angle);
-    Eigen::Rotation2Dd rotation(angle);
+    Eigen::Rotation2Dd rotation(angleOf[w]);
     Vec2 low(1e300, 1e300);
     for (Vec2& p : a.positions2d) {
       p = rotation * p;
@@ -2604,8 +2610,12 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     result.pieceOfTriangle = pieceOfTriangle;
   }
   // Strain of the flattening.
-  for (const Piece& piece : result.pieces.pieces)
-    result.maxStrain = std::max(result.maxStrain, checkUnfolding(piece).maxEdgeError);
+  {
+    std::vector<double> strain(result.pieces.pieces.size(), 0);
+    parallelFor(static_cast<int>(strain.size()), in.threads,
+                [&](int p) { strain[p] = checkUnfolding(result.pieces.pieces[p]).maxEdgeError; });
+    for (double value : strain) result.maxStrain = std::max(result.maxStrain, value);
+  }
   // Feature edges on seams: the length of each feature edge covered by cut or boundary developable edges.
   {
     std::vector<double> covered(in.topology.edges.size(), 0);
