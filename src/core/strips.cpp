@@ -840,14 +840,45 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     bandOf.push_back(refined.band[t]);
     regionOf.push_back(refined.region[t]);
   }
-  EdgeTopology topology = edgeTopology(mesh);
-  std::vector<double> defect = angleDefects(mesh, topology);
   const int triangleCount = mesh.triangleCount();
+  // The edges, without an edge topology's lists per vertex and per edge: each triangle side by its key, sorted.
+  // An edge used by exactly two triangles joins them; a vertex on an edge used once (or thrice) is on the
+  // border, where a vertex has no angle defect (as angleDefects() gives it).
+  struct Side {
+    long long key;
+    int position;  // 3 × triangle + corner: the order in which an edge topology numbers edges
+  };
+  std::vector<Side> sides;
+  sides.reserve(3 * static_cast<size_t>(triangleCount));
+  for (int t = 0; t < triangleCount; ++t)
+    for (int k = 0; k < 3; ++k) sides.push_back({edgeKey(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3]), 3 * t + k});
+  std::sort(sides.begin(), sides.end(),
+            [](const Side& x, const Side& y) { return x.key != y.key ? x.key < y.key : x.position < y.position; });
+  std::vector<char> onBorder(mesh.vertexCount(), 0);
+  std::vector<std::array<int, 3>> innerEdges;  // (first position, its triangle, the other triangle)
+  for (size_t first = 0; first < sides.size();) {
+    size_t last = first;
+    while (last + 1 < sides.size() && sides[last + 1].key == sides[first].key) ++last;
+    if (last == first + 1) {
+      innerEdges.push_back({sides[first].position, sides[first].position / 3, sides[last].position / 3});
+    } else {
+      const int u = static_cast<int>(sides[first].key >> 32), v = static_cast<int>(sides[first].key & 0xffffffff);
+      onBorder[u] = onBorder[v] = 1;
+    }
+    first = last + 1;
+  }
+  std::sort(innerEdges.begin(), innerEdges.end());
+  std::vector<double> defect(mesh.positions.size(), 2 * kPi);
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]];
+      const Vec3 v = mesh.positions[t[(k + 2) % 3]] - mesh.positions[t[k]];
+      defect[t[k]] -= std::atan2(u.cross(v).norm(), u.dot(v));
+    }
+  for (size_t v = 0; v < defect.size(); ++v)
+    if (onBorder[v]) defect[v] = 0;
   DisjointSets parts(triangleCount);
-  for (size_t e = 0; e < topology.edges.size(); ++e) {
-    const auto& users = topology.edgeTriangles[e];
-    if (users.size() != 2) continue;
-    int a = users[0], b = users[1];
+  for (const auto& [position, a, b] : innerEdges) {
     if (regionOf[a] != regionOf[b]) continue;
     if (bandOf[a] != bandOf[b] && !flatRegion[regionOf[a]]) continue;
     parts.unite(a, b);
@@ -1354,7 +1385,15 @@ struct Graph {
     double length;
   };
   std::vector<Link> links;
-  std::vector<std::vector<int>> linksOfTriangle;
+  // Per triangle its links (at most one per edge).
+  struct TriangleLinks {
+    int link[3] = {-1, -1, -1};
+    int count = 0;
+    void push_back(int l) { link[count++] = l; }
+    const int* begin() const { return link; }
+    const int* end() const { return link + count; }
+  };
+  std::vector<TriangleLinks> linksOfTriangle;
 };
 
 // The outline of a flattened work that is a simple disc: its boundary loop, counter-clockwise, with what
@@ -2123,6 +2162,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   EdgeTopology topology = edgeTopology(developable);
   Graph graph;
   graph.linksOfTriangle.resize(triangles.size());
+  std::vector<int> linkOfEdge(topology.edges.size(), -1);  // per edge of the developable mesh: its link, or −1
   std::map<std::pair<int, int>, char> forced;
   for (const Strip& strip : parts.strips)
     for (const auto& cut : strip.forcedCuts) forced[{std::min(cut[0], cut[1]), std::max(cut[0], cut[1])}] = 1;
@@ -2145,6 +2185,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     double horizontal = std::hypot(middle.x(), middle.y());
     link.weight = horizontal > 0 ? 1.0 - middle.y() / horizontal : 1.0;  // 0 at the front, 2 at the back
     link.length = (positions[link.u] - positions[link.v]).norm();
+    linkOfEdge[e] = static_cast<int>(graph.links.size());
     graph.linksOfTriangle[link.a].push_back(static_cast<int>(graph.links.size()));
     graph.linksOfTriangle[link.b].push_back(static_cast<int>(graph.links.size()));
     graph.links.push_back(link);
@@ -2512,8 +2553,6 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     for (int t : works[w].triangles) pieceOfTriangle[t] = static_cast<int>(w);
   }
   // Seams: cut links grouped by the pair of pieces and by shared vertices along the cut.
-  std::map<std::pair<int, int>, int> linkOfEdge;  // developable vertex pair -> link
-  for (size_t l = 0; l < graph.links.size(); ++l) linkOfEdge[{graph.links[l].u, graph.links[l].v}] = static_cast<int>(l);
   std::vector<int> seamOfLink(graph.links.size(), -1);
   {
     std::map<std::pair<int, int>, std::vector<int>> cutsByPair;
@@ -2583,8 +2622,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     for (size_t i = 0; i < piece.outline.size(); ++i) {
       int u = a.developableVertex[piece.outline[i]];
       int v = a.developableVertex[piece.outline[(i + 1) % piece.outline.size()]];
-      auto found = linkOfEdge.find({std::min(u, v), std::max(u, v)});
-      piece.outlineSeam.push_back(found == linkOfEdge.end() ? -1 : seamOfLink[found->second]);
+      const int edge = topology.edgeIndex(u, v);
+      const int link = edge >= 0 ? linkOfEdge[edge] : -1;
+      piece.outlineSeam.push_back(link < 0 ? -1 : seamOfLink[link]);
     }
     result.pieces.pieces.push_back(std::move(piece));
   }
@@ -2632,8 +2672,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     for (size_t e = 0; e < topology.edges.size(); ++e) {
       bool cut = topology.edgeTriangles[e].size() != 2;
       if (!cut) {
-        auto found = linkOfEdge.find({topology.edges[e][0], topology.edges[e][1]});
-        cut = found == linkOfEdge.end() || !joinedLink[found->second];
+        cut = linkOfEdge[e] < 0 || !joinedLink[linkOfEdge[e]];
       }
       if (!cut) continue;
       int parent = parentEdgeOf(topology.edges[e][0], topology.edges[e][1]);
