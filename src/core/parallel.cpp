@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -31,7 +32,18 @@ void parallelForWorkers(int count, int threads, const std::function<void(int, in
   };
   std::vector<std::thread> helpers;
   helpers.reserve(workers - 1);
-  for (int w = 1; w < workers; ++w) helpers.emplace_back(work, w);
+  for (int w = 1; w < workers; ++w) {
+#if defined(__cpp_exceptions)
+    // A thread the system will not start (a limit on processes, say) leaves its share to the others.
+    try {
+      helpers.emplace_back(work, w);
+    } catch (const std::system_error&) {
+      break;
+    }
+#else
+    helpers.emplace_back(work, w);
+#endif
+  }
   work(0);
   for (std::thread& helper : helpers) helper.join();
 }
