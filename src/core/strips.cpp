@@ -2903,6 +2903,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   const auto stageStart = std::chrono::steady_clock::now();
   StripsResult::Phases phases;
   LoftCache lofts;
+  const int threads = params.threads > 0 ? params.threads : availableThreads();
   std::vector<char> inputFeatures = featureEdgeIn;
   {
     EdgeTopology inputTopology = edgeTopology(inputSurface);
@@ -2972,11 +2973,9 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   // Refines the levels of `field` band by band until the measured error is within `tolerance`, then makes
   // the pieces.
   auto refineAndBuild = [&](FieldSpec field, const std::vector<double>& sampleValues, double span,
-                            double tolerance) -> Result<StripsResult> {
+                            double tolerance, StripsResult::Phases& phases) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
-                  0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts,
-                  params.threads > 0 ? params.threads : availableThreads()};
-    if (phases.setup == 0) phases.setup = millisecondsSince(stageStart);
+                  0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts, threads};
     auto phaseStart = std::chrono::steady_clock::now();
     // Adds the time since the last call (or the start) to `phase`.
     auto lap = [&](double& phase) {
@@ -3193,7 +3192,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     return attempt.result;
   };
   double radius = std::sqrt(surfaceArea(surface) / (4 * kPi));  // of a sphere of the same area
-  auto bands = [&](double tolerance) -> Result<StripsResult> {
+  auto bands = [&](double tolerance, StripsResult::Phases& phases) -> Result<StripsResult> {
     FieldSpec field;
     field.value = height;
     if (!(high > low)) {
@@ -3206,11 +3205,11 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       int count = std::max(1, static_cast<int>(std::ceil(arcLength / (1.2 * width))));
       field.levels = evenLevels(surface, height, low, high, count);
     }
-    auto result = refineAndBuild(field, sampleValue, std::max(high - low, 1e-12), tolerance);
+    auto result = refineAndBuild(field, sampleValue, std::max(high - low, 1e-12), tolerance, phases);
     if (result.ok()) result->modeUsed = "bands";
     return result;
   };
-  auto gores = [&](double tolerance) -> Result<StripsResult> {
+  auto gores = [&](double tolerance, StripsResult::Phases& phases) -> Result<StripsResult> {
     FieldSpec field;
     field.value = angle;
     field.period = 2 * kPi;
@@ -3221,7 +3220,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     int count = std::max(3, static_cast<int>(std::ceil(2 * kPi * widest / (1.2 * width))));
     const double back = -kPi / 2;  // the first gore border at the back (−Y)
     for (int k = 0; k <= count; ++k) field.levels.push_back(back + 2 * kPi * k / count);
-    auto result = refineAndBuild(field, sampleAngle, 2 * kPi, tolerance);
+    auto result = refineAndBuild(field, sampleAngle, 2 * kPi, tolerance, phases);
     if (result.ok()) result->modeUsed = "gores";
     return result;
   };
@@ -3229,7 +3228,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   // the surface runs nearly level (a flared skirt by the ring, a flat top), where height bands widen on the
   // paper without bound.
   std::vector<double> ringDistance;
-  auto geodesic = [&](double tolerance) -> Result<StripsResult> {
+  auto geodesic = [&](double tolerance, StripsResult::Phases& phases) -> Result<StripsResult> {
     if (ringDistance.empty()) {
       std::vector<int> sources = opening;
       if (sources.empty())
@@ -3251,7 +3250,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       int count = std::max(1, static_cast<int>(std::ceil(farthest / (1.2 * width))));
       field.levels = evenLevels(surface, ringDistance, 0, farthest, count);
     }
-    auto result = refineAndBuild(field, sampleValues, std::max(farthest, 1e-12), tolerance);
+    auto result = refineAndBuild(field, sampleValues, std::max(farthest, 1e-12), tolerance, phases);
     if (result.ok()) result->modeUsed = "geodesic";
     return result;
   };
@@ -3280,23 +3279,32 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   StripsResult best;
   bool haveBest = false;
   double tolerance = params.tolerance;
+  phases.setup = millisecondsSince(stageStart);
   for (int budgetRound = 0; budgetRound < 6; ++budgetRound) {
     std::vector<StripsResult> candidates;
     const bool automatic = params.mode == StripMode::Auto;
-    if (automatic || params.mode == StripMode::Bands) {
-      auto result = bands(tolerance);
-      if (!result.ok()) return result.error();
-      candidates.push_back(std::move(*result));
-    }
-    if ((automatic && goresMayServe) || params.mode == StripMode::Gores) {
-      auto result = gores(tolerance);
-      if (!result.ok()) return result.error();
-      candidates.push_back(std::move(*result));
+    const bool withBands = automatic || params.mode == StripMode::Bands;
+    const bool withGores = (automatic && goresMayServe) || params.mode == StripMode::Gores;
+    // Bands and gores are independent: made side by side when both are tried (each its own phases).
+    std::optional<Result<StripsResult>> made[2];
+    StripsResult::Phases phasesOf[2];
+    parallelFor(2, withBands && withGores ? threads : 1, [&](int which) {
+      if (which == 0 && withBands) made[0] = bands(tolerance, phasesOf[0]);
+      if (which == 1 && withGores) made[1] = gores(tolerance, phasesOf[1]);
+    });
+    for (int which = 0; which < 2; ++which) {
+      if (!made[which]) continue;
+      if (!made[which]->ok()) return made[which]->error();
+      candidates.push_back(std::move(**made[which]));
+      phases.refinement += phasesOf[which].refinement;
+      phases.check += phasesOf[which].check;
+      phases.build += phasesOf[which].build;
+      phases.assembly += phasesOf[which].assembly;
     }
     // Auto leaves the ring-distance field out: on the testdata meshes it gave more pieces than bands on two
     // of three organic models (koala 1009 against 609) at three to nine times the time; it is there to ask for.
     if (params.mode == StripMode::Geodesic) {
-      auto result = geodesic(tolerance);
+      auto result = geodesic(tolerance, phases);
       if (!result.ok()) return result.error();
       candidates.push_back(std::move(*result));
     }

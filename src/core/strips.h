@@ -119,7 +119,8 @@ struct StripsResult {
   // Where the time went, wall milliseconds (for bench/pieces_profile; not written to any file): the
   // subdivision, segmentation and fields; the refinement rounds; the check of the bands still above the
   // tolerance with every strip built; the final strips (windows included) and their measure; the pieces
-  // unfolded, split to fit and merged. Summed over the fields tried.
+  // unfolded, split to fit and merged. Summed over the fields tried (bands and gores run side by side, so
+  // the sum can exceed the stage's wall time).
   struct Phases {
     double setup = 0, refinement = 0, check = 0, build = 0, assembly = 0;
   } phasesMs;
