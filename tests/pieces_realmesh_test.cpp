@@ -164,11 +164,12 @@ TEST(PiecesRealMesh, TheThreadCountDoesNotChangeThePieces) {
   SKY_REQUIRE_TESTDATA();
   Lantern lantern = spotAboveItsLegs();
   ASSERT_GT(lantern.surface.triangleCount(), 0);
-  sky::StripParams params;
-  params.threads = 1;
-  auto one = sky::developablePieces(lantern.surface, lantern.opening, {}, params);
-  params.threads = 3;
-  auto three = sky::developablePieces(lantern.surface, lantern.opening, {}, params);
+  auto piecesOn = [&](int threads) {
+    sky::StripParams params;
+    params.threads = threads;
+    return sky::developablePieces(lantern.surface, lantern.opening, {}, params);
+  };
+  auto one = piecesOn(1), three = piecesOn(3);
   ASSERT_TRUE(one.ok() && three.ok());
   EXPECT_EQ(one->hausdorff, three->hausdorff);
   EXPECT_EQ(one->rms, three->rms);
