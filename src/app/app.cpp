@@ -36,7 +36,8 @@ EM_JS(void, logFrame, (double totalMs, const double* parts, double pictureScale,
     scale: pictureScale, presented: ['none', 'partial', 'whole'][presented], share: share });
 });
 
-// A step of main() when profiling (the GPU finishes it first), appended to window.skyStartLog.
+// A step of main(), appended to window.skyStartLog: the page's thread's time on it (and the GPU's, which
+// finishes it first, when profiling).
 EM_JS(void, logStartStep, (const char* name, double ms), {
   (window.skyStartLog = window.skyStartLog || []).push({ step: UTF8ToString(name), at: performance.now(), ms: ms });
 });
@@ -285,6 +286,21 @@ void noteSceneBox(AppState& state) {
   state.sceneBoxMax = high + margin;
 }
 
+// The programs of the views other than the assembled lantern (the input, cut, optimized and pieces surfaces,
+// their lines): the start-up view does not draw them, so they are handed to the GPU process in a resting frame
+// once the first design is on screen and finished when the cache is made (makeSceneCache), or here by the
+// first frame that shows one of those views. False when the context refused them (the page says so).
+bool viewProgramsReady(AppState& state) {
+  if (state.renderer.created() && state.lines.created()) return true;
+  if (state.viewProgramsFailed) return false;
+  std::string message;
+  if (state.renderer.create(message) && state.lines.create(message)) return true;
+  state.viewProgramsFailed = true;
+  emscripten_log(EM_LOG_ERROR, "skylantern: %s", message.c_str());
+  web::notifyPage("error:the 3D view cannot draw this panel's surface: " + message);
+  return false;
+}
+
 // Uploads what the open panel shows when it changed: the input (Model), the input with the part below the
 // plane greyed and the plane as a grid (Cut), the optimized surface coloured by distance or the cut input
 // (Shape), the pieces each in its colour (Pieces) or the lantern in paper colour (later panels), with seams.
@@ -297,7 +313,7 @@ void updateScene(AppState& state) {
     state.holdPicture = state.sceneCache.hasPicture();
     noteSceneBox(state);
   }
-  if (showsAssembled(state)) return;
+  if (showsAssembled(state) || !viewProgramsReady(state)) return;
   const ShownDesign& design = *state.design;
   const web::DesignScene& scene = design.scene;
   const PanelId panel = state.activePanel;
@@ -594,6 +610,10 @@ void presentFrame(AppState& state, bool assembled, const Eigen::Vector3f& backgr
 // rather than in the next frame someone waits for. The canvas is left as it is: nothing new is presented.
 void makeSceneCache(AppState& state) {
   const Surface& surface = state.surface;
+  if (!viewProgramsReady(state)) {
+    state.sceneCacheFailed = true;
+    return;
+  }
   std::string message;
   if (!state.sceneCache.create(surface.framebufferWidth, surface.framebufferHeight, message)) {
     emscripten_log(EM_LOG_WARN, "skylantern: the 3D view is drawn in every frame: %s", message.c_str());
@@ -647,8 +667,20 @@ void frame(void* userData) {
     // Nothing on screen changes while the lantern's print is made (it is shown in plain paper until the
     // print is complete): such a frame only prints, and the canvas, not drawn to, is neither read back nor
     // composited again.
-    if (state.design && state.lanternUploaded && state.lantern.printing()) printOnly(state);
-    else if (!state.sceneCache.created() && !state.sceneCacheFailed && state.frameCost.drawn > 0) makeSceneCache(state);
+    if (state.design && state.lanternUploaded && state.lantern.printing()) {
+      printOnly(state);
+    } else if (!state.sceneCache.created() && !state.sceneCacheFailed && state.frameCost.drawn > 0) {
+      // The other views' programs are given to the GPU process a resting frame before the cache that needs
+      // them is made, so that the frame making it does not wait for their compiling.
+      if (!state.viewProgramsStarted) {
+        state.renderer.start();
+        state.lines.start();
+        glFlush();
+        state.viewProgramsStarted = true;
+      } else {
+        makeSceneCache(state);
+      }
+    }
     return;  // otherwise nothing happened: rest
   }
   --state.framesToDraw;
@@ -774,8 +806,7 @@ int main() {
   state->profileGpu = EM_ASM_INT({ return window.skyProfileGpu ? 1 : 0; }) != 0;
   double stepStart = emscripten_get_now();
   auto step = [&](const char* name) {
-    if (!state->profileGpu) return;
-    finishGpuWork();
+    if (state->profileGpu) finishGpuWork();
     const double now = emscripten_get_now();
     logStartStep(name, now - stepStart);
     stepStart = now;
@@ -825,22 +856,22 @@ int main() {
   ImGui_ImplOpenGL3_CreateDeviceObjects();
   step("imgui");
 
+  // Only what the first frame draws: the assembled lantern (the start-up view) and ImGui's pipeline (see
+  // warmUpImGui), each drawn once at a pixel of the canvas, which the first frame covers. The other views'
+  // programs and the kept picture's copy come after the first design is on screen (makeSceneCache).
   std::string message;
-  bool created = state->renderer.create(message) && state->lines.create(message);
-  step("mesh and line programs");
-  created = created && state->lantern.create(message);
-  if (!created) {
+  if (!state->lantern.create(message)) {
     sky::web::notifyPage("error:" + message);
     return 1;
   }
   step("lantern program");
-  // The rest of what the first frame draws (ImGui's pipeline, see warmUpImGui) and the copy of the kept
-  // picture, each once at a pixel of the canvas, which the first frame covers: compiled in the first frame's
-  // GPU work rather than in a later frame (the other views' programs are warmed up with the cache, in a
-  // resting frame: makeSceneCache).
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  if (!state->sceneCache.prepare(message)) emscripten_log(EM_LOG_WARN, "skylantern: %s", message.c_str());
   warmUpImGui(width, height);
+  // Handed to the GPU now: a flush alone leaves the canvas's render pass open and its draws unsubmitted
+  // (ANGLE defers it), so SwiftShader would compile the warm-ups' code only when the first frame is read
+  // back; a fence makes the GPU process submit them, and it compiles while this thread decodes the design
+  // and lays out the first frame (traced: the first read-back 663 -> 155 ms).
+  glDeleteSync(glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0));
   glFlush();
   step("warm-up");
   sky::web::setPageHost(new AppPageHost(*state));

@@ -117,6 +117,8 @@ struct AppState {
   LanternRenderer lantern;       // the assembled lantern with its printed pattern (Flight, Pattern, Export)
   SceneCache sceneCache;         // the 3D view's picture, drawn again only when what it shows changed
   bool sceneCacheFailed = false; // the context refused it: the scene is drawn in every frame
+  bool viewProgramsStarted = false;  // the other views' programs were handed to the GPU (viewProgramsReady)
+  bool viewProgramsFailed = false;   // the context refused them: those views stay empty
   bool canvasPreserved = false;  // the canvas keeps its pixels between frames (preserveDrawingBuffer)
   PanelDamage panelDamage;       // the panels as the canvas shows them, to draw again only what changed
   SceneKey straightKey;          // before the cache: the scene the canvas shows (drawn straight onto it)

@@ -86,7 +86,7 @@ PanelDamage::ListOnScreen PanelDamage::describe(const ImDrawList& list) {
 
 PanelDamage::Damage PanelDamage::compare(const ImDrawData& data, const std::vector<CanvasRect>& alsoChanged) const {
   Damage damage;
-  if (shown_.empty()) {
+  if (!known_) {
     damage.whole = true;
     return damage;
   }
@@ -142,6 +142,7 @@ PanelDamage::Damage PanelDamage::compare(const ImDrawData& data, const std::vect
 
 void PanelDamage::shown(const ImDrawData& data) {
   shown_.clear();
+  known_ = true;
   for (int index = 0; index < data.CmdListsCount; ++index) shown_.push_back(describe(*data.CmdLists[index]));
 }
 

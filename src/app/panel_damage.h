@@ -35,7 +35,10 @@ class PanelDamage {
   // This frame's draw lists are what the canvas shows now.
   void shown(const ImDrawData& data);
   // The canvas no longer shows what was remembered (it was resized, or drawn without the panels).
-  void forget() { shown_.clear(); }
+  void forget() {
+    shown_.clear();
+    known_ = false;
+  }
 
  private:
   struct ListOnScreen {
@@ -45,6 +48,9 @@ class PanelDamage {
   };
   static ListOnScreen describe(const ImDrawList& list);
   std::vector<ListOnScreen> shown_;
+  // shown_ is what the canvas shows (possibly no window at all: ImGui hides an auto-sized window in its first
+  // frame, so the first frame shows only the 3D view, and the panels then need only their own rectangles).
+  bool known_ = false;
 };
 
 // Draws the draw data clipped to `rects` (display coordinates, not overlapping) in one pass: each command is

@@ -79,16 +79,19 @@ void SceneCache::bindForWarmUp() const {
 }
 
 bool SceneCache::create(int width, int height, std::string& message) {
-  if (!prepare(message)) return false;
   glGenFramebuffers(1, &framebuffer_);
   allocate(std::max(width, 1), std::max(height, 1));
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  // Not prepared before: the copy's warm-up pixel goes into the cache's picture (cleared before it is first
+  // drawn), never onto the canvas, which keeps its pixels.
+  const bool prepared = status == GL_FRAMEBUFFER_COMPLETE && prepare(message);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  if (status == GL_FRAMEBUFFER_COMPLETE) return true;
+  if (prepared) return true;
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    message = "the 3D view's framebuffer is incomplete (status " + std::to_string(status) + ")";
   glDeleteFramebuffers(1, &framebuffer_);
   framebuffer_ = 0;
-  message = "the 3D view's framebuffer is incomplete (status " + std::to_string(status) + ")";
   return false;
 }
 

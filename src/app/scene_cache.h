@@ -40,12 +40,14 @@ class SceneCache {
   SceneCache& operator=(const SceneCache&) = delete;
   ~SceneCache();
 
-  // The copy program, drawn once at one pixel of the framebuffer bound (the canvas, before the first frame)
-  // with either filter, so that a software renderer compiles its code then and not in the first frame that
-  // copies a picture. False with the log in `message` on refusal.
+  // The copy program, drawn once at one pixel of the framebuffer bound with either filter, so that a software
+  // renderer compiles its code then and not in the first frame that copies a picture. False with the log in
+  // `message` on refusal.
   bool prepare(std::string& message);
-  // The framebuffer (a colour texture and a depth buffer) at the canvas size (and the program, unless
-  // prepared); false with the reason in `message` when the context refuses it.
+  // The framebuffer (a colour texture and a depth buffer) at the canvas size, and the program unless
+  // prepared (its warm-up pixel drawn into the new picture, which is cleared before it is drawn: the canvas
+  // keeps its pixels, so nothing is drawn on it); false with the reason in `message` when the context
+  // refuses them.
   bool create(int width, int height, std::string& message);
   // Binds the framebuffer at a one-pixel viewport, for the renderers' warm-ups (its picture is drawn after).
   void bindForWarmUp() const;

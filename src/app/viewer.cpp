@@ -63,44 +63,72 @@ void main() {
 }
 )";
 
-GLuint compileShader(GLenum kind, const char* source, std::string& message) {
-  const GLuint shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  GLint compiled = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &compiled);
-  if (compiled == GL_TRUE) return shader;
-  char log[1024] = {};
-  glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-  message = std::string(kind == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log;
-  glDeleteShader(shader);
-  return 0;
+}  // namespace
+
+PendingProgram startProgram(const char* vertexSource, const char* fragmentSource) {
+  PendingProgram pending;
+  pending.vertexShader = glCreateShader(GL_VERTEX_SHADER);
+  glShaderSource(pending.vertexShader, 1, &vertexSource, nullptr);
+  glCompileShader(pending.vertexShader);
+  pending.fragmentShader = glCreateShader(GL_FRAGMENT_SHADER);
+  glShaderSource(pending.fragmentShader, 1, &fragmentSource, nullptr);
+  glCompileShader(pending.fragmentShader);
+  pending.program = glCreateProgram();
+  glAttachShader(pending.program, pending.vertexShader);
+  glAttachShader(pending.program, pending.fragmentShader);
+  glLinkProgram(pending.program);
+  return pending;
+}
+
+GLuint finishProgram(PendingProgram& pending, const char* what, std::string& message) {
+  if (!pending.program) {
+    message = std::string(what) + " was never started";
+    return 0;
+  }
+  const GLuint program = pending.program;
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) {
+    // A shader that did not compile says why; otherwise the link does.
+    char log[1024] = {};
+    bool compiled = true;
+    for (const GLuint shader : {pending.vertexShader, pending.fragmentShader}) {
+      GLint status = GL_FALSE;
+      glGetShaderiv(shader, GL_COMPILE_STATUS, &status);
+      if (status == GL_TRUE) continue;
+      compiled = false;
+      glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+      message = std::string(what) + ": " + (shader == pending.vertexShader ? "vertex" : "fragment") + " shader: " + log;
+      break;
+    }
+    if (compiled) {
+      glGetProgramInfoLog(program, sizeof log, nullptr, log);
+      message = std::string(what) + " did not link: " + log;
+    }
+    glDeleteProgram(program);
+  }
+  glDeleteShader(pending.vertexShader);
+  glDeleteShader(pending.fragmentShader);
+  pending = PendingProgram();
+  return linked == GL_TRUE ? program : 0;
+}
+
+namespace {
+
+// A program started and never finished.
+void discard(PendingProgram& pending) {
+  if (!pending.program) return;
+  glDeleteProgram(pending.program);
+  glDeleteShader(pending.vertexShader);
+  glDeleteShader(pending.fragmentShader);
+  pending = PendingProgram();
 }
 
 }  // namespace
 
 GLuint linkProgram(const char* vertexSource, const char* fragmentSource, const char* what, std::string& message) {
-  const GLuint vertexShader = compileShader(GL_VERTEX_SHADER, vertexSource, message);
-  if (!vertexShader) return 0;
-  const GLuint fragmentShader = compileShader(GL_FRAGMENT_SHADER, fragmentSource, message);
-  if (!fragmentShader) {
-    glDeleteShader(vertexShader);
-    return 0;
-  }
-  const GLuint program = glCreateProgram();
-  glAttachShader(program, vertexShader);
-  glAttachShader(program, fragmentShader);
-  glLinkProgram(program);
-  glDeleteShader(vertexShader);
-  glDeleteShader(fragmentShader);
-  GLint linked = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &linked);
-  if (linked == GL_TRUE) return program;
-  char log[1024] = {};
-  glGetProgramInfoLog(program, sizeof log, nullptr, log);
-  message = std::string(what) + " did not link: " + log;
-  glDeleteProgram(program);
-  return 0;
+  PendingProgram pending = startProgram(vertexSource, fragmentSource);
+  return finishProgram(pending, what, message);
 }
 
 namespace {
@@ -200,13 +228,20 @@ void zoom(OrbitCamera& camera, float factor) {
 }
 
 MeshRenderer::~MeshRenderer() {
+  discard(pending_);
   if (vertexBuffer_) glDeleteBuffers(1, &vertexBuffer_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
   if (program_) glDeleteProgram(program_);
 }
 
+void MeshRenderer::start() {
+  if (!program_ && !pending_.program) pending_ = startProgram(kVertexShader, kFragmentShader);
+}
+
 bool MeshRenderer::create(std::string& message) {
-  program_ = linkProgram(kVertexShader, kFragmentShader, "shader program", message);
+  if (program_) return true;
+  start();
+  program_ = finishProgram(pending_, "shader program", message);
   if (!program_) return false;
   viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
   eyeLocation_ = glGetUniformLocation(program_, "eye");
@@ -307,13 +342,20 @@ void main() { fragmentColour = vec4(lineColour, 1.0); }
 )";
 
 LineRenderer::~LineRenderer() {
+  discard(pending_);
   if (vertexBuffer_) glDeleteBuffers(1, &vertexBuffer_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
   if (program_) glDeleteProgram(program_);
 }
 
+void LineRenderer::start() {
+  if (!program_ && !pending_.program) pending_ = startProgram(kLineVertexShader, kLineFragmentShader);
+}
+
 bool LineRenderer::create(std::string& message) {
-  program_ = linkProgram(kLineVertexShader, kLineFragmentShader, "line shader program", message);
+  if (program_) return true;
+  start();
+  program_ = finishProgram(pending_, "line shader program", message);
   if (!program_) return false;
   viewProjectionLocation_ = glGetUniformLocation(program_, "viewProjection");
   interleavedVertexArray(vertexArray_, vertexBuffer_, 2);  // position, colour

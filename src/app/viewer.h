@@ -44,7 +44,19 @@ struct ViewStyle {
   bool showEdges = true;
 };
 
-// Compiles and links a program from its two shaders; 0 (with the log in `message`) when the context refuses.
+// A program handed to the GPU process to compile and link, not yet asked about: every status query (and the
+// first use of a program, which WebGL checks) waits until the GPU process has done all it was given, so a
+// program started early and finished when needed costs the page's thread no waiting in between.
+struct PendingProgram {
+  GLuint program = 0;
+  GLuint vertexShader = 0;
+  GLuint fragmentShader = 0;
+};
+PendingProgram startProgram(const char* vertexSource, const char* fragmentSource);
+// Asks how the link went (waiting for it): the program, or 0 with the log in `message` (the shader that did
+// not compile, else the link's). `pending` is spent either way.
+GLuint finishProgram(PendingProgram& pending, const char* what, std::string& message);
+// Both at once; 0 (with the log in `message`) when the context refuses.
 GLuint linkProgram(const char* vertexSource, const char* fragmentSource, const char* what, std::string& message);
 
 // GPU copy of one mesh and the program that draws it. Needs a current WebGL2 context.
@@ -55,8 +67,13 @@ class MeshRenderer {
   MeshRenderer& operator=(const MeshRenderer&) = delete;
   ~MeshRenderer();
 
-  // Compiles the shaders; false (with the log in `message`) when the context refuses them.
+  // Hands the shaders to the GPU process (startProgram); create finishes them. Neither is needed before the
+  // first view that draws this renderer (the start-up view is the assembled lantern: LanternRenderer).
+  void start();
+  // The program (started now unless it was) and the buffers; false (with the log in `message`) when the
+  // context refuses them. Done once: true at once afterwards.
   bool create(std::string& message);
+  bool created() const { return program_ != 0; }
   // Replaces what is drawn. Vertices are unshared so each face keeps its own normal: paper is flat.
   // positions: x y z per vertex; triangles: i j k; colour(triangle, vertex) gives each corner's colour.
   using CornerColour = std::function<Eigen::Vector3f(int triangle, int vertex)>;
@@ -73,6 +90,7 @@ class MeshRenderer {
  private:
   void drawArrays(GLuint vertexArray, int vertexCount, const OrbitCamera& camera, int framebufferWidth,
                   int framebufferHeight, const ViewStyle& style) const;
+  PendingProgram pending_;
   GLuint program_ = 0;
   GLuint vertexArray_ = 0;
   GLuint vertexBuffer_ = 0;
@@ -90,7 +108,9 @@ class LineRenderer {
   LineRenderer(const LineRenderer&) = delete;
   LineRenderer& operator=(const LineRenderer&) = delete;
   ~LineRenderer();
+  void start();  // as MeshRenderer's
   bool create(std::string& message);
+  bool created() const { return program_ != 0; }
   // Six floats per end: x y z r g b; two ends per segment.
   void upload(const std::vector<float>& ends);
   void draw(const OrbitCamera& camera, int framebufferWidth, int framebufferHeight) const;
@@ -102,6 +122,7 @@ class LineRenderer {
  private:
   void drawArrays(GLuint vertexArray, int vertexCount, const OrbitCamera& camera, int framebufferWidth,
                   int framebufferHeight) const;
+  PendingProgram pending_;
   GLuint program_ = 0;
   GLuint vertexArray_ = 0;
   GLuint vertexBuffer_ = 0;

@@ -170,10 +170,15 @@ describe('the page\'s figures', () => {
     const spot = path.join(testdata, 'good/odedstein-meshes/spot.obj');
     // Watching starts first; the file is chosen while it watches, as a visitor would.
     const watching = framesDuring(page, async function () {
+      // Only a design shown after the watch began is spot's (nothing else runs meanwhile): once a run took
+      // the figures of the page change before it (the same view, files and worker times), though the state
+      // already named spot.obj done.
+      const watchBegan = performance.now();
       return new Promise((resolve) => {
         const check = () => {
           const state = window.skylantern.state();
-          if (state.file === 'spot.obj' && (state.stage === 'done' || state.stage === 'error')) {
+          const shownSince = window.skylantern.timings.lastDesignShownMs > watchBegan;
+          if (state.file === 'spot.obj' && ((state.stage === 'done' && shownSince) || state.stage === 'error')) {
             // Then its files, and the lantern's print (made a slice per frame after it is shown): both after
             // this design was shown (the View panel's rows still tell of the previous lantern until the new
             // one is uploaded).
@@ -182,7 +187,7 @@ describe('the page\'s figures', () => {
               const after = (ms) => ms > timings.lastDesignShownMs;
               // The timings as they stand when the wait ends: the figures below come from them.
               if (state.stage !== 'done' || (after(timings.lanternPrintedMs) && after(timings.lastFilesArrivedMs))) {
-                resolve({ ...state, timings: { ...timings } });
+                resolve({ ...state, timings: { ...timings }, watchBegan });
               }
               else setTimeout(printed, 50);
             };
@@ -203,8 +208,8 @@ describe('the page\'s figures', () => {
     // The page's timings when the print and the files had come (those after the wait can tell of a later
     // design); whether they are this design's is recorded, not assumed.
     const timings = result.outcome.timings;
-    const waitedForThisDesign = timings.lanternPrintedMs > timings.lastDesignShownMs &&
-      timings.lastFilesArrivedMs > timings.lastDesignShownMs;
+    const waitedForThisDesign = timings.lastDesignShownMs > result.outcome.watchBegan &&
+      timings.lanternPrintedMs > timings.lastDesignShownMs && timings.lastFilesArrivedMs > timings.lastDesignShownMs;
     figures.spot = { waitedForThisDesign, designShownMs: timings.lastViewMs, filesMs: timings.lastFilesMs, workerMs: timings.lastDesignMs,
       printedAfterShownMs: timings.lanternPrintedMs - timings.lastDesignShownMs,
       pieces: report.approximation.pieces, sheets: report.pattern.sheets,
