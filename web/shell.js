@@ -573,20 +573,25 @@
   }
 
   // ---- the app module ----
-  // The blend state, answered from what the page set: Chromium keeps it only in the GPU process, so each
-  // query waits for it, and ImGui's backend asks for six values in every pass (to restore them after): 1-30 ms
-  // each while the worker designs on two cores (traced). Every blend call goes through here, so the answers
-  // are the context's own.
-  (function keepBlendState() {
+  // The blend state, the viewport and the scissor box, answered from what the page set: Chromium keeps them
+  // only in the GPU process, so each query waits for it to finish all it was given, and ImGui's backend asks
+  // for all eight in every pass (to restore them after): 1-30 ms each while the worker designs on two cores
+  // (traced: the blend queries, then the viewport's, 13-22 ms in each frame of a cut change). Every call that
+  // sets them goes through here, so the answers are the context's own.
+  (function keepQueriedState() {
     const context = WebGL2RenderingContext.prototype;
     const SRC_RGB = 0x80C9, DST_RGB = 0x80C8, SRC_ALPHA = 0x80CB, DST_ALPHA = 0x80CA;
     const EQUATION_RGB = 0x8009, EQUATION_ALPHA = 0x883D;
+    const VIEWPORT = 0x0BA2, SCISSOR_BOX = 0x0C10;
+    const boxes = new Set([VIEWPORT, SCISSOR_BOX]);
     const states = new WeakMap();
+    // GL's initial values; both boxes start as the drawing buffer (no call has set them before the first).
     const stateOf = (gl) => {
       let state = states.get(gl);
       if (!state) {
+        const whole = [0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight];
         state = { [SRC_RGB]: gl.ONE, [DST_RGB]: gl.ZERO, [SRC_ALPHA]: gl.ONE, [DST_ALPHA]: gl.ZERO,
-          [EQUATION_RGB]: gl.FUNC_ADD, [EQUATION_ALPHA]: gl.FUNC_ADD };
+          [EQUATION_RGB]: gl.FUNC_ADD, [EQUATION_ALPHA]: gl.FUNC_ADD, [VIEWPORT]: whole, [SCISSOR_BOX]: whole };
         states.set(gl, state);
       }
       return state;
@@ -613,10 +618,15 @@
       state[EQUATION_RGB] = modeRgb;
       state[EQUATION_ALPHA] = modeAlpha;
     });
+    // As GL stores them: integers, a negative size refused (INVALID_VALUE, the box unchanged).
+    const box = (x, y, width, height) => (width < 0 || height < 0 ? null : [x | 0, y | 0, width | 0, height | 0]);
+    wrap('viewport', (state, ...values) => { state[VIEWPORT] = box(...values) || state[VIEWPORT]; });
+    wrap('scissor', (state, ...values) => { state[SCISSOR_BOX] = box(...values) || state[SCISSOR_BOX]; });
     const getParameter = context.getParameter;
     context.getParameter = function (name) {
       const state = states.get(this);
-      return state && name in state ? state[name] : getParameter.call(this, name);
+      if (!state || !(name in state)) return getParameter.call(this, name);
+      return boxes.has(name) ? new Int32Array(state[name]) : state[name];
     };
   })();
 
