@@ -11,10 +11,14 @@
 namespace sky {
 
 std::vector<double> angleDefects(const Mesh& surface, const EdgeTopology& topology) {
-  std::vector<double> defect(surface.positions.size(), 2 * M_PI);
   std::vector<char> boundary(surface.positions.size(), 0);
   for (size_t e = 0; e < topology.edges.size(); ++e)
     if (topology.edgeTriangles[e].size() != 2) boundary[topology.edges[e][0]] = boundary[topology.edges[e][1]] = 1;
+  return angleDefects(surface, boundary);
+}
+
+std::vector<double> angleDefects(const Mesh& surface, const std::vector<char>& boundary) {
+  std::vector<double> defect(surface.positions.size(), 2 * M_PI);
   for (const Triangle& t : surface.triangles)
     for (int k = 0; k < 3; ++k) {
       Vec3 u = surface.positions[t[(k + 1) % 3]] - surface.positions[t[k]];

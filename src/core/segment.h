@@ -40,5 +40,7 @@ Segmentation segmentSurface(const Mesh& surface, const std::vector<int>& opening
 
 // Angle defect 2π − Σθ at each vertex (0 for boundary vertices): the discrete Gaussian curvature.
 std::vector<double> angleDefects(const Mesh& surface, const EdgeTopology& topology);
+// The same with the border vertices given (`onBorder` per vertex: 1 where the vertex has no defect).
+std::vector<double> angleDefects(const Mesh& surface, const std::vector<char>& onBorder);
 
 }  // namespace sky

@@ -868,15 +868,7 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     first = last + 1;
   }
   std::sort(innerEdges.begin(), innerEdges.end());
-  std::vector<double> defect(mesh.positions.size(), 2 * kPi);
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 u = mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]];
-      const Vec3 v = mesh.positions[t[(k + 2) % 3]] - mesh.positions[t[k]];
-      defect[t[k]] -= std::atan2(u.cross(v).norm(), u.dot(v));
-    }
-  for (size_t v = 0; v < defect.size(); ++v)
-    if (onBorder[v]) defect[v] = 0;
+  const std::vector<double> defect = angleDefects(mesh, onBorder);
   DisjointSets parts(triangleCount);
   for (const auto& [position, a, b] : innerEdges) {
     if (regionOf[a] != regionOf[b]) continue;
