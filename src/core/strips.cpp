@@ -323,13 +323,6 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   for (int i = 0; i <= n; ++i) rowStart[i + 1] = rowStart[i] + (lastColumn[i] - firstColumn[i] + 1);
   const size_t cells = rowStart[n + 1];
   const double infinity = std::numeric_limits<double>::infinity();
-  // A rung may not join two vertices of one side (a side's vertices and the level vertices at its ends)
-  // except the first and last rungs, which are border edges.
-  auto sameSide = [&](int i, int j) {
-    if (sideOfP.empty() || sideOfQ.empty() || (i == 0 && j == 0) || (i == n && j == m)) return false;
-    return (sideOfP[i] & sideOfQ[j]) != 0;
-  };
-  auto inRow = [&](int i, int j) { return i >= 0 && i <= n && j >= firstColumn[i] && j <= lastColumn[i]; };
   auto cell = [&](int i, int j) { return rowStart[i] + (j - firstColumn[i]); };
   auto triangleFor = [&](int i, int j, int move) {
     return move == 0 ? Triangle{P[i], P[i + 1], Q[j]} : Triangle{P[i], Q[j + 1], Q[j]};
@@ -340,20 +333,19 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   // between their triangles' unit normals. The normals of the moves out of a row are kept for the two rows
   // that use them (three rows of P-moves, two of Q-moves), so memory stays linear in the chain lengths.
   // `from` keeps, per rung and arriving move, the move before it for the walk back.
+  // A move: its triangle's unit normal and its step penalty (10 for a degenerate triangle, else 0).
   struct Move {
     Vec3 normal = Vec3::Zero();
-    bool degenerate = false;
+    double penalty = 0;
   };
   const double degenerateArea = 1e-12 * meanRung * meanRung;
   // A move's triangle from its two edges out of P_i: (P_i+1 − P_i, Q_j − P_i) along P, (Q_j+1 − P_i,
   // Q_j − P_i) along Q — the differences to P_i computed once per rung and shared by the moves using them.
-  auto moveOf = [&](const Vec3& first, const Vec3& second) {
-    Move out;
+  auto moveOf = [&](const Vec3& first, const Vec3& second, Move& out) {
     Vec3 normal = first.cross(second);
     const double area = normal.norm();
     out.normal = area > 0 ? Vec3(normal / area) : Vec3(Vec3::Zero());
-    out.degenerate = area < degenerateArea;
-    return out;
+    out.penalty = area < degenerateArea ? 10.0 : 0.0;
   };
   std::vector<Vec3> toQ(m + 1);       // per column of the row: Q_j − P_i
   std::vector<double> rungOf(m + 1);  // per column of the row: |Q_j − P_i| / meanRung
@@ -362,73 +354,94 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   for (auto& row : cost)
     for (auto& move : row) move.assign(m + 1, infinity);
   std::vector<unsigned char> from(2 * cells, 0);
+  const bool sided = !sideOfP.empty() && !sideOfQ.empty();
   for (int i = 0; i <= n; ++i) {
-    std::vector<Move>& pHere = alongP[i % 3];
-    const std::vector<Move>& pUp = alongP[(i + 2) % 3];       // row i − 1
-    const std::vector<Move>& pUpUp = alongP[(i + 1) % 3];     // row i − 2
-    std::vector<Move>& qHere = alongQ[i % 2];
-    const std::vector<Move>& qUp = alongQ[(i + 1) % 2];       // row i − 1
-    std::vector<double>* here = cost[i % 2];
-    const std::vector<double>* up = cost[(i + 1) % 2];
+    Move* pHere = alongP[i % 3].data();
+    const Move* pUp = alongP[(i + 2) % 3].data();    // row i − 1
+    const Move* pUpUp = alongP[(i + 1) % 3].data();  // row i − 2
+    Move* qHere = alongQ[i % 2].data();
+    const Move* qUp = alongQ[(i + 1) % 2].data();    // row i − 1
+    double* here0 = cost[i % 2][0].data();
+    double* here1 = cost[i % 2][1].data();
+    const double* up0 = cost[(i + 1) % 2][0].data();
+    const double* up1 = cost[(i + 1) % 2][1].data();
     const Vec3& start = positions[P[i]];
-    const int lastNeeded = std::min(m, lastColumn[i] + 1);
-    for (int j = firstColumn[i]; j <= lastNeeded; ++j) {
+    const int first = firstColumn[i], lastInRow = lastColumn[i];
+    const int lastNeeded = std::min(m, lastInRow + 1);
+    for (int j = first; j <= lastNeeded; ++j) {
       toQ[j] = positions[Q[j]] - start;
       rungOf[j] = toQ[j].norm() / meanRung;
     }
     const Vec3 alongEdge = i < n ? Vec3(positions[P[i + 1]] - start) : Vec3(Vec3::Zero());
-    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j) {
-      if (i < n) pHere[j] = moveOf(alongEdge, toQ[j]);
-      if (j < m) qHere[j] = moveOf(toQ[j + 1], toQ[j]);
-    }
-    for (int j = firstColumn[i]; j <= lastColumn[i]; ++j) {
-      double best[2] = {infinity, infinity};
-      const size_t c = cell(i, j);
-      if (!sameSide(i, j) && (i > 0 || j > 0)) {
+    if (i < n)
+      for (int j = first; j <= lastInRow; ++j) moveOf(alongEdge, toQ[j], pHere[j]);
+    for (int j = first; j <= std::min(lastInRow, m - 1); ++j) moveOf(toQ[j + 1], toQ[j], qHere[j]);
+    // Row i − 1's corridor: where a move along P may come from.
+    const int upFirst = i > 0 ? firstColumn[i - 1] : 1, upLast = i > 0 ? lastColumn[i - 1] : 0;
+    const char sideHere = sided ? sideOfP[i] : 0;
+    unsigned char* fromRow = from.data() + 2 * rowStart[i];  // per rung of the row: [2 (j − first) + move]
+    for (int j = first; j <= lastInRow; ++j) {
+      double best0 = infinity, best1 = infinity;
+      // A rung may not join two vertices of one side (a side's vertices and the level vertices at its ends)
+      // except the first and last rungs, which are border edges.
+      const bool blocked = sided && (sideHere & sideOfQ[j]) != 0 && !(i == 0 && j == 0) && !(i == n && j == m);
+      if (!blocked && (i > 0 || j > 0)) {
         const double rung = rungOf[j];
         // Along P, from (i − 1, j).
-        if (i > 0 && inRow(i - 1, j)) {
+        if (j >= upFirst && j <= upLast) {
           const Move& move = pUp[j];
-          const double step = 0.05 * rung + (move.degenerate ? 10.0 : 0.0);
+          const double step = 0.05 * rung + move.penalty;
           if (i - 1 == 0 && j == 0) {
-            best[0] = 0.0 + step;
-            from[2 * c] = 0;
+            best0 = 0.0 + step;
+            fromRow[2 * (j - first)] = 0;
           } else {
-            for (int last = 0; last < 2; ++last) {
-              const double previous = up[last][j];
-              if (previous == infinity) continue;
-              double value = previous + step;
-              value += 1.0 - (last == 0 ? pUpUp[j] : qUp[j - 1]).normal.dot(move.normal);
-              if (value < best[0]) {
-                best[0] = value;
-                from[2 * c] = static_cast<unsigned char>(last);
+            if (up0[j] != infinity) {
+              double value = up0[j] + step;
+              value += 1.0 - pUpUp[j].normal.dot(move.normal);
+              if (value < best0) {
+                best0 = value;
+                fromRow[2 * (j - first)] = 0;
+              }
+            }
+            if (up1[j] != infinity) {
+              double value = up1[j] + step;
+              value += 1.0 - qUp[j - 1].normal.dot(move.normal);
+              if (value < best0) {
+                best0 = value;
+                fromRow[2 * (j - first)] = 1;
               }
             }
           }
         }
         // Along Q, from (i, j − 1).
-        if (j > firstColumn[i]) {
+        if (j > first) {
           const Move& move = qHere[j - 1];
-          const double step = 0.05 * rung + (move.degenerate ? 10.0 : 0.0);
+          const double step = 0.05 * rung + move.penalty;
           if (i == 0 && j - 1 == 0) {
-            best[1] = 0.0 + step;
-            from[2 * c + 1] = 0;
+            best1 = 0.0 + step;
+            fromRow[2 * (j - first) + 1] = 0;
           } else {
-            for (int last = 0; last < 2; ++last) {
-              const double previous = here[last][j - 1];
-              if (previous == infinity) continue;
-              double value = previous + step;
-              value += 1.0 - (last == 0 ? pUp[j - 1] : qHere[j - 2]).normal.dot(move.normal);
-              if (value < best[1]) {
-                best[1] = value;
-                from[2 * c + 1] = static_cast<unsigned char>(last);
+            if (here0[j - 1] != infinity) {
+              double value = here0[j - 1] + step;
+              value += 1.0 - pUp[j - 1].normal.dot(move.normal);
+              if (value < best1) {
+                best1 = value;
+                fromRow[2 * (j - first) + 1] = 0;
+              }
+            }
+            if (here1[j - 1] != infinity) {
+              double value = here1[j - 1] + step;
+              value += 1.0 - qHere[j - 2].normal.dot(move.normal);
+              if (value < best1) {
+                best1 = value;
+                fromRow[2 * (j - first) + 1] = 1;
               }
             }
           }
         }
       }
-      here[0][j] = best[0];
-      here[1][j] = best[1];
+      here0[j] = best0;
+      here1[j] = best1;
     }
   }
   const std::vector<double>* final = cost[n % 2];
@@ -1426,7 +1439,12 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   lists.reserve(members.size());
   for (const auto& [root, list] : members) lists.push_back(&list);
   std::vector<PartBuild> built(lists.size());
-  parallelFor(static_cast<int>(lists.size()), threads, [&](int part) { buildPart(*lists[part], built[part]); });
+  // Largest parts first (their cost grows with their size, and a large one started last would leave the other
+  // threads idle); each part's strips still go to its own slot, so the order of the result is the parts'.
+  std::vector<int> byCost(lists.size());
+  std::iota(byCost.begin(), byCost.end(), 0);
+  std::stable_sort(byCost.begin(), byCost.end(), [&](int a, int b) { return lists[a]->size() > lists[b]->size(); });
+  parallelFor(static_cast<int>(lists.size()), threads, [&](int k) { buildPart(*lists[byCost[k]], built[byCost[k]]); });
   PartBuild build;
   for (PartBuild& part : built) {
     for (Strip& strip : part.strips) build.strips.push_back(std::move(strip));
@@ -2285,7 +2303,12 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     std::vector<PieceBuilder> scratch(workerCount(stripCount, in.threads), builder);
     std::vector<std::vector<Work>> worksOfStrip(stripCount);
     std::vector<std::optional<Error>> errorOfStrip(stripCount);
-    parallelForWorkers(stripCount, in.threads, [&](int s, int worker) {
+    std::vector<int> byCost(stripCount);  // the largest strips first, as with the parts
+    std::iota(byCost.begin(), byCost.end(), 0);
+    std::stable_sort(byCost.begin(), byCost.end(),
+                     [&](int a, int b) { return trianglesOfStrip[a].size() > trianglesOfStrip[b].size(); });
+    parallelForWorkers(stripCount, in.threads, [&](int k, int worker) {
+      const int s = byCost[k];
       if (trianglesOfStrip[s].empty()) return;
       PieceBuilder& local = scratch[worker];
       auto& links = linksOfStrip[s];
