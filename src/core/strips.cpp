@@ -2378,29 +2378,48 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     for (Work& w : works) w.identity = nextIdentity++;
     // Joins work wb into work wa through the hinge link when the union flattens as one simple disc that fits
     // the sheet; wb is left empty. Returns whether it joined.
-    auto joinThrough = [&](int wa, int wb, int hinge) -> bool {
+    // Whether work wb joins work wa through the hinge link, changing nothing (both works' hulls made already):
+    // 0 no, 1 yes (`joinedRim`, `both`, the hinge's corners and B's rotation set), −1 the rims could not
+    // decide (the caller assembles the union). The works' triangles, rims and corners are only read, so tries
+    // of different pairs may run side by side.
+    struct JoinTest {
+      int ta = -1, tb = -1;
+      Vec2 au = Vec2::Zero(), av = Vec2::Zero(), bu = Vec2::Zero();
+      Eigen::Rotation2Dd rotation{0.0};
+      std::vector<Vec2> both;  // the union's hull points
+      Rim joinedRim;
+    };
+    auto testJoin = [&](int wa, int wb, int hinge, JoinTest& test) -> int {
       const auto& link = graph.links[hinge];
-      int ta = workOf[link.a] == wa ? link.a : link.b;
-      int tb = ta == link.a ? link.b : link.a;
-      if (workOf[tb] != wb) return false;
+      test.ta = workOf[link.a] == wa ? link.a : link.b;
+      test.tb = test.ta == link.a ? link.b : link.a;
+      if (workOf[test.tb] != wb) return 0;
+      const Work& A = works[wa];
+      const Work& B = works[wb];
+      test.au = builder.cornerOf(A, test.ta, link.u);
+      test.av = builder.cornerOf(A, test.ta, link.v);
+      test.bu = builder.cornerOf(B, test.tb, link.u);
+      const Vec2 bv = builder.cornerOf(B, test.tb, link.v);
+      const Vec2 &au = test.au, &av = test.av, &bu = test.bu;
+      double angle = std::atan2((av - au).y(), (av - au).x()) - std::atan2((bv - bu).y(), (bv - bu).x());
+      test.rotation = Eigen::Rotation2Dd(angle);
+      // Cheap test first: the union's convex hull must fit the sheet.
+      test.both = A.hull;
+      for (const Vec2& p : B.hull) test.both.push_back(au + test.rotation * (p - bu));
+      if (!fitOnSheet(test.both, sheet, nullptr)) return 0;
+      return builder.spliceRims(A, B, hinge, bu, test.rotation, au, av, workOf, wa, &test.joinedRim);
+    };
+    // Joins wb into wa as `test` (testJoin's answer `spliced`, not 0) found they join; false when the rims could
+    // not decide and the union assembled whole is not acceptable after all.
+    auto commitJoin = [&](int wa, int wb, int hinge, JoinTest& test, int spliced) -> bool {
       Work& A = works[wa];
       Work& B = works[wb];
-      const Vec2 au = builder.cornerOf(A, ta, link.u), av = builder.cornerOf(A, ta, link.v);
-      const Vec2 bu = builder.cornerOf(B, tb, link.u), bv = builder.cornerOf(B, tb, link.v);
-      double angle = std::atan2((av - au).y(), (av - au).x()) - std::atan2((bv - bu).y(), (bv - bu).x());
-      Eigen::Rotation2Dd rotation(angle);
-      // Cheap test first: the union's convex hull must fit the sheet.
-      std::vector<Vec2> both;
-      {
-        if (A.hull.empty()) A.hull = cornerHull(A);
-        if (B.hull.empty()) B.hull = cornerHull(B);
-        both = A.hull;
-        for (const Vec2& p : B.hull) both.push_back(au + rotation * (p - bu));
-        if (!fitOnSheet(both, sheet, nullptr)) return false;
-      }
-      Rim joinedRim;
-      const int spliced = builder.spliceRims(A, B, hinge, bu, rotation, au, av, workOf, wa, &joinedRim);
-      if (spliced == 0) return false;
+      const auto& link = graph.links[hinge];
+      const int tb = test.tb;
+      const Vec2 &au = test.au, &av = test.av, &bu = test.bu;
+      const Eigen::Rotation2Dd& rotation = test.rotation;
+      const std::vector<Vec2>& both = test.both;
+      Rim& joinedRim = test.joinedRim;
       // B moved into A's frame, its hinge corners landed exactly on A's so the agreement test joins them.
       auto appendMovedB = [&](Work& into) {
         const size_t first = into.triangles.size();
@@ -2439,6 +2458,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       B = Work();
       return true;
     };
+    auto joinThrough = [&](int wa, int wb, int hinge) -> bool {
+      for (int w : {wa, wb})
+        if (works[w].hull.empty()) works[w].hull = cornerHull(works[w]);
+      JoinTest test;
+      const int spliced = testJoin(wa, wb, hinge, test);
+      return spliced != 0 && commitJoin(wa, wb, hinge, test, spliced);
+    };
     std::set<std::pair<long, long>> failed;  // pairs of works already tried without success
     for (int pass = 0; pass < 6; ++pass) {
       // Shared hinge-candidate length per pair of works.
@@ -2461,19 +2487,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       std::vector<int> redirect(works.size());
       std::iota(redirect.begin(), redirect.end(), 0);
       std::function<int(int)> current = [&](int w) { return redirect[w] == w ? w : redirect[w] = current(redirect[w]); };
-      bool merged = false;
-      for (const auto& [length, pair] : order) {
-        int wa = current(pair.first), wb = current(pair.second);
-        if (wa == wb) continue;
-        std::pair<long, long> memo{std::min(works[wa].identity, works[wb].identity) * 1000003L + pair.first,
-                                   std::max(works[wa].identity, works[wb].identity) * 1000003L + pair.second};
-        if (failed.count(memo)) continue;
-        bool joinedThem = false;
+      // The hinges to try between works wa and wb of `pair`, in order (reads only).
+      auto candidatesOf = [&](const std::pair<int, int>& pair, int wa, int wb) {
         // The hinge: nearest the middle of the shared border, else at either end. Two strips hinged at
         // one point turn apart along their border by the difference of its geodesic curvature on the two sides
         // (the strips meet at a fold): from a middle hinge one half always closes onto the other strip, from
         // the end where the border opens the whole border does.
-        const auto& links = shared[pair];
+        const auto& links = shared.find(pair)->second;
         auto middleOf = [&](int l) { return Vec3(0.5 * (positions[graph.links[l].u] + positions[graph.links[l].v])); };
         Vec3 centre = Vec3::Zero();
         for (int l : links) centre += middleOf(l);
@@ -2505,13 +2525,77 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
               if (candidates.size() < 12 && std::find(candidates.begin(), candidates.end(), l) == candidates.end())
                 candidates.push_back(l);
         }
-        for (int hinge : candidates) {
-          if (!joinThrough(wa, wb, hinge)) continue;
+        return candidates;
+      };
+      auto memoOf = [&](const std::pair<int, int>& pair, int wa, int wb) {
+        return std::pair<long, long>{std::min(works[wa].identity, works[wb].identity) * 1000003L + pair.first,
+                                     std::max(works[wa].identity, works[wb].identity) * 1000003L + pair.second};
+      };
+      // On more than one thread the tries of the next pairs in order are made side by side, each against the
+      // works as they are (testJoin changes nothing), then taken in order: a pair's guess stands when neither
+      // of its works has changed since (an earlier pair of the batch joined into one of them), and is made
+      // again here otherwise. Joining itself stays in order, so the pieces are those of one thread.
+      struct Guess {
+        int wa = -1, wb = -1;
+        long identityA = 0, identityB = 0;
+        int outcome = 0;  // 0 not guessed, 1 no hinge joins, 2 `hinge` joins (as `test` found), 3 the rims could not decide
+        int hinge = -1;
+        JoinTest test;
+      };
+      std::vector<Guess> guess(order.size());
+      const bool speculate = in.threads > 1;
+      constexpr size_t kBatch = 64;
+      auto guessFrom = [&](size_t k) {
+        std::vector<size_t> batch;
+        for (size_t g = k; g < order.size() && batch.size() < kBatch; ++g) {
+          const auto& pair = order[g].second;
+          const int wa = current(pair.first), wb = current(pair.second);
+          if (wa == wb || failed.count(memoOf(pair, wa, wb))) continue;
+          for (int w : {wa, wb})
+            if (works[w].hull.empty()) works[w].hull = cornerHull(works[w]);
+          guess[g] = Guess{wa, wb, works[wa].identity, works[wb].identity, 0, -1, JoinTest{}};
+          batch.push_back(g);
+        }
+        parallelFor(static_cast<int>(batch.size()), in.threads, [&](int x) {
+          Guess& g = guess[batch[x]];
+          g.outcome = 1;
+          for (int hinge : candidatesOf(order[batch[x]].second, g.wa, g.wb)) {
+            const int result = testJoin(g.wa, g.wb, hinge, g.test);
+            if (result == 0) continue;
+            g.outcome = result > 0 ? 2 : 3;
+            g.hinge = hinge;
+            break;
+          }
+          if (g.outcome != 2) g.test = JoinTest();
+        });
+      };
+      bool merged = false;
+      for (size_t k = 0; k < order.size(); ++k) {
+        const auto& pair = order[k].second;
+        int wa = current(pair.first), wb = current(pair.second);
+        if (wa == wb) continue;
+        const std::pair<long, long> memo = memoOf(pair, wa, wb);
+        if (failed.count(memo)) continue;
+        if (speculate && guess[k].outcome == 0) guessFrom(k);
+        Guess& g = guess[k];
+        const bool stands = speculate && g.wa == wa && g.wb == wb && works[wa].identity == g.identityA &&
+                            works[wb].identity == g.identityB;
+        bool joinedThem = false;
+        if (stands && g.outcome == 1) {
+          // No hinge joins them.
+        } else if (stands && g.outcome == 2 && commitJoin(wa, wb, g.hinge, g.test, 1)) {
           joinedThem = true;
+        } else {
+          for (int hinge : candidatesOf(pair, wa, wb)) {
+            if (!joinThrough(wa, wb, hinge)) continue;
+            joinedThem = true;
+            break;
+          }
+        }
+        if (joinedThem) {
           alive[wb] = 0;
           redirect[wb] = wa;
           merged = true;
-          break;
         }
         if (!joinedThem) failed.insert(memo);
       }
