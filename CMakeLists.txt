@@ -31,6 +31,9 @@ add_library(skycore STATIC ${SKY_CORE_SOURCES})
 target_include_directories(skycore PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(skycore PUBLIC sky::eigen sky::openmesh sky::tinygltf sky::json sky::clipper)
 target_compile_definitions(skycore PUBLIC SKY_VERSION="${PROJECT_VERSION}")
+# The pieces stage never reads errno after a math function nor traps on a floating-point exception: so told,
+# the compiler puts the loft's normals (square roots, divisions) on vector registers, with the same results.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/strips.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 if(TARGET sky::hpdf)
   target_link_libraries(skycore PUBLIC sky::hpdf)
 endif()

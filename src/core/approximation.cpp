@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/parallel.h"
+
 namespace sky {
 
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -29,7 +31,7 @@ Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return a + ab * v + ac * w;
 }
 
-TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles)
+TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles, int threads)
     : positions_(positions), triangles_(triangles) {
   order_.resize(triangles_.size());
   centroids_.resize(triangles_.size());
@@ -39,8 +41,8 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
     centroids_[t] = (positions_[tri[0]] + positions_[tri[1]] + positions_[tri[2]]) / 3.0;
   }
   if (!triangles_.empty()) {
-    nodes_.reserve(2 * triangles_.size() / 2 + 4);
-    build(0, static_cast<int>(triangles_.size()));
+    nodes_.resize(nodeCount(static_cast<int>(triangles_.size())));
+    build(0, static_cast<int>(triangles_.size()), 0, threads);
   }
   // Each triangle's own box, in leaf order: a leaf's triangles are skipped by their box when they can.
   // And its corners, so a query reads one array in leaf order instead of chasing three indices.
@@ -55,9 +57,13 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
   }
 }
 
-int TriangleTree::build(int first, int count) {
-  int index = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
+int TriangleTree::nodeCount(int count) {
+  return count <= 4 ? 1 : 1 + nodeCount(count / 2) + nodeCount(count - count / 2);
+}
+
+// Method: median split of the centroids along the longest side of their box (nth_element), leaves of at most
+// four triangles.
+int TriangleTree::build(int first, int count, int index, int threads) {
   if (count <= 4) {
     Eigen::AlignedBox3d box;
     for (int i = first; i < first + count; ++i) {
@@ -67,7 +73,7 @@ int TriangleTree::build(int first, int count) {
     nodes_[index].box = box;
     nodes_[index].first = first;
     nodes_[index].count = count;
-    return index;
+    return 1;
   }
   // An inner node's box is its children's together (the same corners exactly), made after them.
   Eigen::AlignedBox3d centroidBox;
@@ -77,12 +83,25 @@ int TriangleTree::build(int first, int count) {
   int middle = first + count / 2;
   std::nth_element(order_.begin() + first, order_.begin() + middle, order_.begin() + first + count,
                    [&](int a, int b) { return centroids_[a][axis] < centroids_[b][axis]; });
-  int left = build(first, middle - first);
-  int right = build(middle, first + count - middle);
+  const int left = index + 1;
+  int leftNodes = 0, rightNodes = 0, right = 0;
+  if (threads > 1 && count >= 4096) {
+    // The halves are disjoint ranges of order_ and of nodes_: built side by side, into the same places.
+    leftNodes = nodeCount(middle - first);
+    right = left + leftNodes;
+    parallelFor(2, 2, [&](int side) {
+      if (side == 0) build(first, middle - first, left, threads / 2);
+      else rightNodes = build(middle, first + count - middle, right, threads - threads / 2);
+    });
+  } else {
+    leftNodes = build(first, middle - first, left, 1);
+    right = left + leftNodes;
+    rightNodes = build(middle, first + count - middle, right, 1);
+  }
   nodes_[index].left = left;
   nodes_[index].right = right;
   nodes_[index].box = nodes_[left].box.merged(nodes_[right].box);
-  return index;
+  return 1 + leftNodes + rightNodes;
 }
 
 double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint, double enough) const {

@@ -14,7 +14,8 @@ namespace sky {
 // Nearest-point queries against a fixed set of triangles: a bounding-volume hierarchy built once.
 class TriangleTree {
  public:
-  TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles);
+  // `threads` > 1: the two halves of the top of the tree are built side by side (the same tree).
+  TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles, int threads = 1);
   // Exact distance from `point` to the nearest triangle (infinity when there are none); `nearestTriangle`
   // receives that triangle's index when not null. `hint` (a triangle index, or -1) is a guess of the nearest
   // triangle — e.g. the answer for the previous of a run of nearby points: its distance bounds the search
@@ -31,7 +32,10 @@ class TriangleTree {
     int left = -1, right = -1;  // children, or -1 for a leaf
     int first = 0, count = 0;   // leaf range in order_
   };
-  int build(int first, int count);
+  // Builds the subtree of order_[first, first + count) into nodes_[index...] (pre-order, as a depth-first
+  // build appends them); returns its node count. `threads` > 1 builds the two children side by side.
+  int build(int first, int count, int index, int threads);
+  static int nodeCount(int count);
   std::vector<Vec3> positions_;
   std::vector<Triangle> triangles_;
   std::vector<int> order_;

@@ -269,6 +269,27 @@ struct LoftContext {
   const std::vector<Vec3>& positions;
 };
 
+// The loft's moves j = lo..hi of one row (see loftChains): each triangle's unit normal (ox, oy, oz), first edge ×
+// second edge over its length (0 for a triangle of no area) as Vec3::cross and norm give it, and its step penalty
+// (10 below `limit` in area, else 0). The first edge is (ex, ey, ez) for moves along P (the row's edge along P),
+// else the next column's rung (s_j+1); the second is the column's rung s_j. One loop over plain arrays, which
+// the compiler puts on vector registers.
+void setLoftMoves(double* __restrict ox, double* __restrict oy, double* __restrict oz, double* __restrict op, int lo,
+                  int hi, bool alongP, double ex, double ey, double ez, const double* __restrict sx,
+                  const double* __restrict sy, const double* __restrict sz, double limit) {
+  for (int j = lo; j <= hi; ++j) {
+    const double fx = alongP ? ex : sx[j + 1], fy = alongP ? ey : sy[j + 1], fz = alongP ? ez : sz[j + 1];
+    const double nx = fy * sz[j] - fz * sy[j], ny = fz * sx[j] - fx * sz[j], nz = fx * sy[j] - fy * sx[j];
+    const double area = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const bool some = area > 0;
+    const double divisor = some ? area : 1.0;  // every lane divides (nothing to trap on), then selects
+    ox[j] = some ? nx / divisor : 0.0;
+    oy[j] = some ? ny / divisor : 0.0;
+    oz[j] = some ? nz / divisor : 0.0;
+    op[j] = area < limit ? 10.0 : 0.0;
+  }
+}
+
 // Minimum-twist loft between chains P and Q (running the same way): triangles (P_i, P_i+1, Q_j) and
 // (P_i, Q_j+1, Q_j); a dynamic program over the |P|×|Q| grid minimizing the bending between consecutive
 // triangles (1 − cos of the dihedral angle) plus a small rung-length term, so flat bands get their shortest
@@ -333,34 +354,31 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   // between their triangles' unit normals. The normals of the moves out of a row are kept for the two rows
   // that use them (three rows of P-moves, two of Q-moves), so memory stays linear in the chain lengths.
   // `from` keeps, per rung and arriving move, the move before it for the walk back.
-  // A move: its triangle's unit normal and its step penalty (10 for a degenerate triangle, else 0).
-  struct Move {
-    Vec3 normal = Vec3::Zero();
-    double penalty = 0;
+  // The moves out of a row, per column: each triangle's unit normal (x, y, z) and its step penalty (10 for a
+  // degenerate triangle, else 0), in arrays of their own so the loops making them run on vector registers.
+  struct Moves {
+    std::vector<double> x, y, z, penalty;
+    explicit Moves(int size) : x(size, 0.0), y(size, 0.0), z(size, 0.0), penalty(size, 0.0) {}
+    double dot(int j, const Moves& other, int k) const { return x[j] * other.x[k] + y[j] * other.y[k] + z[j] * other.z[k]; }
   };
   const double degenerateArea = 1e-12 * meanRung * meanRung;
   // A move's triangle from its two edges out of P_i: (P_i+1 − P_i, Q_j − P_i) along P, (Q_j+1 − P_i,
   // Q_j − P_i) along Q — the differences to P_i computed once per rung and shared by the moves using them.
-  auto moveOf = [&](const Vec3& first, const Vec3& second, Move& out) {
-    Vec3 normal = first.cross(second);
-    const double area = normal.norm();
-    out.normal = area > 0 ? Vec3(normal / area) : Vec3(Vec3::Zero());
-    out.penalty = area < degenerateArea ? 10.0 : 0.0;
-  };
-  std::vector<Vec3> toQ(m + 1);       // per column of the row: Q_j − P_i
-  std::vector<double> rungOf(m + 1);  // per column of the row: |Q_j − P_i| / meanRung
-  std::vector<std::vector<Move>> alongP(3, std::vector<Move>(m + 1)), alongQ(2, std::vector<Move>(m + 1));
+  // The normal is first × second over its length (0 for a triangle of no area), as Vec3::cross and norm give it.
+  std::vector<double> tx(m + 1), ty(m + 1), tz(m + 1);  // per column of the row: Q_j − P_i
+  std::vector<double> rungOf(m + 1);                     // per column of the row: |Q_j − P_i| / meanRung
+  std::vector<Moves> alongP(3, Moves(m + 1)), alongQ(2, Moves(m + 1));
   std::vector<double> cost[2][2];  // [row parity][move][j]; a row reads the one before only inside its corridor
   for (auto& row : cost)
     for (auto& move : row) move.assign(m + 1, infinity);
   std::vector<unsigned char> from(2 * cells, 0);
   const bool sided = !sideOfP.empty() && !sideOfQ.empty();
   for (int i = 0; i <= n; ++i) {
-    Move* pHere = alongP[i % 3].data();
-    const Move* pUp = alongP[(i + 2) % 3].data();    // row i − 1
-    const Move* pUpUp = alongP[(i + 1) % 3].data();  // row i − 2
-    Move* qHere = alongQ[i % 2].data();
-    const Move* qUp = alongQ[(i + 1) % 2].data();    // row i − 1
+    Moves& pHere = alongP[i % 3];
+    const Moves& pUp = alongP[(i + 2) % 3];    // row i − 1
+    const Moves& pUpUp = alongP[(i + 1) % 3];  // row i − 2
+    Moves& qHere = alongQ[i % 2];
+    const Moves& qUp = alongQ[(i + 1) % 2];    // row i − 1
     double* here0 = cost[i % 2][0].data();
     double* here1 = cost[i % 2][1].data();
     const double* up0 = cost[(i + 1) % 2][0].data();
@@ -369,13 +387,20 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     const int first = firstColumn[i], lastInRow = lastColumn[i];
     const int lastNeeded = std::min(m, lastInRow + 1);
     for (int j = first; j <= lastNeeded; ++j) {
-      toQ[j] = positions[Q[j]] - start;
-      rungOf[j] = toQ[j].norm() / meanRung;
+      const Vec3& q = positions[Q[j]];
+      tx[j] = q.x() - start.x();
+      ty[j] = q.y() - start.y();
+      tz[j] = q.z() - start.z();
     }
-    const Vec3 alongEdge = i < n ? Vec3(positions[P[i + 1]] - start) : Vec3(Vec3::Zero());
-    if (i < n)
-      for (int j = first; j <= lastInRow; ++j) moveOf(alongEdge, toQ[j], pHere[j]);
-    for (int j = first; j <= std::min(lastInRow, m - 1); ++j) moveOf(toQ[j + 1], toQ[j], qHere[j]);
+    for (int j = first; j <= lastNeeded; ++j) rungOf[j] = std::sqrt(tx[j] * tx[j] + ty[j] * ty[j] + tz[j] * tz[j]) / meanRung;
+    if (i < n) {
+      const Vec3 e = positions[P[i + 1]] - start;
+      const double ex = e.x(), ey = e.y(), ez = e.z();
+      setLoftMoves(pHere.x.data(), pHere.y.data(), pHere.z.data(), pHere.penalty.data(), first, lastInRow, true, ex, ey,
+                   ez, tx.data(), ty.data(), tz.data(), degenerateArea);
+    }
+    setLoftMoves(qHere.x.data(), qHere.y.data(), qHere.z.data(), qHere.penalty.data(), first, std::min(lastInRow, m - 1),
+                 false, 0, 0, 0, tx.data(), ty.data(), tz.data(), degenerateArea);
     // Row i − 1's corridor: where a move along P may come from.
     const int upFirst = i > 0 ? firstColumn[i - 1] : 1, upLast = i > 0 ? lastColumn[i - 1] : 0;
     const char sideHere = sided ? sideOfP[i] : 0;
@@ -389,15 +414,14 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
         const double rung = rungOf[j];
         // Along P, from (i − 1, j).
         if (j >= upFirst && j <= upLast) {
-          const Move& move = pUp[j];
-          const double step = 0.05 * rung + move.penalty;
+          const double step = 0.05 * rung + pUp.penalty[j];
           if (i - 1 == 0 && j == 0) {
             best0 = 0.0 + step;
             fromRow[2 * (j - first)] = 0;
           } else {
             if (up0[j] != infinity) {
               double value = up0[j] + step;
-              value += 1.0 - pUpUp[j].normal.dot(move.normal);
+              value += 1.0 - pUpUp.dot(j, pUp, j);
               if (value < best0) {
                 best0 = value;
                 fromRow[2 * (j - first)] = 0;
@@ -405,7 +429,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
             }
             if (up1[j] != infinity) {
               double value = up1[j] + step;
-              value += 1.0 - qUp[j - 1].normal.dot(move.normal);
+              value += 1.0 - qUp.dot(j - 1, pUp, j);
               if (value < best0) {
                 best0 = value;
                 fromRow[2 * (j - first)] = 1;
@@ -415,15 +439,14 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
         }
         // Along Q, from (i, j − 1).
         if (j > first) {
-          const Move& move = qHere[j - 1];
-          const double step = 0.05 * rung + move.penalty;
+          const double step = 0.05 * rung + qHere.penalty[j - 1];
           if (i == 0 && j - 1 == 0) {
             best1 = 0.0 + step;
             fromRow[2 * (j - first) + 1] = 0;
           } else {
             if (here0[j - 1] != infinity) {
               double value = here0[j - 1] + step;
-              value += 1.0 - pUp[j - 1].normal.dot(move.normal);
+              value += 1.0 - pUp.dot(j - 1, qHere, j - 1);
               if (value < best1) {
                 best1 = value;
                 fromRow[2 * (j - first) + 1] = 0;
@@ -431,7 +454,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
             }
             if (here1[j - 1] != infinity) {
               double value = here1[j - 1] + step;
-              value += 1.0 - qHere[j - 2].normal.dot(move.normal);
+              value += 1.0 - qHere.dot(j - 2, qHere, j - 1);
               if (value < best1) {
                 best1 = value;
                 fromRow[2 * (j - first) + 1] = 1;
@@ -1439,11 +1462,19 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   lists.reserve(members.size());
   for (const auto& [root, list] : members) lists.push_back(&list);
   std::vector<PartBuild> built(lists.size());
-  // Largest parts first (their cost grows with their size, and a large one started last would leave the other
-  // threads idle); each part's strips still go to its own slot, so the order of the result is the parts'.
+  // The costliest parts first (a large one started last would leave the other threads idle): those lofted in
+  // windows (a loft and a distance check per window), then by size. Each part's strips still go to its own
+  // slot, so the order of the result is the parts'.
+  auto windowed = [&](const std::vector<int>& list) {
+    const size_t name = static_cast<size_t>(originalOf[list[0]]);
+    return keepPart && windowLimit > 0 && name < keepPart->size() && (*keepPart)[name];
+  };
   std::vector<int> byCost(lists.size());
   std::iota(byCost.begin(), byCost.end(), 0);
-  std::stable_sort(byCost.begin(), byCost.end(), [&](int a, int b) { return lists[a]->size() > lists[b]->size(); });
+  std::stable_sort(byCost.begin(), byCost.end(), [&](int a, int b) {
+    const bool wa = windowed(*lists[a]), wb = windowed(*lists[b]);
+    return wa != wb ? wa : lists[a]->size() > lists[b]->size();
+  });
   parallelFor(static_cast<int>(lists.size()), threads, [&](int k) { buildPart(*lists[byCost[k]], built[byCost[k]]); });
   PartBuild build;
   for (PartBuild& part : built) {
@@ -2068,7 +2099,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   attempt.bandSquares.assign(bandSlots, 0);
   attempt.bandSamples.assign(bandSlots, 0);
   bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
-  TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{});
+  TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{}, in.threads);
   // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
   // both surfaces exactly, so nothing to measure there.
   auto onLevel = [&](int u, int v) {
@@ -3119,7 +3150,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       for (int v : surface.triangles[t])
         if (std::abs(defect[v]) > 1e-9) flatRegion[segmentation.regionOfTriangle[t]] = 0;
   }
-  TriangleTree surfaceTree(surface.positions, surface.triangles);
+  TriangleTree surfaceTree(surface.positions, surface.triangles, threads);
   std::vector<Vec3> samples = surface.positions;
   for (int t = 0; t < surface.triangleCount(); ++t) {
     const Triangle& tri = surface.triangles[t];
