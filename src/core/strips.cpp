@@ -890,6 +890,51 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
   return worst;
 }
 
+// Whether some vertex of `own` (a part's triangles, bounded by chains P and Q) lies farther than `limit` from
+// every loft between P and Q: then no loft of the part passes partLoftDistance(own, loft, limit), which samples
+// every vertex of `own`, and the loft need not be made. A loft's triangles have their corners on P and Q, so
+// it lies in their convex hull; a vertex is at least d from that hull when a plane through it, across its
+// normal, has every chain vertex at least d on one side (the bulge of a curved band beyond the chord between
+// its levels). Method: per inner vertex, its normal from the area-weighted normals of its triangles, and the
+// least distance of the chain vertices below (and above) the plane; a margin far above rounding.
+bool beyondEveryLoft(const std::vector<Vec3>& positions, const std::vector<Triangle>& own, const std::vector<int>& P,
+                     const std::vector<int>& Q, double limit) {
+  // The inner vertices (of `own`, not on a chain) in order, each with its area-weighted normal.
+  std::vector<int> vertices;
+  vertices.reserve(3 * own.size());
+  for (const Triangle& t : own) vertices.insert(vertices.end(), t.begin(), t.end());
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  std::vector<char> onChain(vertices.size(), 0);
+  for (const std::vector<int>* chain : {&P, &Q})
+    for (int v : *chain) {
+      auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
+      if (it != vertices.end() && *it == v) onChain[it - vertices.begin()] = 1;
+    }
+  std::vector<Vec3> sums(vertices.size(), Vec3::Zero());
+  for (const Triangle& t : own) {
+    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    for (int v : t) sums[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()] += n;
+  }
+  const double margin = limit * (1 + 1e-6);
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const double length = sums[i].norm();
+    if (onChain[i] || !(length > 0)) continue;
+    const Vec3 n = sums[i] / length;
+    const Vec3& x = positions[vertices[i]];
+    double below = std::numeric_limits<double>::infinity(), above = below;
+    for (const std::vector<int>* chain : {&P, &Q})
+      for (int p : *chain) {
+        const double height = n.dot(x - positions[p]);
+        below = std::min(below, height);
+        above = std::min(above, -height);
+        if (below <= margin && above <= margin) break;
+      }
+    if (below > margin || above > margin) return true;
+  }
+  return false;
+}
+
 // Turns every part (connected triangles of one band and region) into a strip.
 // `keepPart` (may be null) flags the parts that keep their own triangles, by their lowest refined triangle.
 // `onlyBands` (may be null: all) limits the work to the parts of the bands flagged (a refinement round measures
@@ -1004,7 +1049,8 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     if (cycles.size() == 1 && !whole) {
       std::vector<int> P, Q;
       std::vector<char> sideOfP, sideOfQ;
-      if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ)) {
+      if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ) &&
+          !beyondEveryLoft(refined.positions, own, P, Q, windowLimit)) {
         std::vector<Triangle> loft = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ);
         if (usableLoft(loft) && partLoftDistance(refined.positions, own, loft, windowLimit) <= windowLimit) {
           piece.triangles = std::move(loft);
