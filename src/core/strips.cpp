@@ -290,6 +290,27 @@ void setLoftMoves(double* __restrict ox, double* __restrict oy, double* __restri
   }
 }
 
+// The loft's arrivals along P at columns lo..hi of a row (see loftChains): per column, the cheaper of coming after
+// a move along P (cost a0, bend against the move pp) or along Q (cost a1, bend against the previous column's move
+// q), each (cost + step) + (1 − cos of the bend) with the move (p) and its step (0.05 rung + penalty); `out` gets
+// the cost, `came` 1 where the move before was along Q (else 0). An unreachable rung's infinite cost stays infinite.
+void arriveAlongP(int lo, int hi, const double* __restrict px, const double* __restrict py, const double* __restrict pz,
+                  const double* __restrict ppx, const double* __restrict ppy, const double* __restrict ppz,
+                  const double* __restrict qx, const double* __restrict qy, const double* __restrict qz,
+                  const double* __restrict penalty, const double* __restrict rung, const double* __restrict a0,
+                  const double* __restrict a1, double* __restrict out, double* __restrict came) {
+  for (int j = lo; j <= hi; ++j) {
+    const double step = 0.05 * rung[j] + penalty[j];
+    double fromP = a0[j] + step;
+    fromP += 1.0 - (ppx[j] * px[j] + ppy[j] * py[j] + ppz[j] * pz[j]);
+    double fromQ = a1[j] + step;
+    fromQ += 1.0 - (qx[j - 1] * px[j] + qy[j - 1] * py[j] + qz[j - 1] * pz[j]);
+    const bool viaQ = fromQ < fromP;
+    out[j] = viaQ ? fromQ : fromP;
+    came[j] = viaQ ? 1.0 : 0.0;
+  }
+}
+
 // Minimum-twist loft between chains P and Q (running the same way): triangles (P_i, P_i+1, Q_j) and
 // (P_i, Q_j+1, Q_j); a dynamic program over the |P|×|Q| grid minimizing the bending between consecutive
 // triangles (1 − cos of the dihedral angle) plus a small rung-length term, so flat bands get their shortest
@@ -372,6 +393,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   for (auto& row : cost)
     for (auto& move : row) move.assign(m + 1, infinity);
   std::vector<unsigned char> from(2 * cells, 0);
+  std::vector<double> arrivedAlong(m + 1, 0.0);  // per column of the row: the move before an arrival along P
   const bool sided = !sideOfP.empty() && !sideOfQ.empty();
   for (int i = 0; i <= n; ++i) {
     Moves& pHere = alongP[i % 3];
@@ -405,66 +427,69 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     const int upFirst = i > 0 ? firstColumn[i - 1] : 1, upLast = i > 0 ? lastColumn[i - 1] : 0;
     const char sideHere = sided ? sideOfP[i] : 0;
     unsigned char* fromRow = from.data() + 2 * rowStart[i];  // per rung of the row: [2 (j − first) + move]
-    for (int j = first; j <= lastInRow; ++j) {
-      double best0 = infinity, best1 = infinity;
-      // A rung may not join two vertices of one side (a side's vertices and the level vertices at its ends)
-      // except the first and last rungs, which are border edges.
-      const bool blocked = sided && (sideHere & sideOfQ[j]) != 0 && !(i == 0 && j == 0) && !(i == n && j == m);
-      if (!blocked && (i > 0 || j > 0)) {
-        const double rung = rungOf[j];
-        // Along P, from (i − 1, j).
-        if (j >= upFirst && j <= upLast) {
-          const double step = 0.05 * rung + pUp.penalty[j];
-          if (i - 1 == 0 && j == 0) {
-            best0 = 0.0 + step;
-            fromRow[2 * (j - first)] = 0;
-          } else {
-            if (up0[j] != infinity) {
-              double value = up0[j] + step;
-              value += 1.0 - pUpUp.dot(j, pUp, j);
-              if (value < best0) {
-                best0 = value;
-                fromRow[2 * (j - first)] = 0;
-              }
-            }
-            if (up1[j] != infinity) {
-              double value = up1[j] + step;
-              value += 1.0 - qUp.dot(j - 1, pUp, j);
-              if (value < best0) {
-                best0 = value;
-                fromRow[2 * (j - first)] = 1;
-              }
-            }
-          }
+    // A rung may not join two vertices of one side (a side's vertices and the level vertices at its ends)
+    // except the first and last rungs, which are border edges; nor does any move arrive at the first rung.
+    auto blocked = [&](int j) {
+      if (i == 0 && j == 0) return true;
+      return sided && (sideHere & sideOfQ[j]) != 0 && !(i == n && j == m);
+    };
+    // Arrivals along P, from (i − 1, j), column by column independently: an unreachable rung (cost infinity)
+    // stays infinite through the sums, so every column is summed alike and the loop runs on vector registers.
+    // Costs are (previous + step) + (1 − cos of the bend), the sums in the same order as one at a time.
+    for (int j = first; j <= lastInRow; ++j) here0[j] = infinity;
+    {
+      const int lo = std::max(first, std::max(upFirst, 1)), hi = std::min(lastInRow, upLast);
+      arriveAlongP(lo, hi, pUp.x.data(), pUp.y.data(), pUp.z.data(), pUpUp.x.data(), pUpUp.y.data(), pUpUp.z.data(),
+                   qUp.x.data(), qUp.y.data(), qUp.z.data(), pUp.penalty.data(), rungOf.data(), up0, up1, here0,
+                   arrivedAlong.data());
+      // Column 0 has no Q move before it; the rung (1, 0) is reached from the first rung alone.
+      if (first == 0 && upFirst == 0 && i > 0) {
+        const double step = 0.05 * rungOf[0] + pUp.penalty[0];
+        if (i - 1 == 0) {
+          here0[0] = 0.0 + step;
+        } else {
+          double fromP = up0[0] + step;
+          fromP += 1.0 - pUpUp.dot(0, pUp, 0);
+          here0[0] = fromP;
         }
-        // Along Q, from (i, j − 1).
-        if (j > first) {
-          const double step = 0.05 * rung + qHere.penalty[j - 1];
-          if (i == 0 && j - 1 == 0) {
-            best1 = 0.0 + step;
-            fromRow[2 * (j - first) + 1] = 0;
-          } else {
-            if (here0[j - 1] != infinity) {
-              double value = here0[j - 1] + step;
-              value += 1.0 - pUp.dot(j - 1, qHere, j - 1);
-              if (value < best1) {
-                best1 = value;
-                fromRow[2 * (j - first) + 1] = 0;
-              }
-            }
-            if (here1[j - 1] != infinity) {
-              double value = here1[j - 1] + step;
-              value += 1.0 - qHere.dot(j - 2, qHere, j - 1);
-              if (value < best1) {
-                best1 = value;
-                fromRow[2 * (j - first) + 1] = 1;
-              }
-            }
-          }
+        arrivedAlong[0] = 0.0;
+      }
+      for (int j = first; j <= lastInRow; ++j) {
+        if (blocked(j)) here0[j] = infinity;
+        else if (j >= lo && j <= hi) fromRow[2 * (j - first)] = arrivedAlong[j] > 0 ? 1 : 0;
+      }
+    }
+    // Arrivals along Q, from (i, j − 1): each needs the one before it.
+    here1[first] = infinity;
+    for (int j = first + 1; j <= lastInRow; ++j) {
+      if (blocked(j)) {
+        here1[j] = infinity;
+        continue;
+      }
+      const double step = 0.05 * rungOf[j] + qHere.penalty[j - 1];
+      if (i == 0 && j - 1 == 0) {
+        here1[j] = 0.0 + step;
+        fromRow[2 * (j - first) + 1] = 0;
+        continue;
+      }
+      double best = infinity;
+      if (here0[j - 1] != infinity) {
+        double value = here0[j - 1] + step;
+        value += 1.0 - pUp.dot(j - 1, qHere, j - 1);
+        if (value < best) {
+          best = value;
+          fromRow[2 * (j - first) + 1] = 0;
         }
       }
-      here0[j] = best0;
-      here1[j] = best1;
+      if (here1[j - 1] != infinity) {
+        double value = here1[j - 1] + step;
+        value += 1.0 - qHere.dot(j - 2, qHere, j - 1);
+        if (value < best) {
+          best = value;
+          fromRow[2 * (j - first) + 1] = 1;
+        }
+      }
+      here1[j] = best;
     }
   }
   const std::vector<double>* final = cost[n % 2];
