@@ -311,6 +311,21 @@ void arriveAlongP(int lo, int hi, const double* __restrict px, const double* __r
   }
 }
 
+// The terms of the loft's arrivals along Q at columns lo..hi of a row (see loftChains): the step of the move
+// into column j (0.05 rung + its penalty) and its bend, 1 − cos, after the row's move along P at j − 1 (p) or
+// the move along Q into j − 1 (q, from j = 2 on).
+void qArrivalTerms(int lo, int hi, const double* __restrict px, const double* __restrict py, const double* __restrict pz,
+                   const double* __restrict qx, const double* __restrict qy, const double* __restrict qz,
+                   const double* __restrict penalty, const double* __restrict rung, double* __restrict step,
+                   double* __restrict afterP, double* __restrict afterQ) {
+  for (int j = lo; j <= hi; ++j) {
+    step[j] = 0.05 * rung[j] + penalty[j - 1];
+    afterP[j] = 1.0 - (px[j - 1] * qx[j - 1] + py[j - 1] * qy[j - 1] + pz[j - 1] * qz[j - 1]);
+  }
+  for (int j = std::max(lo, 2); j <= hi; ++j)
+    afterQ[j] = 1.0 - (qx[j - 2] * qx[j - 1] + qy[j - 2] * qy[j - 1] + qz[j - 2] * qz[j - 1]);
+}
+
 // Minimum-twist loft between chains P and Q (running the same way): triangles (P_i, P_i+1, Q_j) and
 // (P_i, Q_j+1, Q_j); a dynamic program over the |P|×|Q| grid minimizing the bending between consecutive
 // triangles (1 − cos of the dihedral angle) plus a small rung-length term, so flat bands get their shortest
@@ -394,6 +409,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
     for (auto& move : row) move.assign(m + 1, infinity);
   std::vector<unsigned char> from(2 * cells, 0);
   std::vector<double> arrivedAlong(m + 1, 0.0);  // per column of the row: the move before an arrival along P
+  std::vector<double> stepQ(m + 1), bendAfterP(m + 1), bendAfterQ(m + 1, 0.0);  // per column: an arrival along Q
   const bool sided = !sideOfP.empty() && !sideOfQ.empty();
   for (int i = 0; i <= n; ++i) {
     Moves& pHere = alongP[i % 3];
@@ -459,14 +475,17 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
         else if (j >= lo && j <= hi) fromRow[2 * (j - first)] = arrivedAlong[j] > 0 ? 1 : 0;
       }
     }
-    // Arrivals along Q, from (i, j − 1): each needs the one before it.
+    // Arrivals along Q, from (i, j − 1): each needs the one before it; their steps and bends first, in loops
+    // of their own (vectorized).
+    qArrivalTerms(first + 1, lastInRow, pUp.x.data(), pUp.y.data(), pUp.z.data(), qHere.x.data(), qHere.y.data(),
+                  qHere.z.data(), qHere.penalty.data(), rungOf.data(), stepQ.data(), bendAfterP.data(), bendAfterQ.data());
     here1[first] = infinity;
     for (int j = first + 1; j <= lastInRow; ++j) {
       if (blocked(j)) {
         here1[j] = infinity;
         continue;
       }
-      const double step = 0.05 * rungOf[j] + qHere.penalty[j - 1];
+      const double step = stepQ[j];
       if (i == 0 && j - 1 == 0) {
         here1[j] = 0.0 + step;
         fromRow[2 * (j - first) + 1] = 0;
@@ -475,7 +494,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
       double best = infinity;
       if (here0[j - 1] != infinity) {
         double value = here0[j - 1] + step;
-        value += 1.0 - pUp.dot(j - 1, qHere, j - 1);
+        value += bendAfterP[j];
         if (value < best) {
           best = value;
           fromRow[2 * (j - first) + 1] = 0;
@@ -483,7 +502,7 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
       }
       if (here1[j - 1] != infinity) {
         double value = here1[j - 1] + step;
-        value += 1.0 - qHere.dot(j - 2, qHere, j - 1);
+        value += bendAfterQ[j];
         if (value < best) {
           best = value;
           fromRow[2 * (j - first) + 1] = 1;
