@@ -3049,12 +3049,14 @@ struct Subdivided {
   Mesh mesh;
   std::vector<char> featureEdge;
   std::vector<int> opening;
+  EdgeTopology topology;  // of `mesh`
 };
-Subdivided subdivideLongEdges(const Mesh& surface, const std::vector<char>& featureEdge,
+// `surfaceTopology`: the edge topology of `surface` (made once by the caller, and kept when nothing is split).
+Subdivided subdivideLongEdges(const Mesh& surface, const EdgeTopology& surfaceTopology, const std::vector<char>& featureEdge,
                               const std::vector<int>& opening, double maxLength) {
-  Subdivided out{surface, featureEdge, opening};
+  Subdivided out{surface, featureEdge, opening, surfaceTopology};
   for (int pass = 0; pass < 32; ++pass) {
-    EdgeTopology topology = edgeTopology(out.mesh);
+    const EdgeTopology& topology = out.topology;
     std::vector<int> midpoint(topology.edges.size(), -1);
     bool any = false;
     for (int t = 0; t < out.mesh.triangleCount(); ++t) {
@@ -3140,6 +3142,7 @@ Subdivided subdivideLongEdges(const Mesh& surface, const std::vector<char>& feat
     out.featureEdge.assign(next.edges.size(), 0);
     for (size_t e = 0; e < next.edges.size(); ++e)
       if (feature.count({next.edges[e][0], next.edges[e][1]})) out.featureEdge[e] = 1;
+    out.topology = std::move(next);
   }
   return out;
 }
@@ -3149,7 +3152,7 @@ Subdivided subdivideLongEdges(const Mesh& surface, const std::vector<char>& feat
 // every gore border meets.
 void insertPoles(Subdivided& surface, const Vec3& axis) {
   Mesh& mesh = surface.mesh;
-  EdgeTopology topology = edgeTopology(mesh);
+  const EdgeTopology& topology = surface.topology;
   std::map<std::pair<int, int>, char> feature;
   for (size_t e = 0; e < topology.edges.size(); ++e)
     if (e < surface.featureEdge.size() && surface.featureEdge[e]) feature[{topology.edges[e][0], topology.edges[e][1]}] = 1;
@@ -3191,6 +3194,7 @@ void insertPoles(Subdivided& surface, const Vec3& axis) {
   surface.featureEdge.assign(next.edges.size(), 0);
   for (size_t e = 0; e < next.edges.size(); ++e)
     if (feature.count({next.edges[e][0], next.edges[e][1]})) surface.featureEdge[e] = 1;
+  surface.topology = std::move(next);
 }
 
 }  // namespace
@@ -3204,16 +3208,14 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   LoftCache lofts;
   const int threads = params.threads > 0 ? params.threads : availableThreads();
   std::vector<char> inputFeatures = featureEdgeIn;
-  {
-    EdgeTopology inputTopology = edgeTopology(inputSurface);
-    if (inputFeatures.size() != inputTopology.edges.size())
-      inputFeatures = featureEdges(inputSurface, inputTopology, params.featureAngle);
-  }
+  EdgeTopology inputTopology = edgeTopology(inputSurface);
+  if (inputFeatures.size() != inputTopology.edges.size())
+    inputFeatures = featureEdges(inputSurface, inputTopology, params.featureAngle);
   // No paper triangle longer than a quarter of the usable sheet: pieces can then always be split to fit.
   double usable = std::min(params.sheetWidth, params.sheetHeight) - 2 * (params.sheetMargin + params.tabWidth);
   if (!(usable > 0))
     return badArgument("the sheet is smaller than its margins and tabs; use a larger sheet or a smaller tab width");
-  Subdivided subdivided = subdivideLongEdges(inputSurface, inputFeatures, inputOpening, usable / 4);
+  Subdivided subdivided = subdivideLongEdges(inputSurface, inputTopology, inputFeatures, inputOpening, usable / 4);
   // The ring's axis: the centre of the opening (or of the surface when there is none).
   Vec3 axis = Vec3::Zero();
   if (!subdivided.opening.empty()) {
@@ -3226,7 +3228,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   insertPoles(subdivided, axis);
   const Mesh& surface = subdivided.mesh;
   const std::vector<int>& opening = subdivided.opening;
-  EdgeTopology topology = edgeTopology(surface);
+  const EdgeTopology& topology = subdivided.topology;  // of `surface`, kept through the subdivision and the poles
   std::vector<char> featureEdge = subdivided.featureEdge;
   SegmentParams segmentParams;
   segmentParams.featureAngle = params.featureAngle;
