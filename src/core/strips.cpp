@@ -491,23 +491,19 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
         fromRow[2 * (j - first) + 1] = 0;
         continue;
       }
+      // After the move along P into (i, j − 1) (0), then after the one along Q (1); the first of equals kept.
       double best = infinity;
-      if (here0[j - 1] != infinity) {
-        double value = here0[j - 1] + step;
-        value += bendAfterP[j];
+      auto consider = [&](double previous, double bend, unsigned char move) {
+        if (previous == infinity) return;
+        double value = previous + step;
+        value += bend;
         if (value < best) {
           best = value;
-          fromRow[2 * (j - first) + 1] = 0;
+          fromRow[2 * (j - first) + 1] = move;
         }
-      }
-      if (here1[j - 1] != infinity) {
-        double value = here1[j - 1] + step;
-        value += bendAfterQ[j];
-        if (value < best) {
-          best = value;
-          fromRow[2 * (j - first) + 1] = 1;
-        }
-      }
+      };
+      consider(here0[j - 1], bendAfterP[j], 0);
+      consider(here1[j - 1], bendAfterQ[j], 1);
       here1[j] = best;
     }
   }
