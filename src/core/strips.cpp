@@ -2493,8 +2493,6 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     }
     long nextIdentity = 1;
     for (Work& w : works) w.identity = nextIdentity++;
-    // Joins work wb into work wa through the hinge link when the union flattens as one simple disc that fits
-    // the sheet; wb is left empty. Returns whether it joined.
     // Whether work wb joins work wa through the hinge link, changing nothing (both works' hulls made already):
     // 0 no, 1 yes (`joinedRim`, `both`, the hinge's corners and B's rotation set), −1 the rims could not
     // decide (the caller assembles the union). The works' triangles, rims and corners are only read, so tries
@@ -2575,6 +2573,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       B = Work();
       return true;
     };
+    // Joins work wb into work wa through the hinge link when the union flattens as one simple disc that fits
+    // the sheet; wb is left empty. Returns whether it joined.
     auto joinThrough = [&](int wa, int wb, int hinge) -> bool {
       for (int w : {wa, wb})
         if (works[w].hull.empty()) works[w].hull = cornerHull(works[w]);
@@ -3048,9 +3048,9 @@ struct Subdivided {
   EdgeTopology topology;  // of `mesh`
 };
 // `surfaceTopology`: the edge topology of `surface` (made once by the caller, and kept when nothing is split).
-Subdivided subdivideLongEdges(const Mesh& surface, const EdgeTopology& surfaceTopology, const std::vector<char>& featureEdge,
+Subdivided subdivideLongEdges(const Mesh& surface, EdgeTopology surfaceTopology, const std::vector<char>& featureEdge,
                               const std::vector<int>& opening, double maxLength) {
-  Subdivided out{surface, featureEdge, opening, surfaceTopology};
+  Subdivided out{surface, featureEdge, opening, std::move(surfaceTopology)};
   for (int pass = 0; pass < 32; ++pass) {
     const EdgeTopology& topology = out.topology;
     std::vector<int> midpoint(topology.edges.size(), -1);
@@ -3211,7 +3211,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   double usable = std::min(params.sheetWidth, params.sheetHeight) - 2 * (params.sheetMargin + params.tabWidth);
   if (!(usable > 0))
     return badArgument("the sheet is smaller than its margins and tabs; use a larger sheet or a smaller tab width");
-  Subdivided subdivided = subdivideLongEdges(inputSurface, inputTopology, inputFeatures, inputOpening, usable / 4);
+  Subdivided subdivided = subdivideLongEdges(inputSurface, std::move(inputTopology), inputFeatures, inputOpening, usable / 4);
   // The ring's axis: the centre of the opening (or of the surface when there is none).
   Vec3 axis = Vec3::Zero();
   if (!subdivided.opening.empty()) {
