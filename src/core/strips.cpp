@@ -2659,8 +2659,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         int hinge = -1;
         JoinTest test;
       };
-      std::vector<Guess> guess(order.size());
       const bool speculate = in.threads > 1;
+      std::vector<Guess> guess(speculate ? order.size() : 0);  // none on one thread (the wasm build)
       constexpr size_t kBatch = 64;
       auto guessFrom = [&](size_t k) {
         std::vector<size_t> batch;
@@ -2694,7 +2694,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         const std::pair<long, long> memo = memoOf(pair, wa, wb);
         if (failed.count(memo)) continue;
         if (speculate && guess[k].outcome == 0) guessFrom(k);
-        Guess& g = guess[k];
+        Guess none;
+        Guess& g = speculate ? guess[k] : none;
         const bool stands = speculate && g.wa == wa && g.wb == wb && works[wa].identity == g.identityA &&
                             works[wb].identity == g.identityB;
         bool joinedThem = false;
