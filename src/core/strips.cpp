@@ -2,12 +2,14 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -877,10 +879,12 @@ RungTree rungTree(const TriangleAdjacency& adjacency, const std::vector<long lon
 // edge sampled once, not once per triangle using it): returns the largest distance sampled when that is above
 // `limit` (stopping at the first such sample), else a value at most `limit` (each sample's search stops at the
 // first triangle within `limit`, which answers the question without finding the nearest). Both sets index
-// `positions`; they are copied into a compact local frame first.
+// `positions`; they are copied into a compact local frame first (`localOf`: per position, −1 on entry and on
+// return). The part's tree is made only when the loft's samples are reached (most parts that fail, fail
+// before).
 double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Triangle>& own,
-                        const std::vector<Triangle>& loft, double limit) {
-  std::unordered_map<int, int> local;
+                        const std::vector<Triangle>& loft, double limit, std::vector<int>& localOf) {
+  std::vector<int> touched;
   std::vector<Vec3> compact;
   auto localise = [&](const std::vector<Triangle>& triangles) {
     std::vector<Triangle> out;
@@ -888,16 +892,21 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
     for (const Triangle& t : triangles) {
       Triangle mapped;
       for (int k = 0; k < 3; ++k) {
-        auto [it, inserted] = local.emplace(t[k], static_cast<int>(compact.size()));
-        if (inserted) compact.push_back(positions[t[k]]);
-        mapped[k] = it->second;
+        int& slot = localOf[t[k]];
+        if (slot < 0) {
+          slot = static_cast<int>(compact.size());
+          compact.push_back(positions[t[k]]);
+          touched.push_back(t[k]);
+        }
+        mapped[k] = slot;
       }
       out.push_back(mapped);
     }
     return out;
   };
-  std::vector<Triangle> ownLocal = localise(own), loftLocal = localise(loft);
-  TriangleTree ownTree(compact, ownLocal), loftTree(compact, loftLocal);
+  const std::vector<Triangle> ownLocal = localise(own), loftLocal = localise(loft);
+  for (int v : touched) localOf[v] = -1;
+  const TriangleTree loftTree(compact, loftLocal);
   double worst = 0;
   int hint = -1;
   std::vector<char> vertexDone;
@@ -925,6 +934,7 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
   };
   sampleTriangles(ownLocal, loftTree, true, {0.25, 0.5, 0.75});
   if (worst > limit) return worst;
+  const TriangleTree ownTree(compact, ownLocal);
   hint = -1;
   sampleTriangles(loftLocal, ownTree, false, {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875});
   return worst;
@@ -1092,7 +1102,10 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ) &&
           !beyondEveryLoft(refined.positions, own, P, Q, windowLimit)) {
         std::vector<Triangle> loft = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ);
-        if (usableLoft(loft) && partLoftDistance(refined.positions, own, loft, windowLimit) <= windowLimit) {
+        // Per thread, the local index of each refined vertex (−1 between calls).
+        thread_local std::vector<int> localOf;
+        if (localOf.size() < refined.positions.size()) localOf.resize(refined.positions.size(), -1);
+        if (usableLoft(loft) && partLoftDistance(refined.positions, own, loft, windowLimit, localOf) <= windowLimit) {
           piece.triangles = std::move(loft);
           build.strips.push_back(std::move(piece));
           return;
@@ -2136,6 +2149,14 @@ struct Inputs {
   double enough = 0;
   LoftCache* lofts = nullptr;  // lofts made so far (not null)
   int threads = 1;             // for the parts' lofts and the measure's samples
+  // The surface sliced along the levels last asked for (null: sliced every time). The surface and the field's
+  // values stay for one refinement, so the same levels give the same slices: the check and the final builds
+  // make every strip of the levels the refinement settled on.
+  struct Slices {
+    std::vector<double> levels;
+    std::shared_ptr<const Refined> refined;
+  };
+  Slices* slices = nullptr;
 };
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -2153,7 +2174,15 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
                   bool buildAll = false, const std::vector<double>* settleAt = nullptr) {
   Attempt attempt;
   StripsResult& result = attempt.result;
-  Refined refined = sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle);
+  std::shared_ptr<const Refined> sliced;
+  if (in.slices && in.slices->refined && in.slices->levels == field.levels) {
+    sliced = in.slices->refined;
+  } else {
+    sliced = std::make_shared<const Refined>(
+        sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle));
+    if (in.slices) *in.slices = {field.levels, sliced};
+  }
+  const Refined& refined = *sliced;
   PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
                                 withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0,
                                 in.threads);
@@ -2582,7 +2611,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       const int spliced = testJoin(wa, wb, hinge, test);
       return spliced != 0 && commitJoin(wa, wb, hinge, test, spliced);
     };
-    std::set<std::pair<long, long>> failed;  // pairs of works already tried without success
+    std::set<std::array<long, 4>> failed;  // tries already made without success (memoOf below)
     for (int pass = 0; pass < 6; ++pass) {
       // Shared hinge-candidate length per pair of works.
       std::map<std::pair<int, int>, std::vector<int>> shared;
@@ -2600,6 +2629,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         order.push_back({length, pair});
       }
       std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::vector<long> startIdentity(works.size());
+      for (size_t w = 0; w < works.size(); ++w) startIdentity[w] = works[w].identity;
       std::vector<char> alive(works.size(), 1);
       std::vector<int> redirect(works.size());
       std::iota(redirect.begin(), redirect.end(), 0);
@@ -2644,9 +2675,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         }
         return candidates;
       };
+      // A try is named by the identities of the two works it joins and of the pair's two works at the start of
+      // the pass (whose shared links give the hinges tried): the same name, the same try, in any pass. A pair
+      // that failed is not tried again until one of those works has changed.
       auto memoOf = [&](const std::pair<int, int>& pair, int wa, int wb) {
-        return std::pair<long, long>{std::min(works[wa].identity, works[wb].identity) * 1000003L + pair.first,
-                                     std::max(works[wa].identity, works[wb].identity) * 1000003L + pair.second};
+        const long a = works[wa].identity, b = works[wb].identity;
+        const long first = startIdentity[pair.first], second = startIdentity[pair.second];
+        return std::array<long, 4>{std::min(a, b), std::max(a, b), std::min(first, second), std::max(first, second)};
       };
       // On more than one thread the tries of the next pairs in order are made side by side, each against the
       // works as they are (testJoin changes nothing), then taken in order: a pair's guess stands when neither
@@ -2691,7 +2726,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         const auto& pair = order[k].second;
         int wa = current(pair.first), wb = current(pair.second);
         if (wa == wb) continue;
-        const std::pair<long, long> memo = memoOf(pair, wa, wb);
+        const std::array<long, 4> memo = memoOf(pair, wa, wb);
         if (failed.count(memo)) continue;
         if (speculate && guess[k].outcome == 0) guessFrom(k);
         Guess none;
@@ -3274,6 +3309,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
                             double tolerance, StripsResult::Phases& phases) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
                   0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts, threads};
+    Inputs::Slices slices;
+    inputs.slices = &slices;
     auto phaseStart = std::chrono::steady_clock::now();
     // Adds the time since the last call (or the start) to `phase`.
     auto lap = [&](double& phase) {
