@@ -2116,6 +2116,38 @@ struct PieceBuilder {
 // ===========================================================================================================
 namespace {
 
+// In: points. Out: their indices sorted by the Morton code (bits of x, y and z interleaved) of their cell in a
+// 2^21 grid over the points' box, ties by index: an order along a curve that keeps neighbours in space mostly
+// neighbours in the list.
+std::vector<int> mortonOrder(const std::vector<Vec3>& points) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  const Vec3 size = box.sizes().cwiseMax(Vec3::Constant(1e-300));
+  auto spread = [](uint64_t x) {  // the 21 low bits of x, two zero bits after each
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  std::vector<std::pair<uint64_t, int>> keyed(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    uint64_t code = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double f = (points[i][axis] - box.min()[axis]) / size[axis];
+      const uint64_t cell = static_cast<uint64_t>(std::clamp(f, 0.0, 1.0) * 2097151.0);
+      code |= spread(cell) << axis;
+    }
+    keyed[i] = {code, static_cast<int>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> order(points.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
+
 struct Attempt {
   StripsResult result;
   std::vector<double> bandError;  // per band, measured
@@ -3286,9 +3318,24 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   double ringHeight = std::numeric_limits<double>::infinity();
   for (int v : opening) ringHeight = std::min(ringHeight, height[v]);
   for (int v : opening) height[v] = ringHeight;  // the ring is the first level exactly
+  // The samples in the order of a curve through space (Morton order of their cells in the surface's box):
+  // consecutive samples lie close together, so each one's search starts from the last one's nearest triangle.
+  // In the order they are made (the vertices, then the centroids) they jump about the surface.
+  const std::vector<int> sampleOrder = mortonOrder(samples);
+  auto inSampleOrder = [&](const std::vector<double>& values) {
+    std::vector<double> ordered(values.size());
+    for (size_t i = 0; i < sampleOrder.size(); ++i) ordered[i] = values[sampleOrder[i]];
+    return ordered;
+  };
+  {
+    std::vector<Vec3> ordered(samples.size());
+    for (size_t i = 0; i < sampleOrder.size(); ++i) ordered[i] = samples[sampleOrder[i]];
+    samples = std::move(ordered);
+  }
   std::vector<double> sampleValue;
   for (int v = 0; v < surface.vertexCount(); ++v) sampleValue.push_back(height[v]);
   for (const Triangle& tri : surface.triangles) sampleValue.push_back((height[tri[0]] + height[tri[1]] + height[tri[2]]) / 3);
+  sampleValue = inSampleOrder(sampleValue);
   // Angle around the ring's axis: gores. The axis meets the top of the surface at a pole vertex.
   std::vector<char> pole(surface.vertexCount(), 0);
   std::vector<double> angle(surface.vertexCount(), 0);
@@ -3577,6 +3624,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     std::vector<double> sampleValues = ringDistance;
     for (const Triangle& tri : surface.triangles)
       sampleValues.push_back((ringDistance[tri[0]] + ringDistance[tri[1]] + ringDistance[tri[2]]) / 3);
+    sampleValues = inSampleOrder(sampleValues);
     const double farthest = *std::max_element(ringDistance.begin(), ringDistance.end());
     if (!(farthest > 0)) {
       field.levels = {0, 1};
