@@ -1029,19 +1029,28 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
       groupedUpper[slot] = upper[position];
     }
   }
-  // Per side: the other side of its edge when the edge has exactly two (else −1).
+  // Per side: the other side of its edge when the edge has exactly two (else −1). Group by group (each in
+  // one place in memory), its sides sorted by their upper vertex, so the sides of one edge are adjacent.
   std::vector<int> partner(sideCount, -1);
   std::vector<char> onBorder(mesh.vertexCount(), 0);
-  for (int position = 0; position < sideCount; ++position) {
-    const int v = lower[position], u = upper[position];
-    int count = 0, other = -1;
-    for (int j = groupStart[v]; j < groupStart[v + 1]; ++j)
-      if (groupedUpper[j] == u) {
-        ++count;
-        if (grouped[j] != position) other = grouped[j];
+  {
+    std::vector<std::pair<int, int>> group;  // (upper vertex, side)
+    for (int v = 0; v < mesh.vertexCount(); ++v) {
+      group.clear();
+      for (int j = groupStart[v]; j < groupStart[v + 1]; ++j) group.push_back({groupedUpper[j], grouped[j]});
+      std::sort(group.begin(), group.end());
+      for (size_t first = 0; first < group.size();) {
+        size_t end = first + 1;
+        while (end < group.size() && group[end].first == group[first].first) ++end;
+        if (end - first == 2) {
+          partner[group[first].second] = group[first + 1].second;
+          partner[group[first + 1].second] = group[first].second;
+        } else {
+          onBorder[v] = onBorder[group[first].first] = 1;
+        }
+        first = end;
       }
-    if (count == 2) partner[position] = other;
-    else onBorder[v] = onBorder[u] = 1;
+    }
   }
   std::vector<std::array<int, 3>> innerEdges;  // (first position, its triangle, the other triangle), ascending
   for (int position = 0; position < sideCount; ++position)
