@@ -2157,6 +2157,70 @@ std::vector<int> mortonOrder(const std::vector<Vec3>& points) {
   return order;
 }
 
+// The edges of a triangle list, numbered as edgeTopology() numbers them (in the order the triangles' sides
+// first name them), with the triangles using each — without an edge topology's list per vertex and per edge.
+// Method: the sides grouped by their lower vertex (a counting sort), each group sorted by the upper vertex, so
+// the sides of one edge lie together.
+struct FlatEdges {
+  std::vector<std::array<int, 2>> edges;  // vertex pairs, first < second
+  std::vector<int> users;                 // per edge: how many triangles use it
+  std::vector<std::array<int, 2>> first;  // per edge: its first two triangles (−1 where fewer)
+  // Per lower vertex, its edges (upper vertex, edge) ascending: edgeIndex's lookup.
+  std::vector<int> groupStart;
+  std::vector<std::pair<int, int>> byLower;
+
+  FlatEdges(const std::vector<Triangle>& triangles, int vertexCount) {
+    const int sideCount = 3 * static_cast<int>(triangles.size());
+    groupStart.assign(vertexCount + 1, 0);
+    for (const Triangle& t : triangles)
+      for (int k = 0; k < 3; ++k) ++groupStart[std::min(t[k], t[(k + 1) % 3]) + 1];
+    for (int v = 0; v < vertexCount; ++v) groupStart[v + 1] += groupStart[v];
+    std::vector<std::pair<int, int>> sides(sideCount);  // (upper vertex, side), grouped by lower vertex
+    {
+      std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
+      for (int side = 0; side < sideCount; ++side) {
+        const Triangle& t = triangles[side / 3];
+        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
+        sides[fill[std::min(u, v)]++] = {std::max(u, v), side};
+      }
+    }
+    // Per side, the first side of its edge; then the edges numbered by their first sides, ascending.
+    std::vector<int> firstSide(sideCount);
+    for (int v = 0; v < vertexCount; ++v) {
+      std::sort(sides.begin() + groupStart[v], sides.begin() + groupStart[v + 1]);
+      for (int j = groupStart[v]; j < groupStart[v + 1]; ++j)
+        firstSide[sides[j].second] = j > groupStart[v] && sides[j - 1].first == sides[j].first
+                                         ? firstSide[sides[j - 1].second] : sides[j].second;
+    }
+    std::vector<int> edgeOfSide(sideCount, -1);
+    for (int side = 0; side < sideCount; ++side) {
+      if (firstSide[side] == side) {
+        const Triangle& t = triangles[side / 3];
+        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
+        edgeOfSide[side] = static_cast<int>(edges.size());
+        edges.push_back({std::min(u, v), std::max(u, v)});
+        users.push_back(0);
+        first.push_back({-1, -1});
+      } else {
+        edgeOfSide[side] = edgeOfSide[firstSide[side]];
+      }
+      const int e = edgeOfSide[side];
+      if (users[e] < 2) first[e][users[e]] = side / 3;
+      ++users[e];
+    }
+    byLower.resize(sideCount);
+    for (int j = 0; j < sideCount; ++j) byLower[j] = {sides[j].first, edgeOfSide[sides[j].second]};
+  }
+  // The edge joining a and b, or −1.
+  int edgeIndex(int a, int b) const {
+    const int lower = std::min(a, b), upper = std::max(a, b);
+    if (lower < 0 || lower + 1 >= static_cast<int>(groupStart.size())) return -1;
+    for (int j = groupStart[lower]; j < groupStart[lower + 1]; ++j)
+      if (byLower[j].first == upper) return byLower[j].second;
+    return -1;
+  }
+};
+
 struct Attempt {
   StripsResult result;
   std::vector<double> bandError;  // per band, measured
@@ -2432,27 +2496,25 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       if (to) *to += millisecondsSince(start);
     }
   } addAssemblyTime{assemblyStart, in.assemblyMs};
-  Mesh developable;
-  developable.positions = positions;
-  developable.triangles = triangles;
-  EdgeTopology topology = edgeTopology(developable);
+  const FlatEdges topology(triangles, static_cast<int>(positions.size()));
   Graph graph;
   graph.linksOfTriangle.resize(triangles.size());
+  graph.links.reserve(topology.edges.size());
   std::vector<int> linkOfEdge(topology.edges.size(), -1);  // per edge of the developable mesh: its link, or −1
-  std::map<std::pair<int, int>, char> forced;
+  std::vector<std::pair<int, int>> forced;                  // edges cut whatever the tree, ascending
   for (const Strip& strip : parts.strips)
-    for (const auto& cut : strip.forcedCuts) forced[{std::min(cut[0], cut[1]), std::max(cut[0], cut[1])}] = 1;
+    for (const auto& cut : strip.forcedCuts) forced.push_back({std::min(cut[0], cut[1]), std::max(cut[0], cut[1])});
+  std::sort(forced.begin(), forced.end());
   for (size_t e = 0; e < topology.edges.size(); ++e) {
-    const auto& users = topology.edgeTriangles[e];
-    if (users.size() != 2) continue;
+    if (topology.users[e] != 2) continue;
     Graph::Link link;
-    link.a = users[0];
-    link.b = users[1];
+    link.a = topology.first[e][0];
+    link.b = topology.first[e][1];
     link.u = topology.edges[e][0];
     link.v = topology.edges[e][1];
     int sa = stripOfTriangle[link.a], sb = stripOfTriangle[link.b];
     if (sa == sb)
-      link.kind = forced.count({link.u, link.v}) ? 2 : 0;
+      link.kind = std::binary_search(forced.begin(), forced.end(), std::make_pair(link.u, link.v)) ? 2 : 0;
     else if (parts.strips[sa].region == parts.strips[sb].region)
       link.kind = 1;
     else
@@ -3042,7 +3104,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       return ends[0] == vertex || ends[1] == vertex ? crossingEdge : -1;
     };
     for (size_t e = 0; e < topology.edges.size(); ++e) {
-      bool cut = topology.edgeTriangles[e].size() != 2;
+      bool cut = topology.users[e] != 2;
       if (!cut) {
         cut = linkOfEdge[e] < 0 || !joinedLink[linkOfEdge[e]];
       }
