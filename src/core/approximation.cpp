@@ -31,29 +31,34 @@ Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return a + ab * v + ac * w;
 }
 
-TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles, int threads)
-    : positions_(positions), triangles_(triangles) {
-  order_.resize(triangles_.size());
-  centroids_.resize(triangles_.size());
-  for (size_t t = 0; t < triangles_.size(); ++t) {
-    order_[t] = static_cast<int>(t);
-    const Triangle& tri = triangles_[t];
-    centroids_[t] = (positions_[tri[0]] + positions_[tri[1]] + positions_[tri[2]]) / 3.0;
+TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles, int threads) {
+  const int count = static_cast<int>(triangles.size());
+  order_.resize(count);
+  std::vector<Vec3> centroids(count);
+  std::vector<Eigen::AlignedBox3d> boxes(count);
+  for (int t = 0; t < count; ++t) {
+    order_[t] = t;
+    const Triangle& tri = triangles[t];
+    centroids[t] = (positions[tri[0]] + positions[tri[1]] + positions[tri[2]]) / 3.0;
+    boxes[t] = Eigen::AlignedBox3d(positions[tri[0]]);
+    boxes[t].extend(positions[tri[1]]);
+    boxes[t].extend(positions[tri[2]]);
   }
-  if (!triangles_.empty()) {
-    nodes_.resize(nodeCount(static_cast<int>(triangles_.size())));
-    build(0, static_cast<int>(triangles_.size()), 0, threads);
+  if (count > 0) {
+    nodes_.resize(nodeCount(count));
+    build(0, count, 0, threads, centroids, boxes);
   }
   // Each triangle's own box, in leaf order: a leaf's triangles are skipped by their box when they can.
   // And its corners, so a query reads one array in leaf order instead of chasing three indices.
-  triangleBoxes_.resize(order_.size());
-  corners_.resize(order_.size());
-  for (size_t i = 0; i < order_.size(); ++i) {
-    const Triangle& tri = triangles_[order_[i]];
-    triangleBoxes_[i] = Eigen::AlignedBox3d(positions_[tri[0]]);
-    triangleBoxes_[i].extend(positions_[tri[1]]);
-    triangleBoxes_[i].extend(positions_[tri[2]]);
-    corners_[i] = {positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]};
+  triangleBoxes_.resize(count);
+  corners_.resize(count);
+  slotOf_.resize(count);
+  for (int i = 0; i < count; ++i) {
+    const int t = order_[i];
+    const Triangle& tri = triangles[t];
+    slotOf_[t] = i;
+    triangleBoxes_[i] = boxes[t];
+    corners_[i] = {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
   }
 }
 
@@ -63,13 +68,11 @@ int TriangleTree::nodeCount(int count) {
 
 // Method: median split of the centroids along the longest side of their box (nth_element), leaves of at most
 // four triangles.
-int TriangleTree::build(int first, int count, int index, int threads) {
+int TriangleTree::build(int first, int count, int index, int threads, const std::vector<Vec3>& centroids,
+                        const std::vector<Eigen::AlignedBox3d>& boxes) {
   if (count <= 4) {
     Eigen::AlignedBox3d box;
-    for (int i = first; i < first + count; ++i) {
-      const Triangle& tri = triangles_[order_[i]];
-      for (int k = 0; k < 3; ++k) box.extend(positions_[tri[k]]);
-    }
+    for (int i = first; i < first + count; ++i) box.extend(boxes[order_[i]]);
     nodes_[index].box = box;
     nodes_[index].first = first;
     nodes_[index].count = count;
@@ -77,12 +80,12 @@ int TriangleTree::build(int first, int count, int index, int threads) {
   }
   // An inner node's box is its children's together (the same corners exactly), made after them.
   Eigen::AlignedBox3d centroidBox;
-  for (int i = first; i < first + count; ++i) centroidBox.extend(centroids_[order_[i]]);
+  for (int i = first; i < first + count; ++i) centroidBox.extend(centroids[order_[i]]);
   int axis;
   centroidBox.sizes().maxCoeff(&axis);
   int middle = first + count / 2;
   std::nth_element(order_.begin() + first, order_.begin() + middle, order_.begin() + first + count,
-                   [&](int a, int b) { return centroids_[a][axis] < centroids_[b][axis]; });
+                   [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
   const int left = index + 1;
   int leftNodes = 0, rightNodes = 0, right = 0;
   if (threads > 1 && count >= 4096) {
@@ -90,13 +93,13 @@ int TriangleTree::build(int first, int count, int index, int threads) {
     leftNodes = nodeCount(middle - first);
     right = left + leftNodes;
     parallelFor(2, 2, [&](int side) {
-      if (side == 0) build(first, middle - first, left, threads / 2);
-      else rightNodes = build(middle, first + count - middle, right, threads - threads / 2);
+      if (side == 0) build(first, middle - first, left, threads / 2, centroids, boxes);
+      else rightNodes = build(middle, first + count - middle, right, threads - threads / 2, centroids, boxes);
     });
   } else {
-    leftNodes = build(first, middle - first, left, 1);
+    leftNodes = build(first, middle - first, left, 1, centroids, boxes);
     right = left + leftNodes;
-    rightNodes = build(middle, first + count - middle, right, 1);
+    rightNodes = build(middle, first + count - middle, right, 1, centroids, boxes);
   }
   nodes_[index].left = left;
   nodes_[index].right = right;
@@ -109,9 +112,9 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint,
   int bestTriangle = -1;
   if (nodes_.empty()) return best;
   const double enoughSquared = enough > 0 ? enough * enough : -1;
-  if (hint >= 0 && hint < static_cast<int>(triangles_.size())) {
-    const Triangle& tri = triangles_[hint];
-    best = (closestPointOnTriangle(point, positions_[tri[0]], positions_[tri[1]], positions_[tri[2]]) - point).squaredNorm();
+  if (hint >= 0 && hint < static_cast<int>(slotOf_.size())) {
+    const std::array<Vec3, 3>& corner = corners_[slotOf_[hint]];
+    best = (closestPointOnTriangle(point, corner[0], corner[1], corner[2]) - point).squaredNorm();
     bestTriangle = hint;
     if (best <= enoughSquared) {
       if (nearestTriangle) *nearestTriangle = bestTriangle;

@@ -34,12 +34,12 @@ class TriangleTree {
   };
   // Builds the subtree of order_[first, first + count) into nodes_[index...] (pre-order, as a depth-first
   // build appends them); returns its node count. `threads` > 1 builds the two children side by side.
-  int build(int first, int count, int index, int threads);
+  // `centroids` and `boxes`: per triangle (the tree keeps neither, nor the positions and triangles).
+  int build(int first, int count, int index, int threads, const std::vector<Vec3>& centroids,
+            const std::vector<Eigen::AlignedBox3d>& boxes);
   static int nodeCount(int count);
-  std::vector<Vec3> positions_;
-  std::vector<Triangle> triangles_;
-  std::vector<int> order_;
-  std::vector<Vec3> centroids_;
+  std::vector<int> order_;                           // per position: its triangle
+  std::vector<int> slotOf_;                          // per triangle: its position in order_
   std::vector<Node> nodes_;
   std::vector<Eigen::AlignedBox3d> triangleBoxes_;  // per position in order_
   std::vector<std::array<Vec3, 3>> corners_;         // per position in order_: the triangle's corners, at hand
