@@ -2038,12 +2038,36 @@ struct PieceBuilder {
     meet.max() += Vec2(pad, pad);
     std::vector<std::array<int, 2>> segments;
     const int n = static_cast<int>(out.size());
+    std::vector<int> positionOf(n, -1);  // per loop edge: its place in `segments`, or −1
     for (int i = 0; i < n; ++i) {
       const Vec2 &p = out.point[i], &q = out.point[(i + 1) % n];
       Eigen::AlignedBox2d box(p.cwiseMin(q), p.cwiseMax(q));
-      if (box.intersects(meet)) segments.push_back({i, (i + 1) % n});
+      if (box.intersects(meet)) {
+        positionOf[i] = static_cast<int>(segments.size());
+        segments.push_back({i, (i + 1) % n});
+      }
     }
-    if (segmentsCross(out.point, segments, kOverlapDepth)) return 0;
+    // Where the union overlaps itself, it does so most often right beside the joined run: the two borders
+    // that met along it go on from its ends, one turning across the other (the strips curve apart on one side
+    // of a hinge and into each other on the other). So the few edges of A's rest and of B's rest at each end
+    // of the run are tested against each other first. Loop edges 0 … junction − 1 are A's rest, the others
+    // B's.
+    std::vector<std::array<int, 2>> nearRun;
+    {
+      constexpr int kNear = 8;
+      const int junction = nA - joined;
+      const int restA = junction, restB = n - junction;
+      for (int end = 0; end < 2; ++end)
+        for (int x = 0; x < std::min(kNear, restA); ++x)
+          for (int y = 0; y < std::min(kNear, restB); ++y) {
+            // At the run's start: A's last edges and B's first; at its end (the loop's start): A's first
+            // edges and B's last.
+            const int ea = end == 0 ? junction - 1 - x : x;
+            const int eb = end == 0 ? junction + y : n - 1 - y;
+            if (positionOf[ea] >= 0 && positionOf[eb] >= 0) nearRun.push_back({positionOf[ea], positionOf[eb]});
+          }
+    }
+    if (segmentsCross(out.point, segments, kOverlapDepth, &nearRun)) return 0;
     completeRim();
     return 1;
   }

@@ -279,7 +279,7 @@ class CellLists {
 }  // namespace
 
 bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments,
-                   double minimumDepth) {
+                   double minimumDepth, const std::vector<std::array<int, 2>>* tryFirst) {
   if (segments.size() < 2) return false;
   Eigen::AlignedBox2d box;
   double totalLength = 0;
@@ -292,7 +292,6 @@ bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array
   double cell = std::max(totalLength / segments.size(), scale / 2048);
   int columns = std::max(1, std::min(4096, static_cast<int>(std::ceil(box.sizes().x() / cell)) + 1));
   int rows = std::max(1, std::min(4096, static_cast<int>(std::ceil(box.sizes().y() / cell)) + 1));
-  CellLists grid(2 * segments.size());
   auto cellOf = [&](const Vec2& p, int& cx, int& cy) {
     cx = std::min(columns - 1, std::max(0, static_cast<int>((p.x() - box.min().x()) / cell)));
     cy = std::min(rows - 1, std::max(0, static_cast<int>((p.y() - box.min().y()) / cell)));
@@ -316,6 +315,10 @@ bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array
                              std::abs(o4) / lengthCD});
     return depth > minimumDepth;
   };
+  if (tryFirst)
+    for (const auto& [i, j] : *tryFirst)
+      if (i != j && crosses(i, j)) return true;
+  CellLists grid(2 * segments.size());
   for (int i = 0; i < static_cast<int>(segments.size()); ++i) {
     int x0, y0, x1, y1;
     cellOf(points[segments[i][0]], x0, y0);

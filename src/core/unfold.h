@@ -38,8 +38,10 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
 // meet along a cut line. With `minimumDepth` > 0 a crossing counts only when every endpoint lies further than
 // that from the other segment's line (so two borders that graze each other by less do not). A uniform grid
 // keeps this near-linear.
+// `tryFirst` (may be null): pairs of positions in `segments` tested before the grid is made — where a caller
+// expects a crossing, most often found there at once. The answer is the same.
 bool segmentsCross(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments,
-                   double minimumDepth = 0);
+                   double minimumDepth = 0, const std::vector<std::array<int, 2>>* tryFirst = nullptr);
 
 struct UnfoldCheck {
   double maxEdgeError = 0;  // largest |ℓ2d − ℓ3d| / ℓ3d over all triangle edges
