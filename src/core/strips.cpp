@@ -985,87 +985,140 @@ bool beyondEveryLoft(const std::vector<Vec3>& positions, const std::vector<Trian
   return false;
 }
 
+// The mesh of the bands built, per triangle its band, region and refined triangle, its border vertices,
+// each vertex's corners (for angle defects on demand), and its parts (triangle lists, ascending, in the order
+// of their lowest triangle's root).
+struct StripSetup {
+  Mesh mesh;
+  std::vector<int> bandOf, regionOf, originalOf;
+  std::vector<char> onBorder;
+  std::vector<int> cornerStart, cornerList;
+  std::vector<std::vector<int>> lists;
+};
+
+// What a build of every band of one slicing leaves for the next build of the same (see buildStrips).
+struct StripCache {
+  std::shared_ptr<const Refined> refined;
+  std::shared_ptr<const StripSetup> setup;
+  std::vector<PartBuild> parts;  // per part, as built with no part kept (empty: none yet)
+};
+
 // Turns every part (connected triangles of one band and region) into a strip.
 // `keepPart` (may be null) flags the parts that keep their own triangles, by their lowest refined triangle.
 // `onlyBands` (may be null: all) limits the work to the parts of the bands flagged (a refinement round measures
 // only those). The parts are built on up to `threads` threads; the strips come out in the same order, and the
 // same, whatever that number.
-PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std::vector<char>& flatRegion,
-                      double maxEdgeLength, LoftCache& lofts, const std::vector<char>* keepPart = nullptr,
-                      const std::vector<char>* onlyBands = nullptr, double windowLimit = 0, int threads = 1) {
-  Mesh mesh;
-  mesh.positions = refined.positions;
-  std::vector<int> bandOf, regionOf, originalOf;  // per triangle of `mesh`
-  for (size_t t = 0; t < refined.triangles.size(); ++t) {
-    if (onlyBands && !(*onlyBands)[refined.band[t]]) continue;
-    originalOf.push_back(static_cast<int>(t));
-    mesh.triangles.push_back(refined.triangles[t]);
-    bandOf.push_back(refined.band[t]);
-    regionOf.push_back(refined.region[t]);
-  }
-  const int triangleCount = mesh.triangleCount();
-  // The edges, without an edge topology's lists per vertex and per edge: the triangle sides grouped by their
-  // lower vertex (a counting sort), then matched within each group by their upper vertex. An edge used by
-  // exactly two triangles joins them; a vertex on an edge used once (or thrice) is on the border, where a
-  // vertex has no angle defect (as angleDefects() gives it). A side is named by its position, 3 × triangle +
-  // corner: the order in which an edge topology numbers edges, and the order of `innerEdges`.
-  const int sideCount = 3 * triangleCount;
-  std::vector<int> lower(sideCount), upper(sideCount);
-  for (int t = 0; t < triangleCount; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int u = mesh.triangles[t][k], v = mesh.triangles[t][(k + 1) % 3];
-      lower[3 * t + k] = std::min(u, v);
-      upper[3 * t + k] = std::max(u, v);
+PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldSpec& field,
+                      const std::vector<char>& flatRegion, double maxEdgeLength, LoftCache& lofts,
+                      const std::vector<char>* keepPart = nullptr, const std::vector<char>* onlyBands = nullptr,
+                      double windowLimit = 0, int threads = 1, StripCache* cache = nullptr) {
+  const Refined& refined = *sliced;
+  // The mesh of the bands built, its borders and corners, and its parts: the same for every build of the
+  // same slices with every band (the check and the final build), so made once for them.
+  std::shared_ptr<const StripSetup> setup;
+  if (cache && !onlyBands && cache->refined == sliced && cache->setup) {
+    setup = cache->setup;
+  } else {
+    auto made = std::make_shared<StripSetup>();
+    StripSetup& S = *made;
+    Mesh& mesh = S.mesh;
+    mesh.positions = refined.positions;
+    std::vector<int>& bandOf = S.bandOf;  // per triangle of `mesh`
+    std::vector<int>& regionOf = S.regionOf;
+    std::vector<int>& originalOf = S.originalOf;
+    for (size_t t = 0; t < refined.triangles.size(); ++t) {
+      if (onlyBands && !(*onlyBands)[refined.band[t]]) continue;
+      originalOf.push_back(static_cast<int>(t));
+      mesh.triangles.push_back(refined.triangles[t]);
+      bandOf.push_back(refined.band[t]);
+      regionOf.push_back(refined.region[t]);
     }
-  std::vector<int> groupStart(mesh.vertexCount() + 1, 0);
-  for (int position = 0; position < sideCount; ++position) ++groupStart[lower[position] + 1];
-  for (int v = 0; v < mesh.vertexCount(); ++v) groupStart[v + 1] += groupStart[v];
-  std::vector<int> grouped(sideCount), groupedUpper(sideCount);
-  {
-    std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
-    for (int position = 0; position < sideCount; ++position) {
-      const int slot = fill[lower[position]]++;
-      grouped[slot] = position;
-      groupedUpper[slot] = upper[position];
-    }
-  }
-  // Per side: the other side of its edge when the edge has exactly two (else −1). Group by group (each in
-  // one place in memory), its sides sorted by their upper vertex, so the sides of one edge are adjacent.
-  std::vector<int> partner(sideCount, -1);
-  std::vector<char> onBorder(mesh.vertexCount(), 0);
-  {
-    std::vector<std::pair<int, int>> group;  // (upper vertex, side)
-    for (int v = 0; v < mesh.vertexCount(); ++v) {
-      group.clear();
-      for (int j = groupStart[v]; j < groupStart[v + 1]; ++j) group.push_back({groupedUpper[j], grouped[j]});
-      std::sort(group.begin(), group.end());
-      for (size_t first = 0; first < group.size();) {
-        size_t end = first + 1;
-        while (end < group.size() && group[end].first == group[first].first) ++end;
-        if (end - first == 2) {
-          partner[group[first].second] = group[first + 1].second;
-          partner[group[first + 1].second] = group[first].second;
-        } else {
-          onBorder[v] = onBorder[group[first].first] = 1;
-        }
-        first = end;
+    const int triangleCount = mesh.triangleCount();
+    // The edges, without an edge topology's lists per vertex and per edge: the triangle sides grouped by their
+    // lower vertex (a counting sort), then matched within each group by their upper vertex. An edge used by
+    // exactly two triangles joins them; a vertex on an edge used once (or thrice) is on the border, where a
+    // vertex has no angle defect (as angleDefects() gives it). A side is named by its position, 3 × triangle +
+    // corner: the order in which an edge topology numbers edges, and the order of `innerEdges`.
+    const int sideCount = 3 * triangleCount;
+    std::vector<int> lower(sideCount), upper(sideCount);
+    for (int t = 0; t < triangleCount; ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int u = mesh.triangles[t][k], v = mesh.triangles[t][(k + 1) % 3];
+        lower[3 * t + k] = std::min(u, v);
+        upper[3 * t + k] = std::max(u, v);
+      }
+    std::vector<int> groupStart(mesh.vertexCount() + 1, 0);
+    for (int position = 0; position < sideCount; ++position) ++groupStart[lower[position] + 1];
+    for (int v = 0; v < mesh.vertexCount(); ++v) groupStart[v + 1] += groupStart[v];
+    std::vector<int> grouped(sideCount), groupedUpper(sideCount);
+    {
+      std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
+      for (int position = 0; position < sideCount; ++position) {
+        const int slot = fill[lower[position]]++;
+        grouped[slot] = position;
+        groupedUpper[slot] = upper[position];
       }
     }
-  }
-  std::vector<std::array<int, 3>> innerEdges;  // (first position, its triangle, the other triangle), ascending
-  for (int position = 0; position < sideCount; ++position)
-    if (partner[position] > position) innerEdges.push_back({position, position / 3, partner[position] / 3});
-  // Angle defects on demand, as angleDefects(mesh, onBorder) gives them (the same sums in the same order:
-  // each vertex's corners in triangle order): most parts need only their first inner vertex's, which is not
-  // flat, where the whole array cost three arc tangents per triangle of every band built.
-  std::vector<int> cornerStart(mesh.vertexCount() + 1, 0), cornerList(sideCount);
-  for (int position = 0; position < sideCount; ++position) ++cornerStart[mesh.triangles[position / 3][position % 3] + 1];
-  for (int v = 0; v < mesh.vertexCount(); ++v) cornerStart[v + 1] += cornerStart[v];
-  {
-    std::vector<int> fill(cornerStart.begin(), cornerStart.end() - 1);
+    // Per side: the other side of its edge when the edge has exactly two (else −1). Group by group (each in
+    // one place in memory), its sides sorted by their upper vertex, so the sides of one edge are adjacent.
+    std::vector<int> partner(sideCount, -1);
+    std::vector<char>& onBorder = S.onBorder;
+    onBorder.assign(mesh.vertexCount(), 0);
+    {
+      std::vector<std::pair<int, int>> group;  // (upper vertex, side)
+      for (int v = 0; v < mesh.vertexCount(); ++v) {
+        group.clear();
+        for (int j = groupStart[v]; j < groupStart[v + 1]; ++j) group.push_back({groupedUpper[j], grouped[j]});
+        std::sort(group.begin(), group.end());
+        for (size_t first = 0; first < group.size();) {
+          size_t end = first + 1;
+          while (end < group.size() && group[end].first == group[first].first) ++end;
+          if (end - first == 2) {
+            partner[group[first].second] = group[first + 1].second;
+            partner[group[first + 1].second] = group[first].second;
+          } else {
+            onBorder[v] = onBorder[group[first].first] = 1;
+          }
+          first = end;
+        }
+      }
+    }
+    std::vector<std::array<int, 3>> innerEdges;  // (first position, its triangle, the other triangle), ascending
     for (int position = 0; position < sideCount; ++position)
-      cornerList[fill[mesh.triangles[position / 3][position % 3]]++] = position;
+      if (partner[position] > position) innerEdges.push_back({position, position / 3, partner[position] / 3});
+    // Angle defects on demand, as angleDefects(mesh, onBorder) gives them (the same sums in the same order:
+    // each vertex's corners in triangle order): most parts need only their first inner vertex's, which is not
+    // flat, where the whole array cost three arc tangents per triangle of every band built.
+    std::vector<int>& cornerStart = S.cornerStart;
+    std::vector<int>& cornerList = S.cornerList;
+    cornerStart.assign(mesh.vertexCount() + 1, 0);
+    cornerList.assign(sideCount, 0);
+    for (int position = 0; position < sideCount; ++position) ++cornerStart[mesh.triangles[position / 3][position % 3] + 1];
+    for (int v = 0; v < mesh.vertexCount(); ++v) cornerStart[v + 1] += cornerStart[v];
+    {
+      std::vector<int> fill(cornerStart.begin(), cornerStart.end() - 1);
+      for (int position = 0; position < sideCount; ++position)
+        cornerList[fill[mesh.triangles[position / 3][position % 3]]++] = position;
+    }
+    DisjointSets parts(triangleCount);
+    for (const auto& [position, a, b] : innerEdges) {
+      if (regionOf[a] != regionOf[b]) continue;
+      if (bandOf[a] != bandOf[b] && !flatRegion[regionOf[a]]) continue;
+      parts.unite(a, b);
+    }
+    std::map<int, std::vector<int>> members;
+    for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
+    for (auto& [root, list] : members) S.lists.push_back(std::move(list));
+    setup = made;
+    if (cache && !onlyBands) *cache = StripCache{sliced, setup, {}};
   }
+  const Mesh& mesh = setup->mesh;
+  const std::vector<int>& bandOf = setup->bandOf;
+  const std::vector<int>& regionOf = setup->regionOf;
+  const std::vector<int>& originalOf = setup->originalOf;
+  const std::vector<char>& onBorder = setup->onBorder;
+  const std::vector<int>& cornerStart = setup->cornerStart;
+  const std::vector<int>& cornerList = setup->cornerList;
   auto defectOf = [&](int vertex) {
     if (onBorder[vertex]) return 0.0;
     double defect = 2 * kPi;  // the same value as angleDefects()'s 2 * M_PI
@@ -1078,14 +1131,6 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     }
     return defect;
   };
-  DisjointSets parts(triangleCount);
-  for (const auto& [position, a, b] : innerEdges) {
-    if (regionOf[a] != regionOf[b]) continue;
-    if (bandOf[a] != bandOf[b] && !flatRegion[regionOf[a]]) continue;
-    parts.unite(a, b);
-  }
-  std::map<int, std::vector<int>> members;
-  for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
   // A loft (or fan) is usable when it is not empty and no paper triangle edge in it is too long for the sheet.
   auto usableLoft = [&](const std::vector<Triangle>& loft) {
     for (const Triangle& t : loft)
@@ -1567,8 +1612,8 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
   };
   // Each part's strips in the parts' order (by their lowest triangle), whichever thread built them.
   std::vector<const std::vector<int>*> lists;
-  lists.reserve(members.size());
-  for (const auto& [root, list] : members) lists.push_back(&list);
+  lists.reserve(setup->lists.size());
+  for (const auto& list : setup->lists) lists.push_back(&list);
   std::vector<PartBuild> built(lists.size());
   // The costliest parts first (a large one started last would leave the other threads idle): those lofted in
   // windows (a loft and a distance check per window), then by size. Each part's strips still go to its own
@@ -1583,7 +1628,18 @@ PartBuild buildStrips(const Refined& refined, const FieldSpec& field, const std:
     const bool wa = windowed(*lists[a]), wb = windowed(*lists[b]);
     return wa != wb ? wa : lists[a]->size() > lists[b]->size();
   });
-  parallelFor(static_cast<int>(lists.size()), threads, [&](int k) { buildPart(*lists[byCost[k]], built[byCost[k]]); });
+  // A part no part-keeping touches builds as it did with none kept: taken from the cache when there.
+  const bool reuse = cache && !onlyBands && cache->refined == sliced && cache->parts.size() == lists.size();
+  auto flagged = [&](const std::vector<int>& list) {
+    const size_t name = static_cast<size_t>(originalOf[list[0]]);
+    return keepPart && name < keepPart->size() && (*keepPart)[name];
+  };
+  parallelFor(static_cast<int>(lists.size()), threads, [&](int k) {
+    const int part = byCost[k];
+    if (reuse && !flagged(*lists[part])) built[part] = cache->parts[part];
+    else buildPart(*lists[part], built[part]);
+  });
+  if (cache && !onlyBands && !keepPart && cache->refined == sliced && cache->parts.empty()) cache->parts = built;
   PartBuild build;
   for (PartBuild& part : built) {
     for (Strip& strip : part.strips) build.strips.push_back(std::move(strip));
@@ -2286,6 +2342,7 @@ struct Inputs {
     std::shared_ptr<const Refined> refined;
   };
   Slices* slices = nullptr;
+  StripCache* strips = nullptr;  // what the last build of every band left (null: nothing kept)
 };
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -2312,9 +2369,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     if (in.slices) *in.slices = {field.levels, sliced};
   }
   const Refined& refined = *sliced;
-  PartBuild parts = buildStrips(refined, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
+  PartBuild parts = buildStrips(sliced, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
                                 withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0,
-                                in.threads);
+                                in.threads, in.strips);
   attempt.stripError.assign(parts.strips.size(), 0);
   for (const Strip& strip : parts.strips) {
     attempt.stripBand.push_back(strip.band);
@@ -3453,6 +3510,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
                   0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts, threads};
     Inputs::Slices slices;
     inputs.slices = &slices;
+    StripCache strips;
+    inputs.strips = &strips;
     auto phaseStart = std::chrono::steady_clock::now();
     // Adds the time since the last call (or the start) to `phase`.
     auto lap = [&](double& phase) {
