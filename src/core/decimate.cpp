@@ -300,31 +300,12 @@ class Decimator {
   // beyond ties between equal costs.
   void spatialOrder(const Mesh& mesh) {
     const int vertexCount = mesh.vertexCount();
-    BoundingBox box = boundingBox(mesh);
-    Vec3 extent = box.extent().cwiseMax(Vec3::Constant(1e-300));
-    auto spread = [](std::uint64_t x) {  // 21 bits → every third of 63
-      x &= 0x1fffff;
-      x = (x | x << 32) & 0x1f00000000ffffULL;
-      x = (x | x << 16) & 0x1f0000ff0000ffULL;
-      x = (x | x << 8) & 0x100f00f00f00f00fULL;
-      x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-      x = (x | x << 2) & 0x1249249249249249ULL;
-      return x;
-    };
-    std::vector<std::pair<std::uint64_t, int>> order(vertexCount);
-    for (int v = 0; v < vertexCount; ++v) {
-      Vec3 unit = (mesh.positions[v] - box.min).cwiseQuotient(extent);
-      std::uint64_t code = 0;
-      for (int axis = 0; axis < 3; ++axis)
-        code |= spread(static_cast<std::uint64_t>(std::clamp(unit[axis], 0.0, 1.0) * 2097151.0)) << axis;
-      order[v] = {code, v};
-    }
-    std::sort(order.begin(), order.end());
+    const std::vector<int> order = mortonOrder(mesh.positions);
     std::vector<int> newIndex(vertexCount);
     vertices_.resize(vertexCount);
     for (int i = 0; i < vertexCount; ++i) {
-      newIndex[order[i].second] = i;
-      vertices_[i].position = mesh.positions[order[i].second];
+      newIndex[order[i]] = i;
+      vertices_[i].position = mesh.positions[order[i]];
     }
     // Triangles by their smallest vertex, with a counting sort (a comparison sort of 100k triangles cost as much
     // as a tenth of the decimation); each rotated so that vertex comes first: the same triangle, the same

@@ -167,4 +167,32 @@ Mesh subMesh(const Mesh& mesh, const std::vector<int>& triangles, std::vector<in
   return result;
 }
 
+
+std::vector<int> mortonOrder(const std::vector<Vec3>& points) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  const Vec3 extent = box.sizes().cwiseMax(Vec3::Constant(1e-300));
+  auto spread = [](std::uint64_t x) {  // 21 bits → every third of 63
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  std::vector<std::pair<std::uint64_t, int>> keyed(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3 unit = (points[i] - box.min()).cwiseQuotient(extent);
+    std::uint64_t code = 0;
+    for (int axis = 0; axis < 3; ++axis)
+      code |= spread(static_cast<std::uint64_t>(std::clamp(unit[axis], 0.0, 1.0) * 2097151.0)) << axis;
+    keyed[i] = {code, static_cast<int>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> order(points.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
+
 }  // namespace sky

@@ -63,4 +63,9 @@ int connectedComponents(const Mesh& mesh, const EdgeTopology& topology, std::vec
 // A copy with only the listed triangles and the vertices they use (old→new vertex map optional).
 Mesh subMesh(const Mesh& mesh, const std::vector<int>& triangles, std::vector<int>* newIndexOfVertex = nullptr);
 
+// In: points. Out: their indices sorted by the Morton code (Z-order: the bits of x, y and z interleaved) of
+// their cell in a 2^21 grid over the points' box, ties by index — an order along a curve that keeps points
+// near in space mostly near in the list.
+std::vector<int> mortonOrder(const std::vector<Vec3>& points);
+
 }  // namespace sky

@@ -2205,38 +2205,6 @@ struct PieceBuilder {
 // ===========================================================================================================
 namespace {
 
-// In: points. Out: their indices sorted by the Morton code (bits of x, y and z interleaved) of their cell in a
-// 2^21 grid over the points' box, ties by index: an order along a curve that keeps neighbours in space mostly
-// neighbours in the list.
-std::vector<int> mortonOrder(const std::vector<Vec3>& points) {
-  Eigen::AlignedBox3d box;
-  for (const Vec3& p : points) box.extend(p);
-  const Vec3 size = box.sizes().cwiseMax(Vec3::Constant(1e-300));
-  auto spread = [](uint64_t x) {  // the 21 low bits of x, two zero bits after each
-    x &= 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffULL;
-    x = (x | x << 16) & 0x1f0000ff0000ffULL;
-    x = (x | x << 8) & 0x100f00f00f00f00fULL;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-    x = (x | x << 2) & 0x1249249249249249ULL;
-    return x;
-  };
-  std::vector<std::pair<uint64_t, int>> keyed(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    uint64_t code = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double f = (points[i][axis] - box.min()[axis]) / size[axis];
-      const uint64_t cell = static_cast<uint64_t>(std::clamp(f, 0.0, 1.0) * 2097151.0);
-      code |= spread(cell) << axis;
-    }
-    keyed[i] = {code, static_cast<int>(i)};
-  }
-  std::sort(keyed.begin(), keyed.end());
-  std::vector<int> order(points.size());
-  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
-  return order;
-}
-
 // The edges of a triangle list, numbered as edgeTopology() numbers them (in the order the triangles' sides
 // first name them), with the triangles using each — without an edge topology's list per vertex and per edge.
 // Method: the sides grouped by their lower vertex (a counting sort), each group sorted by the upper vertex, so
