@@ -985,6 +985,70 @@ bool beyondEveryLoft(const std::vector<Vec3>& positions, const std::vector<Trian
   return false;
 }
 
+// The edges of a triangle list, numbered as edgeTopology() numbers them (in the order the triangles' sides
+// first name them), with the triangles using each — without an edge topology's list per vertex and per edge.
+// Method: the sides grouped by their lower vertex (a counting sort), each group sorted by the upper vertex, so
+// the sides of one edge lie together.
+struct FlatEdges {
+  std::vector<std::array<int, 2>> edges;  // vertex pairs, first < second
+  std::vector<int> users;                 // per edge: how many triangles use it
+  std::vector<std::array<int, 2>> first;  // per edge: its first two triangles (−1 where fewer)
+  // Per lower vertex, its edges (upper vertex, edge) ascending: edgeIndex's lookup.
+  std::vector<int> groupStart;
+  std::vector<std::pair<int, int>> byLower;
+
+  FlatEdges(const std::vector<Triangle>& triangles, int vertexCount) {
+    const int sideCount = 3 * static_cast<int>(triangles.size());
+    groupStart.assign(vertexCount + 1, 0);
+    for (const Triangle& t : triangles)
+      for (int k = 0; k < 3; ++k) ++groupStart[std::min(t[k], t[(k + 1) % 3]) + 1];
+    for (int v = 0; v < vertexCount; ++v) groupStart[v + 1] += groupStart[v];
+    std::vector<std::pair<int, int>> sides(sideCount);  // (upper vertex, side), grouped by lower vertex
+    {
+      std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
+      for (int side = 0; side < sideCount; ++side) {
+        const Triangle& t = triangles[side / 3];
+        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
+        sides[fill[std::min(u, v)]++] = {std::max(u, v), side};
+      }
+    }
+    // Per side, the first side of its edge; then the edges numbered by their first sides, ascending.
+    std::vector<int> firstSide(sideCount);
+    for (int v = 0; v < vertexCount; ++v) {
+      std::sort(sides.begin() + groupStart[v], sides.begin() + groupStart[v + 1]);
+      for (int j = groupStart[v]; j < groupStart[v + 1]; ++j)
+        firstSide[sides[j].second] = j > groupStart[v] && sides[j - 1].first == sides[j].first
+                                         ? firstSide[sides[j - 1].second] : sides[j].second;
+    }
+    std::vector<int> edgeOfSide(sideCount, -1);
+    for (int side = 0; side < sideCount; ++side) {
+      if (firstSide[side] == side) {
+        const Triangle& t = triangles[side / 3];
+        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
+        edgeOfSide[side] = static_cast<int>(edges.size());
+        edges.push_back({std::min(u, v), std::max(u, v)});
+        users.push_back(0);
+        first.push_back({-1, -1});
+      } else {
+        edgeOfSide[side] = edgeOfSide[firstSide[side]];
+      }
+      const int e = edgeOfSide[side];
+      if (users[e] < 2) first[e][users[e]] = side / 3;
+      ++users[e];
+    }
+    byLower.resize(sideCount);
+    for (int j = 0; j < sideCount; ++j) byLower[j] = {sides[j].first, edgeOfSide[sides[j].second]};
+  }
+  // The edge joining a and b, or −1.
+  int edgeIndex(int a, int b) const {
+    const int lower = std::min(a, b), upper = std::max(a, b);
+    if (lower < 0 || lower + 1 >= static_cast<int>(groupStart.size())) return -1;
+    for (int j = groupStart[lower]; j < groupStart[lower + 1]; ++j)
+      if (byLower[j].first == upper) return byLower[j].second;
+    return -1;
+  }
+};
+
 // The mesh of the bands built, per triangle its band, region and refined triangle, its border vertices,
 // each vertex's corners (for angle defects on demand), and its parts (triangle lists, ascending, in the order
 // of their lowest triangle's root).
@@ -1034,58 +1098,17 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       regionOf.push_back(refined.region[t]);
     }
     const int triangleCount = mesh.triangleCount();
-    // The edges, without an edge topology's lists per vertex and per edge: the triangle sides grouped by their
-    // lower vertex (a counting sort), then matched within each group by their upper vertex. An edge used by
-    // exactly two triangles joins them; a vertex on an edge used once (or thrice) is on the border, where a
-    // vertex has no angle defect (as angleDefects() gives it). A side is named by its position, 3 × triangle +
-    // corner: the order in which an edge topology numbers edges, and the order of `innerEdges`.
+    // The edges (FlatEdges). An edge used by exactly two triangles joins them; a vertex on an edge used once (or
+    // thrice) is on the border, where a vertex has no angle defect (as angleDefects() gives it).
     const int sideCount = 3 * triangleCount;
-    std::vector<int> lower(sideCount), upper(sideCount);
-    for (int t = 0; t < triangleCount; ++t)
-      for (int k = 0; k < 3; ++k) {
-        const int u = mesh.triangles[t][k], v = mesh.triangles[t][(k + 1) % 3];
-        lower[3 * t + k] = std::min(u, v);
-        upper[3 * t + k] = std::max(u, v);
-      }
-    std::vector<int> groupStart(mesh.vertexCount() + 1, 0);
-    for (int position = 0; position < sideCount; ++position) ++groupStart[lower[position] + 1];
-    for (int v = 0; v < mesh.vertexCount(); ++v) groupStart[v + 1] += groupStart[v];
-    std::vector<int> grouped(sideCount), groupedUpper(sideCount);
-    {
-      std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
-      for (int position = 0; position < sideCount; ++position) {
-        const int slot = fill[lower[position]]++;
-        grouped[slot] = position;
-        groupedUpper[slot] = upper[position];
-      }
-    }
-    // Per side: the other side of its edge when the edge has exactly two (else −1). Group by group (each in
-    // one place in memory), its sides sorted by their upper vertex, so the sides of one edge are adjacent.
-    std::vector<int> partner(sideCount, -1);
+    const FlatEdges edges(mesh.triangles, mesh.vertexCount());
     std::vector<char>& onBorder = S.onBorder;
     onBorder.assign(mesh.vertexCount(), 0);
-    {
-      std::vector<std::pair<int, int>> group;  // (upper vertex, side)
-      for (int v = 0; v < mesh.vertexCount(); ++v) {
-        group.clear();
-        for (int j = groupStart[v]; j < groupStart[v + 1]; ++j) group.push_back({groupedUpper[j], grouped[j]});
-        std::sort(group.begin(), group.end());
-        for (size_t first = 0; first < group.size();) {
-          size_t end = first + 1;
-          while (end < group.size() && group[end].first == group[first].first) ++end;
-          if (end - first == 2) {
-            partner[group[first].second] = group[first + 1].second;
-            partner[group[first + 1].second] = group[first].second;
-          } else {
-            onBorder[v] = onBorder[group[first].first] = 1;
-          }
-          first = end;
-        }
-      }
+    std::vector<std::array<int, 2>> innerEdges;  // the two triangles of each edge with two, in the edges' order
+    for (size_t e = 0; e < edges.edges.size(); ++e) {
+      if (edges.users[e] == 2) innerEdges.push_back(edges.first[e]);
+      else onBorder[edges.edges[e][0]] = onBorder[edges.edges[e][1]] = 1;
     }
-    std::vector<std::array<int, 3>> innerEdges;  // (first position, its triangle, the other triangle), ascending
-    for (int position = 0; position < sideCount; ++position)
-      if (partner[position] > position) innerEdges.push_back({position, position / 3, partner[position] / 3});
     // Angle defects on demand, as angleDefects(mesh, onBorder) gives them (the same sums in the same order:
     // each vertex's corners in triangle order): most parts need only their first inner vertex's, which is not
     // flat, where the whole array cost three arc tangents per triangle of every band built.
@@ -1101,7 +1124,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
         cornerList[fill[mesh.triangles[position / 3][position % 3]]++] = position;
     }
     DisjointSets parts(triangleCount);
-    for (const auto& [position, a, b] : innerEdges) {
+    for (const auto& [a, b] : innerEdges) {
       if (regionOf[a] != regionOf[b]) continue;
       if (bandOf[a] != bandOf[b] && !flatRegion[regionOf[a]]) continue;
       parts.unite(a, b);
@@ -2204,70 +2227,6 @@ struct PieceBuilder {
 
 // ===========================================================================================================
 namespace {
-
-// The edges of a triangle list, numbered as edgeTopology() numbers them (in the order the triangles' sides
-// first name them), with the triangles using each — without an edge topology's list per vertex and per edge.
-// Method: the sides grouped by their lower vertex (a counting sort), each group sorted by the upper vertex, so
-// the sides of one edge lie together.
-struct FlatEdges {
-  std::vector<std::array<int, 2>> edges;  // vertex pairs, first < second
-  std::vector<int> users;                 // per edge: how many triangles use it
-  std::vector<std::array<int, 2>> first;  // per edge: its first two triangles (−1 where fewer)
-  // Per lower vertex, its edges (upper vertex, edge) ascending: edgeIndex's lookup.
-  std::vector<int> groupStart;
-  std::vector<std::pair<int, int>> byLower;
-
-  FlatEdges(const std::vector<Triangle>& triangles, int vertexCount) {
-    const int sideCount = 3 * static_cast<int>(triangles.size());
-    groupStart.assign(vertexCount + 1, 0);
-    for (const Triangle& t : triangles)
-      for (int k = 0; k < 3; ++k) ++groupStart[std::min(t[k], t[(k + 1) % 3]) + 1];
-    for (int v = 0; v < vertexCount; ++v) groupStart[v + 1] += groupStart[v];
-    std::vector<std::pair<int, int>> sides(sideCount);  // (upper vertex, side), grouped by lower vertex
-    {
-      std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
-      for (int side = 0; side < sideCount; ++side) {
-        const Triangle& t = triangles[side / 3];
-        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
-        sides[fill[std::min(u, v)]++] = {std::max(u, v), side};
-      }
-    }
-    // Per side, the first side of its edge; then the edges numbered by their first sides, ascending.
-    std::vector<int> firstSide(sideCount);
-    for (int v = 0; v < vertexCount; ++v) {
-      std::sort(sides.begin() + groupStart[v], sides.begin() + groupStart[v + 1]);
-      for (int j = groupStart[v]; j < groupStart[v + 1]; ++j)
-        firstSide[sides[j].second] = j > groupStart[v] && sides[j - 1].first == sides[j].first
-                                         ? firstSide[sides[j - 1].second] : sides[j].second;
-    }
-    std::vector<int> edgeOfSide(sideCount, -1);
-    for (int side = 0; side < sideCount; ++side) {
-      if (firstSide[side] == side) {
-        const Triangle& t = triangles[side / 3];
-        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
-        edgeOfSide[side] = static_cast<int>(edges.size());
-        edges.push_back({std::min(u, v), std::max(u, v)});
-        users.push_back(0);
-        first.push_back({-1, -1});
-      } else {
-        edgeOfSide[side] = edgeOfSide[firstSide[side]];
-      }
-      const int e = edgeOfSide[side];
-      if (users[e] < 2) first[e][users[e]] = side / 3;
-      ++users[e];
-    }
-    byLower.resize(sideCount);
-    for (int j = 0; j < sideCount; ++j) byLower[j] = {sides[j].first, edgeOfSide[sides[j].second]};
-  }
-  // The edge joining a and b, or −1.
-  int edgeIndex(int a, int b) const {
-    const int lower = std::min(a, b), upper = std::max(a, b);
-    if (lower < 0 || lower + 1 >= static_cast<int>(groupStart.size())) return -1;
-    for (int j = groupStart[lower]; j < groupStart[lower + 1]; ++j)
-      if (byLower[j].first == upper) return byLower[j].second;
-    return -1;
-  }
-};
 
 struct Attempt {
   StripsResult result;
