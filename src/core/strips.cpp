@@ -1382,6 +1382,11 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     return true;
   };
   // One part: its strips go to `build` (the part's own; parts are built independently, in parallel).
+  // Whether `keepPart` flags the part (by its lowest refined triangle, its name).
+  auto flagged = [&](const std::vector<int>& list) {
+    const size_t name = static_cast<size_t>(originalOf[list[0]]);
+    return keepPart && name < keepPart->size() && (*keepPart)[name];
+  };
   auto buildPart = [&](const std::vector<int>& list, PartBuild& build) {
     Strip strip;
     strip.region = regionOf[list[0]];
@@ -1430,8 +1435,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       }
       build.strips.push_back(strip);
     };
-    const size_t partName = static_cast<size_t>(strip.firstTriangle);
-    if (keepPart && partName < keepPart->size() && (*keepPart)[partName] && !interior.empty() && !flat) {
+    if (flagged(list) && !interior.empty() && !flat) {
       // The part's loft missed the tolerance somewhere. Rather than keep all its triangles (a long band
       // unfolded as a papercraft model, cut into many small pieces), it is lofted again in windows: cut across
       // the band along natural rungs (edges of its own triangles from its low level to its high one, on the
@@ -1641,10 +1645,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
   // The costliest parts first (a large one started last would leave the other threads idle): those lofted in
   // windows (a loft and a distance check per window), then by size. Each part's strips still go to its own
   // slot, so the order of the result is the parts'.
-  auto windowed = [&](const std::vector<int>& list) {
-    const size_t name = static_cast<size_t>(originalOf[list[0]]);
-    return keepPart && windowLimit > 0 && name < keepPart->size() && (*keepPart)[name];
-  };
+  auto windowed = [&](const std::vector<int>& list) { return windowLimit > 0 && flagged(list); };
   std::vector<int> byCost(lists.size());
   std::iota(byCost.begin(), byCost.end(), 0);
   std::stable_sort(byCost.begin(), byCost.end(), [&](int a, int b) {
@@ -1653,10 +1654,6 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
   });
   // A part no part-keeping touches builds as it did with none kept: taken from the cache when there.
   const bool reuse = cache && !onlyBands && cache->refined == sliced && cache->parts.size() == lists.size();
-  auto flagged = [&](const std::vector<int>& list) {
-    const size_t name = static_cast<size_t>(originalOf[list[0]]);
-    return keepPart && name < keepPart->size() && (*keepPart)[name];
-  };
   parallelFor(static_cast<int>(lists.size()), threads, [&](int k) {
     const int part = byCost[k];
     if (reuse && !flagged(*lists[part])) built[part] = cache->parts[part];
