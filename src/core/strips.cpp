@@ -1060,11 +1060,15 @@ struct StripSetup {
   std::vector<std::vector<int>> lists;
 };
 
-// What a build of every band of one slicing leaves for the next build of the same (see buildStrips).
+// The surface sliced along the levels last asked for, and what a build of every band of that slicing leaves
+// for the next build of the same (see buildStrips). The surface and the field's values stay for one
+// refinement, so the same levels give the same slices: the check and the final builds make every strip of
+// the levels the refinement settled on.
 struct StripCache {
+  std::vector<double> levels;
   std::shared_ptr<const Refined> refined;
-  std::shared_ptr<const StripSetup> setup;
-  std::vector<PartBuild> parts;  // per part, as built with no part kept (empty: none yet)
+  std::shared_ptr<const StripSetup> setup;  // null: none made yet for these slices
+  std::vector<PartBuild> parts;             // per part, as built with no part kept (empty: none yet)
 };
 
 // Turns every part (connected triangles of one band and region) into a strip.
@@ -1133,7 +1137,10 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
     for (auto& [root, list] : members) S.lists.push_back(std::move(list));
     setup = made;
-    if (cache && !onlyBands) *cache = StripCache{sliced, setup, {}};
+    if (cache && !onlyBands && cache->refined == sliced) {
+      cache->setup = setup;
+      cache->parts.clear();
+    }
   }
   const Mesh& mesh = setup->mesh;
   const std::vector<int>& bandOf = setup->bandOf;
@@ -2258,15 +2265,7 @@ struct Inputs {
   double enough = 0;
   LoftCache* lofts = nullptr;  // lofts made so far (not null)
   int threads = 1;             // for the parts' lofts and the measure's samples
-  // The surface sliced along the levels last asked for (null: sliced every time). The surface and the field's
-  // values stay for one refinement, so the same levels give the same slices: the check and the final builds
-  // make every strip of the levels the refinement settled on.
-  struct Slices {
-    std::vector<double> levels;
-    std::shared_ptr<const Refined> refined;
-  };
-  Slices* slices = nullptr;
-  StripCache* strips = nullptr;  // what the last build of every band left (null: nothing kept)
+  StripCache* strips = nullptr;  // the last slicing and what its builds left (null: sliced every time)
 };
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -2285,12 +2284,12 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   Attempt attempt;
   StripsResult& result = attempt.result;
   std::shared_ptr<const Refined> sliced;
-  if (in.slices && in.slices->refined && in.slices->levels == field.levels) {
-    sliced = in.slices->refined;
+  if (in.strips && in.strips->refined && in.strips->levels == field.levels) {
+    sliced = in.strips->refined;
   } else {
     sliced = std::make_shared<const Refined>(
         sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle));
-    if (in.slices) *in.slices = {field.levels, sliced};
+    if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}};
   }
   const Refined& refined = *sliced;
   PartBuild parts = buildStrips(sliced, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
@@ -3432,8 +3431,6 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
                             double tolerance, StripsResult::Phases& phases) -> Result<StripsResult> {
     Inputs inputs{surface, topology, segmentation, flatRegion, featureEdge, surfaceTree, samples, sampleValues, axis, usable / 2,
                   0.9 * tolerance, &phases.assembly, 0.75 * tolerance, &lofts, threads};
-    Inputs::Slices slices;
-    inputs.slices = &slices;
     StripCache strips;
     inputs.strips = &strips;
     auto phaseStart = std::chrono::steady_clock::now();
