@@ -46,6 +46,33 @@ TEST(TriangleTree, AgreesWithBruteForceWhateverTheHint) {
   EXPECT_TRUE(std::isinf(empty.distance(Vec3::Zero())));
 }
 
+// `within`: only triangles nearer than the bound count; none nearer gives infinity and no triangle.
+TEST(TriangleTree, WithinABoundFindsOnlyNearerTriangles) {
+  sky::Mesh sphere = skytest::icosphere(0.5, 3);
+  sky::TriangleTree tree(sphere.positions, sphere.triangles);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> coordinate(-0.8, 0.8), fraction(0.5, 2.0);
+  int found = 0, none = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 p(coordinate(random), coordinate(random), 0.5 + coordinate(random));
+    const double expected = bruteForce(sphere, p);
+    const double bound = fraction(random) * expected;
+    int nearest = 7;
+    const double d = tree.distance(p, &nearest, i % 2 ? -1 : i % sphere.triangleCount(), 0, bound);
+    if (expected < bound) {
+      EXPECT_NEAR(d, expected, 1e-12);
+      EXPECT_GE(nearest, 0);
+      ++found;
+    } else {
+      EXPECT_TRUE(std::isinf(d)) << "nothing is nearer than " << bound << " (nearest at " << expected << ")";
+      EXPECT_EQ(nearest, -1);
+      ++none;
+    }
+  }
+  EXPECT_GT(found, 100);
+  EXPECT_GT(none, 100);
+}
+
 TEST(ApproximationDistance, TwoSpheresAGapApart) {
   sky::Mesh inner = skytest::icosphere(0.5, 4), outer = skytest::icosphere(0.51, 4);
   for (Vec3& p : outer.positions) p.z() -= 0.01;  // the same centre (icosphere sits on z = 0)

@@ -107,16 +107,21 @@ int TriangleTree::build(int first, int count, int index, int threads, const std:
   return 1 + leftNodes + rightNodes;
 }
 
-double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint, double enough) const {
-  double best = std::numeric_limits<double>::infinity();
+double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint, double enough, double within) const {
+  const double infinity = std::numeric_limits<double>::infinity();
+  double best = within < infinity ? within * within : infinity;
   int bestTriangle = -1;
-  if (nodes_.empty()) return best;
+  if (nearestTriangle) *nearestTriangle = -1;
+  if (nodes_.empty()) return infinity;
   const double enoughSquared = enough > 0 ? enough * enough : -1;
   if (hint >= 0 && hint < static_cast<int>(slotOf_.size())) {
     const std::array<Vec3, 3>& corner = corners_[slotOf_[hint]];
-    best = (closestPointOnTriangle(point, corner[0], corner[1], corner[2]) - point).squaredNorm();
-    bestTriangle = hint;
-    if (best <= enoughSquared) {
+    const double d = (closestPointOnTriangle(point, corner[0], corner[1], corner[2]) - point).squaredNorm();
+    if (d < best) {
+      best = d;
+      bestTriangle = hint;
+    }
+    if (bestTriangle >= 0 && best <= enoughSquared) {
       if (nearestTriangle) *nearestTriangle = bestTriangle;
       return std::sqrt(best);
     }
@@ -163,7 +168,7 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint,
     }
   }
   if (nearestTriangle) *nearestTriangle = bestTriangle;
-  return std::sqrt(best);
+  return bestTriangle >= 0 ? std::sqrt(best) : infinity;
 }
 
 std::vector<Vec3> surfaceSamples(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,

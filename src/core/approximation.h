@@ -5,6 +5,7 @@
 #pragma once
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "core/mesh.h"
@@ -23,7 +24,10 @@ class TriangleTree {
   // which of several equally near triangles is named).
   // `enough` (> 0 to use it): the search stops at the first triangle found within that distance and returns
   // that triangle's distance — not the nearest then, but as good for asking whether the nearest is within it.
-  double distance(const Vec3& point, int* nearestTriangle = nullptr, int hint = -1, double enough = 0) const;
+  // `within`: only triangles nearer than that count (infinity and −1 when there are none): a search for
+  // whether any of these triangles is nearer than a distance known already.
+  double distance(const Vec3& point, int* nearestTriangle = nullptr, int hint = -1, double enough = 0,
+                  double within = std::numeric_limits<double>::infinity()) const;
   bool empty() const { return nodes_.empty(); }
 
  private:

@@ -1064,11 +1064,27 @@ struct StripSetup {
 // for the next build of the same (see buildStrips). The surface and the field's values stay for one
 // refinement, so the same levels give the same slices: the check and the final builds make every strip of
 // the levels the refinement settled on.
+// What a measure of some bands, with every strip built, leaves for a later measure of the same slices (the
+// final build after the check, which replaces the lofts of a few parts). Per sample of the surface (see
+// buildOnce's slots): its distance, whether exact, and its nearest developable triangle; per developable
+// triangle: its samples' largest distance, the sum of the exact ones' squares and how many are exact.
+struct MeasureMemo {
+  double enough = 0;                // the measure's `enough`
+  std::vector<char> band;           // per band: measured (empty: no memo)
+  std::vector<Triangle> triangles;  // the developable triangles measured against
+  std::vector<double> distance;     // per sample slot
+  std::vector<int> nearest;         // per sample slot: its nearest triangle (in `triangles`), −1 not measured
+  std::vector<char> exact;          // per sample slot
+  std::vector<double> triangleMax, triangleSquares;  // per triangle (of a measured band)
+  std::vector<int> triangleExact;                    // per triangle: exact samples, −1 not measured
+};
+
 struct StripCache {
   std::vector<double> levels;
   std::shared_ptr<const Refined> refined;
   std::shared_ptr<const StripSetup> setup;  // null: none made yet for these slices
   std::vector<PartBuild> parts;             // per part, as built with no part kept (empty: none yet)
+  MeasureMemo measure;                      // the last measure that left one (for these slices)
 };
 
 // Turns every part (connected triangles of one band and region) into a strip.
@@ -2278,9 +2294,15 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 // positive `settleAt` (may be null) is measured only until its error passes that value: what is decided for
 // it (split it into the most parts, or keep its parts above the tolerance) is decided then, and its exact
 // error is not needed (it is measured again where it is).
+// `memoUse` (with `in.strips`, and no `settleAt`): Record leaves the measure in the strip cache's MeasureMemo;
+// Reuse takes from it what stayed the same: a triangle measured then has the same distances to the surface
+// now, and a sample whose nearest triangle then is still there can only be nearer to one of the new triangles
+// (searched alone, within its distance then). The result is the one a measure from scratch gives, up to which
+// samples give the RMS (and, at most `enough`, which upper bounds are taken).
+enum class Memo { None, Record, Reuse };
 Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces,
                   const std::vector<char>* measureBand = nullptr, const std::vector<char>* keepPart = nullptr,
-                  bool buildAll = false, const std::vector<double>* settleAt = nullptr) {
+                  bool buildAll = false, const std::vector<double>* settleAt = nullptr, Memo memoUse = Memo::None) {
   Attempt attempt;
   StripsResult& result = attempt.result;
   std::shared_ptr<const Refined> sliced;
@@ -2289,7 +2311,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   } else {
     sliced = std::make_shared<const Refined>(
         sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle));
-    if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}};
+    if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}, {}};
   }
   const Refined& refined = *sliced;
   PartBuild parts = buildStrips(sliced, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
@@ -2324,6 +2346,55 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   attempt.bandSamples.assign(bandSlots, 0);
   bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
   TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{}, in.threads);
+  // Sample slots (for the memo): the surface samples first, then ten per refined triangle (its centroid, then
+  // three points along each of its edges).
+  const size_t refinedSlots = in.surfaceSamples.size();
+  const size_t slotCount = refinedSlots + 10 * refined.triangles.size();
+  MeasureMemo* memo = in.strips && !settleAt && memoUse != Memo::None ? &in.strips->measure : nullptr;
+  const bool reusing = memo && memoUse == Memo::Reuse && anyMeasured && memo->band.size() == static_cast<size_t>(bandSlots) &&
+                       memo->enough == in.enough && memo->distance.size() == slotCount;
+  const bool recording = memo && memoUse == Memo::Record && anyMeasured;
+  std::vector<int> oldOf;    // reusing: per developable triangle, the same triangle in the memo (−1: new)
+  std::vector<int> nowOf;    // reusing: per memo triangle, the same triangle now (−1: gone)
+  std::vector<int> freshOf;  // reusing: per new triangle, its index among `triangles`
+  std::vector<Triangle> fresh;
+  if (reusing) {
+    auto key = [](const Triangle& t) {
+      std::array<int, 3> k{t[0], t[1], t[2]};
+      std::sort(k.begin(), k.end());
+      return k;
+    };
+    std::vector<std::pair<std::array<int, 3>, int>> known(memo->triangles.size());
+    for (size_t i = 0; i < known.size(); ++i) known[i] = {key(memo->triangles[i]), static_cast<int>(i)};
+    std::sort(known.begin(), known.end());
+    oldOf.assign(triangles.size(), -1);
+    nowOf.assign(memo->triangles.size(), -1);
+    for (size_t t = 0; t < triangles.size(); ++t) {
+      const std::pair<std::array<int, 3>, int> probe{key(triangles[t]), -1};
+      const auto found = std::lower_bound(known.begin(), known.end(), probe);
+      if (found != known.end() && found->first == probe.first) {
+        oldOf[t] = found->second;
+        nowOf[found->second] = static_cast<int>(t);
+      } else {
+        fresh.push_back(triangles[t]);
+        freshOf.push_back(static_cast<int>(t));
+      }
+    }
+  } else if (memo) {
+    *memo = MeasureMemo{};
+  }
+  if (recording) {
+    memo->enough = in.enough;
+    memo->band = measureBand ? *measureBand : std::vector<char>(bandSlots, 1);
+    memo->triangles = triangles;
+    memo->distance.assign(slotCount, 0);
+    memo->nearest.assign(slotCount, -1);
+    memo->exact.assign(slotCount, 0);
+    memo->triangleMax.assign(triangles.size(), 0);
+    memo->triangleSquares.assign(triangles.size(), 0);
+    memo->triangleExact.assign(triangles.size(), -1);
+  }
+  const TriangleTree freshTree(positions, fresh, in.threads);
   // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
   // both surfaces exactly, so nothing to measure there.
   auto onLevel = [&](int u, int v) {
@@ -2339,7 +2410,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     std::vector<double> bandError, bandSquares, stripError;
     std::vector<long> bandSamples;
     long count = 0;
-    int hint = -1;
+    int hint = -1, freshHint = -1;
   };
   enum class RunKind { SurfaceSamples, RefinedTriangles, DevelopableTriangles };
   struct Run {
@@ -2370,14 +2441,33 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       ++part.bandSamples[band];
     }
   };
-  // The distance from a point of the surface (in `band`) to the developable triangles, kept per band and
-  // per strip (the strip of the nearest triangle).
-  auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band) {
+  // The distance from a point of the surface (in `band`, sample `slot`) to the developable triangles, kept
+  // per band and per strip (the strip of the nearest triangle).
+  auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band, size_t slot) {
     if (settled(part, band)) return;
+    if (reusing && memo->band[band] && memo->nearest[slot] >= 0 && nowOf[memo->nearest[slot]] >= 0) {
+      // Its nearest triangle then is still there: only a new one can be nearer.
+      const double then = memo->distance[slot];
+      const bool exact = memo->exact[slot];
+      int nearest = -1;
+      const double d = freshTree.distance(p, &nearest, part.freshHint, exact ? 0 : in.enough, then);
+      if (nearest >= 0) {
+        part.freshHint = nearest;
+        record(part, band, stripOfTriangle[freshOf[nearest]], d, exact);
+      } else {
+        record(part, band, stripOfTriangle[nowOf[memo->nearest[slot]]], then, exact);
+      }
+      return;
+    }
     int nearest = -1;
     const bool exact = in.enough <= 0 || part.count++ % 8 == 0;
     double d = developableTree.distance(p, &nearest, part.hint, exact ? 0 : in.enough);
     part.hint = nearest;
+    if (recording) {
+      memo->distance[slot] = d;
+      memo->nearest[slot] = nearest;
+      memo->exact[slot] = exact;
+    }
     record(part, band, nearest >= 0 ? stripOfTriangle[nearest] : -1, d, exact);
   };
   auto measureRun = [&](const Run& run, Partial& part) {
@@ -2392,7 +2482,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
         band = std::max(0, std::min(bandCount - 1, band));
         if (measureBand && !(*measureBand)[band]) continue;
-        measureSurfacePoint(part, in.surfaceSamples[i], band);
+        measureSurfacePoint(part, in.surfaceSamples[i], band, i);
       }
     } else if (run.kind == RunKind::RefinedTriangles) {
       // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
@@ -2408,7 +2498,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         // A triangle no level cut is one of the input's, whose centroid was measured with the samples.
         const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
                            refined.parentVertex[tri[2]] >= 0;
-        if (!uncut) measureSurfacePoint(part, (a + b + c) / 3, band);
+        const size_t slot = refinedSlots + 10 * t;
+        if (!uncut) measureSurfacePoint(part, (a + b + c) / 3, band, slot);
         for (int k = 0; k < 3; ++k) {
           // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
           // or a level, both on the pieces too).
@@ -2417,7 +2508,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
           const Vec3& from = positions[tri[k]];
           const Vec3& to = positions[tri[(k + 1) % 3]];
-          for (double f : {0.25, 0.5, 0.75}) measureSurfacePoint(part, from + f * (to - from), band);
+          for (int f = 1; f <= 3; ++f) measureSurfacePoint(part, from + (f / 4.0) * (to - from), band, slot + 3 * k + f);
         }
       }
     } else {
@@ -2434,13 +2525,26 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         if (measureBand && !(*measureBand)[band]) continue;
         if (parts.strips[strip].kept) continue;
         if (settled(part, band)) continue;
+        if (reusing && oldOf[t] >= 0 && memo->triangleExact[oldOf[t]] >= 0) {
+          // Measured then: the same distances to the surface.
+          const int then = oldOf[t];
+          part.stripError[strip] = std::max(part.stripError[strip], memo->triangleMax[then]);
+          part.bandError[band] = std::max(part.bandError[band], memo->triangleMax[then]);
+          part.bandSquares[band] += memo->triangleSquares[then];
+          part.bandSamples[band] += memo->triangleExact[then];
+          continue;
+        }
         const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+        double largest = 0, squares = 0;
+        int exactCount = 0;
         // (With `in.enough`, a distance at most that is an upper bound: an eighth point may be measured that
         // exact distances would skip, never one they would take.)
         auto measure = [&](const Vec3& p) {
           const bool exact = in.enough <= 0 || part.count++ % 8 == 0;
           double d = in.surfaceTree.distance(p, &part.hint, part.hint, exact ? 0 : in.enough);
           record(part, band, strip, d, exact);
+          largest = std::max(largest, d);
+          if (exact) squares += d * d, ++exactCount;
           return d;
         };
         measure((a + b + c) / 3);
@@ -2456,6 +2560,11 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           for (int step = 0; step < 4; ++step)
             if (0.5 * (value[step] + value[step + 1] + quarter) > in.splitAbove)
               measure(from + ((2 * step + 1) / 8.0) * (to - from));
+        }
+        if (recording) {
+          memo->triangleMax[t] = largest;
+          memo->triangleSquares[t] = squares;
+          memo->triangleExact[t] = exactCount;
         }
       }
     }
@@ -3590,7 +3699,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       std::vector<char> badBand(bandCount, 0);
       for (int k = 0; k < bandCount; ++k) badBand[k] = measured.bandError[k] > 0.95 * tolerance;
       // Every strip is built, so each sample finds its nearest strip wherever it lies.
-      Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true);
+      Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true, nullptr, Memo::Record);
       if (!full.ok) return full.error;
       lap(phases.check);
       // The bad bands' measures of the refinement may have stopped early (settleAt): they are replaced by
@@ -3619,7 +3728,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       // Only the bands holding kept parts change, so only they and their neighbours (whose samples may have
       // been nearest to the lofts replaced) are measured again; the other bands keep their measures.
       changedBand = withNeighbours(changedBand);
-      Attempt exact = buildOnce(inputs, field, params, true, &changedBand, &keepPart);
+      Attempt exact = buildOnce(inputs, field, params, true, &changedBand, &keepPart, false, nullptr, Memo::Reuse);
       if (!exact.ok) return exact.error;
       lap(phases.build);
       double exactHausdorff = 0, exactSquares = 0;
