@@ -2411,6 +2411,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     std::vector<long> bandSamples;
     long count = 0;
     int hint = -1, freshHint = -1;
+    bool freshFar = false;  // reusing: no new triangle is near enough to the samples being taken
   };
   enum class RunKind { SurfaceSamples, RefinedTriangles, DevelopableTriangles };
   struct Run {
@@ -2450,7 +2451,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       const double then = memo->distance[slot];
       const bool exact = memo->exact[slot];
       int nearest = -1;
-      const double d = freshTree.distance(p, &nearest, part.freshHint, exact ? 0 : in.enough, then);
+      const double d = part.freshFar ? std::numeric_limits<double>::infinity()
+                                     : freshTree.distance(p, &nearest, part.freshHint, exact ? 0 : in.enough, then);
       if (nearest >= 0) {
         part.freshHint = nearest;
         record(part, band, stripOfTriangle[freshOf[nearest]], d, exact);
@@ -2499,7 +2501,20 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
                            refined.parentVertex[tri[2]] >= 0;
         const size_t slot = refinedSlots + 10 * t;
-        if (!uncut) measureSurfacePoint(part, (a + b + c) / 3, band, slot);
+        const Vec3 centroid = (a + b + c) / 3;
+        if (reusing && memo->band[band]) {
+          // One search for the triangle's samples whose nearest triangle stayed: a new triangle nearer to one
+          // of them than its distance then lies within the largest of those plus the triangle's radius of
+          // the centroid.
+          double largest = -1;
+          for (size_t s = slot; s < slot + 10; ++s)
+            if (memo->nearest[s] >= 0 && nowOf[memo->nearest[s]] >= 0) largest = std::max(largest, memo->distance[s]);
+          if (largest >= 0) {
+            const double radius = std::sqrt(std::max({(a - centroid).squaredNorm(), (b - centroid).squaredNorm(), (c - centroid).squaredNorm()}));
+            part.freshFar = std::isinf(freshTree.distance(centroid, nullptr, part.freshHint, 0, largest + radius));
+          }
+        }
+        if (!uncut) measureSurfacePoint(part, centroid, band, slot);
         for (int k = 0; k < 3; ++k) {
           // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
           // or a level, both on the pieces too).
@@ -2510,6 +2525,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           const Vec3& to = positions[tri[(k + 1) % 3]];
           for (int f = 1; f <= 3; ++f) measureSurfacePoint(part, from + (f / 4.0) * (to - from), band, slot + 3 * k + f);
         }
+        part.freshFar = false;
       }
     } else {
       // The developable triangles: centroids and points every quarter along each edge, and every eighth where
