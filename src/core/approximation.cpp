@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "core/parallel.h"
@@ -59,6 +60,31 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
     slotOf_[t] = i;
     triangleBoxes_[i] = boxes[t];
     corners_[i] = {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
+  }
+  // Edge neighbours (for the walk from a hint; any will do): each side looked up by its edge in an
+  // open-addressed table of the first sides; the second side of an edge joins the two triangles.
+  neighbours_.assign(count, {-1, -1, -1});
+  size_t capacity = 16;
+  while (capacity < 6 * static_cast<size_t>(count)) capacity *= 2;
+  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::vector<std::pair<std::uint64_t, int>> table(capacity, {kEmpty, -1});
+  for (int i = 0; i < count; ++i) {
+    const Triangle& tri = triangles[order_[i]];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = static_cast<std::uint32_t>(tri[k]), v = static_cast<std::uint32_t>(tri[(k + 1) % 3]);
+      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(u, v)) << 32) | std::max(u, v);
+      size_t slot = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 17) & (capacity - 1);
+      while (table[slot].first != kEmpty && table[slot].first != key) slot = (slot + 1) & (capacity - 1);
+      if (table[slot].first == kEmpty) {
+        table[slot] = {key, 3 * i + k};
+      } else {
+        const int other = table[slot].second;
+        if (neighbours_[other / 3][other % 3] < 0) {
+          neighbours_[other / 3][other % 3] = i;
+          neighbours_[i][k] = other / 3;
+        }
+      }
+    }
   }
 }
 
@@ -124,6 +150,29 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint,
     if (bestTriangle >= 0 && best <= enoughSquared) {
       if (nearestTriangle) *nearestTriangle = bestTriangle;
       return std::sqrt(best);
+    }
+    // Walk across edges to the nearest neighbour while it is nearer (a few steps at most).
+    if (enoughSquared > 0) {
+      int slot = slotOf_[hint];
+      for (int step = 0; step < 8; ++step) {
+        int next = -1;
+        for (int neighbour : neighbours_[slot]) {
+          if (neighbour < 0) continue;
+          const std::array<Vec3, 3>& c = corners_[neighbour];
+          const double d = (closestPointOnTriangle(point, c[0], c[1], c[2]) - point).squaredNorm();
+          if (d < best) {
+            best = d;
+            bestTriangle = order_[neighbour];
+            next = neighbour;
+          }
+        }
+        if (bestTriangle >= 0 && best <= enoughSquared) {
+          if (nearestTriangle) *nearestTriangle = bestTriangle;
+          return std::sqrt(best);
+        }
+        if (next < 0) break;
+        slot = next;
+      }
     }
   }
   // Each entry carries its box's distance, computed once when its parent was opened.

@@ -24,6 +24,8 @@ class TriangleTree {
   // which of several equally near triangles is named).
   // `enough` (> 0 to use it): the search stops at the first triangle found within that distance and returns
   // that triangle's distance — not the nearest then, but as good for asking whether the nearest is within it.
+  // Before the tree, such a search walks from the hint across edges to a nearer neighbour while there is one
+  // (consecutive points of a run often lie just past the hint's edge).
   // `within`: only triangles nearer than that count (infinity and −1 when there are none): a search for
   // whether any of these triangles is nearer than a distance known already.
   double distance(const Vec3& point, int* nearestTriangle = nullptr, int hint = -1, double enough = 0,
@@ -47,6 +49,7 @@ class TriangleTree {
   std::vector<Node> nodes_;
   std::vector<Eigen::AlignedBox3d> triangleBoxes_;  // per position in order_
   std::vector<std::array<Vec3, 3>> corners_;         // per position in order_: the triangle's corners, at hand
+  std::vector<std::array<int, 3>> neighbours_;       // per position in order_: the positions across its edges (−1)
 };
 
 // The closest point to p on triangle (a, b, c), exactly (barycentric region test).
