@@ -46,6 +46,38 @@ TEST(TriangleTree, AgreesWithBruteForceWhateverTheHint) {
   EXPECT_TRUE(std::isinf(empty.distance(Vec3::Zero())));
 }
 
+// `enough`: an answer within it is the distance to the triangle named (from the hint, its neighbours or the
+// tree), never below the nearest; an answer above it is the exact nearest distance.
+TEST(TriangleTree, EnoughStopsWithinItAndIsExactBeyond) {
+  sky::Mesh sphere = skytest::icosphere(0.5, 3);
+  sky::TriangleTree tree(sphere.positions, sphere.triangles);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> offset(-0.05, 0.05);
+  const double enough = 0.01;
+  int previous = -1, within = 0, beyond = 0;
+  for (int i = 0; i < 3000; ++i) {
+    // Points along a wandering path near the surface, so each hint is the last answer.
+    const double a = 0.002 * i, b = 0.5 + 0.3 * std::sin(0.001 * i);
+    const Vec3 p = Vec3(0, 0, 0.5) + (0.5 + offset(random)) * Vec3(std::cos(a) * std::sin(b), std::sin(a) * std::sin(b), std::cos(b));
+    const double expected = bruteForce(sphere, p);
+    int nearest = -1;
+    const double d = tree.distance(p, &nearest, previous, enough);
+    ASSERT_GE(nearest, 0);
+    const auto& t = sphere.triangles[nearest];
+    EXPECT_NEAR((sky::closestPointOnTriangle(p, sphere.positions[t[0]], sphere.positions[t[1]], sphere.positions[t[2]]) - p).norm(), d, 1e-12);
+    EXPECT_GE(d, expected - 1e-12);
+    if (d <= enough) {
+      ++within;
+    } else {
+      EXPECT_NEAR(d, expected, 1e-12) << "beyond `enough` the answer is the nearest";
+      ++beyond;
+    }
+    previous = nearest;
+  }
+  EXPECT_GT(within, 300);
+  EXPECT_GT(beyond, 300);
+}
+
 // `within`: only triangles nearer than the bound count; none nearer gives infinity and no triangle.
 TEST(TriangleTree, WithinABoundFindsOnlyNearerTriangles) {
   sky::Mesh sphere = skytest::icosphere(0.5, 3);
