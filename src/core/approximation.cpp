@@ -141,38 +141,29 @@ double TriangleTree::distance(const Vec3& point, int* nearestTriangle, int hint,
   if (nodes_.empty()) return infinity;
   const double enoughSquared = enough > 0 ? enough * enough : -1;
   if (hint >= 0 && hint < static_cast<int>(slotOf_.size())) {
-    const std::array<Vec3, 3>& corner = corners_[slotOf_[hint]];
-    const double d = (closestPointOnTriangle(point, corner[0], corner[1], corner[2]) - point).squaredNorm();
-    if (d < best) {
+    // The hint, then (for a search that may stop within `enough`) a walk across edges to the nearest
+    // neighbour while it is nearer, a few steps at most.
+    auto nearer = [&](int slot) {
+      const std::array<Vec3, 3>& corner = corners_[slot];
+      const double d = (closestPointOnTriangle(point, corner[0], corner[1], corner[2]) - point).squaredNorm();
+      if (!(d < best)) return false;
       best = d;
-      bestTriangle = hint;
-    }
-    if (bestTriangle >= 0 && best <= enoughSquared) {
-      if (nearestTriangle) *nearestTriangle = bestTriangle;
-      return std::sqrt(best);
-    }
-    // Walk across edges to the nearest neighbour while it is nearer (a few steps at most).
-    if (enoughSquared > 0) {
-      int slot = slotOf_[hint];
-      for (int step = 0; step < 8; ++step) {
-        int next = -1;
-        for (int neighbour : neighbours_[slot]) {
-          if (neighbour < 0) continue;
-          const std::array<Vec3, 3>& c = corners_[neighbour];
-          const double d = (closestPointOnTriangle(point, c[0], c[1], c[2]) - point).squaredNorm();
-          if (d < best) {
-            best = d;
-            bestTriangle = order_[neighbour];
-            next = neighbour;
-          }
-        }
-        if (bestTriangle >= 0 && best <= enoughSquared) {
-          if (nearestTriangle) *nearestTriangle = bestTriangle;
-          return std::sqrt(best);
-        }
-        if (next < 0) break;
-        slot = next;
+      bestTriangle = order_[slot];
+      return true;
+    };
+    int slot = slotOf_[hint];
+    nearer(slot);
+    for (int step = 0;; ++step) {
+      if (bestTriangle >= 0 && best <= enoughSquared) {
+        if (nearestTriangle) *nearestTriangle = bestTriangle;
+        return std::sqrt(best);
       }
+      if (enoughSquared <= 0 || step == 8) break;
+      int next = -1;
+      for (int neighbour : neighbours_[slot])
+        if (neighbour >= 0 && nearer(neighbour)) next = neighbour;
+      if (next < 0) break;
+      slot = next;
     }
   }
   // Each entry carries its box's distance, computed once when its parent was opened.

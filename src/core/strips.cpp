@@ -1060,10 +1060,6 @@ struct StripSetup {
   std::vector<std::vector<int>> lists;
 };
 
-// The surface sliced along the levels last asked for, and what a build of every band of that slicing leaves
-// for the next build of the same (see buildStrips). The surface and the field's values stay for one
-// refinement, so the same levels give the same slices: the check and the final builds make every strip of
-// the levels the refinement settled on.
 // What a measure of some bands, with every strip built, leaves for a later measure of the same slices (the
 // final build after the check, which replaces the lofts of a few parts). Per sample of the surface (see
 // buildOnce's slots): its distance, whether exact, and its nearest developable triangle; per developable
@@ -1079,6 +1075,10 @@ struct MeasureMemo {
   std::vector<int> triangleExact;                    // per triangle: exact samples, −1 not measured
 };
 
+// The surface sliced along the levels last asked for, and what a build of every band of that slicing leaves
+// for the next build of the same (see buildStrips). The surface and the field's values stay for one
+// refinement, so the same levels give the same slices: the check and the final builds make every strip of
+// the levels the refinement settled on.
 struct StripCache {
   std::vector<double> levels;
   std::shared_ptr<const Refined> refined;
