@@ -2585,12 +2585,12 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       }
     }
   };
-  // The runs go in waves of a fixed number (whatever the thread count), so a band settled in one wave is
-  // skipped by the next.
+  // With `settleAt`, the runs go in waves of a fixed number (whatever the thread count), so a band settled in
+  // one wave is skipped by the next; without, in one wave (no thread waits for the slowest run of a wave).
   std::vector<Partial> partials(runs.size());
-  constexpr int kWave = 8;
-  for (int first = 0; first < static_cast<int>(runs.size()); first += kWave) {
-    const int size = std::min(kWave, static_cast<int>(runs.size()) - first);
+  const int wave = settleAt ? 8 : std::max(1, static_cast<int>(runs.size()));
+  for (int first = 0; first < static_cast<int>(runs.size()); first += wave) {
+    const int size = std::min(wave, static_cast<int>(runs.size()) - first);
     parallelFor(size, in.threads, [&](int r) { measureRun(runs[first + r], partials[first + r]); });
     if (settleAt)
       for (int r = first; r < first + size; ++r)
