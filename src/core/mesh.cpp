@@ -167,7 +167,6 @@ Mesh subMesh(const Mesh& mesh, const std::vector<int>& triangles, std::vector<in
   return result;
 }
 
-
 std::vector<int> mortonOrder(const std::vector<Vec3>& points) {
   Eigen::AlignedBox3d box;
   for (const Vec3& p : points) box.extend(p);

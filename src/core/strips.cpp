@@ -1097,10 +1097,12 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
                       const std::vector<char>* keepPart = nullptr, const std::vector<char>* onlyBands = nullptr,
                       double windowLimit = 0, int threads = 1, StripCache* cache = nullptr) {
   const Refined& refined = *sliced;
+  // A build of every band of the cache's slices: it takes from the cache, and leaves there, what such builds share.
+  const bool cached = cache && !onlyBands && cache->refined == sliced;
   // The mesh of the bands built, its borders and corners, and its parts: the same for every build of the
   // same slices with every band (the check and the final build), so made once for them.
   std::shared_ptr<const StripSetup> setup;
-  if (cache && !onlyBands && cache->refined == sliced && cache->setup) {
+  if (cached && cache->setup) {
     setup = cache->setup;
   } else {
     auto made = std::make_shared<StripSetup>();
@@ -1153,7 +1155,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
     for (auto& [root, list] : members) S.lists.push_back(std::move(list));
     setup = made;
-    if (cache && !onlyBands && cache->refined == sliced) {
+    if (cached) {
       cache->setup = setup;
       cache->parts.clear();
     }
@@ -1676,13 +1678,13 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     return wa != wb ? wa : lists[a]->size() > lists[b]->size();
   });
   // A part no part-keeping touches builds as it did with none kept: taken from the cache when there.
-  const bool reuse = cache && !onlyBands && cache->refined == sliced && cache->parts.size() == lists.size();
+  const bool reuse = cached && cache->parts.size() == lists.size();
   parallelFor(static_cast<int>(lists.size()), threads, [&](int k) {
     const int part = byCost[k];
     if (reuse && !flagged(*lists[part])) built[part] = cache->parts[part];
     else buildPart(*lists[part], built[part]);
   });
-  if (cache && !onlyBands && !keepPart && cache->refined == sliced && cache->parts.empty()) cache->parts = built;
+  if (cached && !keepPart && cache->parts.empty()) cache->parts = built;
   PartBuild build;
   for (PartBuild& part : built) {
     for (Strip& strip : part.strips) build.strips.push_back(std::move(strip));
@@ -2395,6 +2397,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     memo->triangleExact.assign(triangles.size(), -1);
   }
   const TriangleTree freshTree(positions, fresh, in.threads);
+  // Reusing: whether sample `slot` was measured then and its nearest triangle then is still there.
+  auto stayed = [&](size_t slot) { return memo->nearest[slot] >= 0 && nowOf[memo->nearest[slot]] >= 0; };
   // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
   // both surfaces exactly, so nothing to measure there.
   auto onLevel = [&](int u, int v) {
@@ -2446,7 +2450,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   // per band and per strip (the strip of the nearest triangle).
   auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band, size_t slot) {
     if (settled(part, band)) return;
-    if (reusing && memo->band[band] && memo->nearest[slot] >= 0 && nowOf[memo->nearest[slot]] >= 0) {
+    if (reusing && memo->band[band] && stayed(slot)) {
       // Its nearest triangle then is still there: only a new one can be nearer.
       const double then = memo->distance[slot];
       const bool exact = memo->exact[slot];
@@ -2508,7 +2512,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           // the centroid.
           double largest = -1;
           for (size_t s = slot; s < slot + 10; ++s)
-            if (memo->nearest[s] >= 0 && nowOf[memo->nearest[s]] >= 0) largest = std::max(largest, memo->distance[s]);
+            if (stayed(s)) largest = std::max(largest, memo->distance[s]);
           if (largest >= 0) {
             const double radius = std::sqrt(std::max({(a - centroid).squaredNorm(), (b - centroid).squaredNorm(), (c - centroid).squaredNorm()}));
             part.freshFar = std::isinf(freshTree.distance(centroid, nullptr, part.freshHint, 0, largest + radius));
