@@ -70,8 +70,33 @@ struct FieldSpec {
   std::vector<char> pole;      // periodic: vertices where the field is undefined (on the axis), in every band
 };
 
+// Fans a slice of a triangle (a convex polygon of refined vertices) from the corner that gives the largest
+// smallest triangle; `emit` receives each triangle.
+template <typename Emit>
+void fanSlice(const std::vector<int>& polygon, const std::vector<Vec3>& positions, Emit&& emit) {
+  const int n = static_cast<int>(polygon.size());
+  int bestStart = 0;
+  double bestArea = -1;
+  for (int s = 0; s < (n > 3 ? n : 1); ++s) {
+    double smallest = std::numeric_limits<double>::infinity();
+    for (int i = 1; i + 1 < n; ++i) {
+      const Vec3& a = positions[polygon[s]];
+      const Vec3& b = positions[polygon[(s + i) % n]];
+      const Vec3& c = positions[polygon[(s + i + 1) % n]];
+      smallest = std::min(smallest, (b - a).cross(c - a).norm());
+    }
+    if (smallest > bestArea) {
+      bestArea = smallest;
+      bestStart = s;
+    }
+  }
+  for (int i = 1; i + 1 < n; ++i)
+    emit(Triangle{polygon[bestStart], polygon[(bestStart + i) % n], polygon[(bestStart + i + 1) % n]});
+}
+
+// `threads`: a field that is not periodic is sliced on up to that many threads (the same result on any number).
 Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, const FieldSpec& field,
-                         const std::vector<int>& regionOfTriangle) {
+                         const std::vector<int>& regionOfTriangle, int threads = 1) {
   Refined out;
   const int vertexCount = surface.vertexCount();
   const bool periodic = field.period > 0;
@@ -121,37 +146,133 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
       }
     }
   }
-  // Crossing points per edge: (level value, vertex id), created once so both triangles share them. A field
-  // that is not periodic crosses an edge at the same run of levels from both its triangles, made at once in
-  // ascending order at the first: per edge, the first crossing's level index and vertex id are enough. A
-  // periodic one is unwrapped per triangle, so its crossings are looked up by level modulo the period.
-  std::unordered_map<long long, int> crossing;  // periodic: key edge * (levels+1) + level index modulo
-  std::vector<int> firstCrossingLevel, firstCrossingVertex;  // not periodic: per edge, or −1
   if (!periodic) {
-    firstCrossingLevel.assign(topology.edges.size(), -1);
-    firstCrossingVertex.assign(topology.edges.size(), -1);
+    // A field that is not periodic crosses an edge at the same run of levels from each of its triangles: the
+    // levels strictly between its two ends' values. Its crossing points are numbered in the order the
+    // triangles' sides first name the edge (triangle by triangle, side by side), each edge's run ascending;
+    // then made edge by edge, and the triangles cut, on up to `threads` threads: the same points and
+    // triangles, in the same order, as one pass through the triangles making each point where first needed.
+    const int edgeCount = static_cast<int>(topology.edges.size());
+    std::vector<int> firstLevel(edgeCount, 0), crossings(edgeCount, 0), firstId(edgeCount, -1);
+    constexpr int kEdgeBlock = 4096;
+    parallelFor((edgeCount + kEdgeBlock - 1) / kEdgeBlock, threads, [&](int block) {
+      for (int e = block * kEdgeBlock; e < std::min(edgeCount, (block + 1) * kEdgeBlock); ++e) {
+        const double va = out.value[topology.edges[e][0]], vb = out.value[topology.edges[e][1]];
+        if (va == vb) continue;
+        const auto first = std::upper_bound(levels.begin(), levels.end(), std::min(va, vb));
+        const auto last = std::lower_bound(levels.begin(), levels.end(), std::max(va, vb));
+        firstLevel[e] = static_cast<int>(first - levels.begin());
+        crossings[e] = std::max(0, static_cast<int>(last - first));
+      }
+    });
+    int next = vertexCount;
+    for (int t = 0; t < surface.triangleCount(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int e = topology.triangleEdges[t][k];
+        if (firstId[e] >= 0 || crossings[e] == 0) continue;
+        firstId[e] = next;
+        next += crossings[e];
+      }
+    out.positions.resize(next);
+    out.value.resize(next);
+    out.parentVertex.resize(next, -1);
+    out.parentEdge.resize(next, -1);
+    parallelFor((edgeCount + kEdgeBlock - 1) / kEdgeBlock, threads, [&](int block) {
+      for (int e = block * kEdgeBlock; e < std::min(edgeCount, (block + 1) * kEdgeBlock); ++e) {
+        if (firstId[e] < 0) continue;
+        // From the edge's canonical direction, so its triangles agree exactly.
+        const int a = topology.edges[e][0], b = topology.edges[e][1];
+        const double va = out.value[a], vb = out.value[b];
+        for (int i = 0; i < crossings[e]; ++i) {
+          const double level = levels[firstLevel[e] + i];
+          const double t = (level - va) / (vb - va);
+          const int id = firstId[e] + i;
+          out.positions[id] = surface.positions[a] + t * (surface.positions[b] - surface.positions[a]);
+          out.value[id] = level;
+          out.parentEdge[id] = e;
+        }
+      }
+    });
+    // The triangles cut in blocks, each block's slices kept apart and joined in order.
+    constexpr int kTriangleBlock = 1024;
+    const int blocks = (surface.triangleCount() + kTriangleBlock - 1) / kTriangleBlock;
+    struct Slices {
+      std::vector<Triangle> triangles;
+      std::vector<int> band, region;
+    };
+    std::vector<Slices> sliced(blocks);
+    parallelFor(blocks, threads, [&](int block) {
+      Slices& mine = sliced[block];
+      std::vector<std::pair<int, double>> perimeter;  // (vertex, value) around the triangle
+      std::vector<int> polygon;
+      for (int t = block * kTriangleBlock; t < std::min(surface.triangleCount(), (block + 1) * kTriangleBlock); ++t) {
+        const Triangle& tri = surface.triangles[t];
+        perimeter.clear();
+        for (int k = 0; k < 3; ++k) {
+          const double va = out.value[tri[k]], vb = out.value[tri[(k + 1) % 3]];
+          perimeter.push_back({tri[k], va});
+          const int e = topology.triangleEdges[t][k];
+          if (va == vb || firstId[e] < 0) continue;
+          // The edge's crossings run from a to b: ascending when the field rises that way.
+          for (int i = 0; i < crossings[e]; ++i) {
+            const int j = va < vb ? i : crossings[e] - 1 - i;
+            perimeter.push_back({firstId[e] + j, levels[firstLevel[e] + j]});
+          }
+        }
+        const double low = std::min({out.value[tri[0]], out.value[tri[1]], out.value[tri[2]]});
+        const double high = std::max({out.value[tri[0]], out.value[tri[1]], out.value[tri[2]]});
+        int firstBand, lastBand;
+        if (low == high) {  // a plateau: the band below its level
+          int k = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
+          firstBand = lastBand = std::max(0, std::min(sliceBands - 1, k));
+        } else {
+          firstBand = static_cast<int>(std::upper_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
+          lastBand = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), high) - levels.begin()) - 1;
+          firstBand = std::max(0, std::min(sliceBands - 1, firstBand));
+          lastBand = std::max(firstBand, std::min(sliceBands - 1, lastBand));
+        }
+        for (int band = firstBand; band <= lastBand; ++band) {
+          double from = band == 0 ? -std::numeric_limits<double>::infinity() : levels[band];
+          double to = band == sliceBands - 1 ? std::numeric_limits<double>::infinity() : levels[band + 1];
+          if (low == high) from = -std::numeric_limits<double>::infinity(), to = -from;
+          polygon.clear();
+          for (const auto& [vertex, value] : perimeter)
+            if (value >= from && value <= to) polygon.push_back(vertex);
+          if (polygon.size() < 3) continue;
+          fanSlice(polygon, out.positions, [&](const Triangle& piece) {
+            mine.triangles.push_back(piece);
+            mine.band.push_back(band);
+            mine.region.push_back(regionOfTriangle[t]);
+          });
+        }
+      }
+    });
+    size_t total = 0;
+    for (const Slices& part : sliced) total += part.triangles.size();
+    out.triangles.reserve(total);
+    out.band.reserve(total);
+    out.region.reserve(total);
+    for (const Slices& part : sliced) {
+      out.triangles.insert(out.triangles.end(), part.triangles.begin(), part.triangles.end());
+      out.band.insert(out.band.end(), part.band.begin(), part.band.end());
+      out.region.insert(out.region.end(), part.region.begin(), part.region.end());
+    }
+    return out;
   }
+  // A periodic field is unwrapped per triangle: its crossing points are made where first needed and looked up
+  // by edge and level modulo the period.
+  std::unordered_map<long long, int> crossing;  // key edge * (levels+1) + level index modulo
   auto crossingPoint = [&](int edge, int a, int b, double va, double vb, double level, int levelKey) {
     long long key = static_cast<long long>(edge) * (levels.size() + 1) + levelKey;
-    if (periodic) {
-      auto found = crossing.find(key);
-      if (found != crossing.end()) return found->second;
-    } else if (firstCrossingLevel[edge] >= 0 && levelKey >= firstCrossingLevel[edge]) {
-      const int id = firstCrossingVertex[edge] + (levelKey - firstCrossingLevel[edge]);
-      if (id < static_cast<int>(out.positions.size()) && out.parentEdge[id] == edge && out.value[id] == level) return id;
-    }
+    auto found = crossing.find(key);
+    if (found != crossing.end()) return found->second;
     double t = (level - va) / (vb - va);
     int id = static_cast<int>(out.positions.size());
     out.positions.push_back(surface.positions[a] + t * (surface.positions[b] - surface.positions[a]));
     out.value.push_back(level);
     out.parentVertex.push_back(-1);
     out.parentEdge.push_back(edge);
-    if (periodic) {
-      crossing.emplace(key, id);
-    } else if (firstCrossingLevel[edge] < 0) {
-      firstCrossingLevel[edge] = levelKey;
-      firstCrossingVertex[edge] = id;
-    }
+    crossing.emplace(key, id);
     return id;
   };
   struct Point {
@@ -227,29 +348,11 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
       for (const Point& p : perimeter)
         if (p.everywhere || (p.value >= from && p.value <= to)) polygon.push_back(p.vertex);
       if (polygon.size() < 3) continue;
-      // Fan from the polygon corner that gives the largest smallest triangle (the slice is convex).
-      const int n = static_cast<int>(polygon.size());
-      int bestStart = 0;
-      double bestArea = -1;
-      for (int s = 0; s < (n > 3 ? n : 1); ++s) {
-        double smallest = std::numeric_limits<double>::infinity();
-        for (int i = 1; i + 1 < n; ++i) {
-          const Vec3& a = out.positions[polygon[s]];
-          const Vec3& b = out.positions[polygon[(s + i) % n]];
-          const Vec3& c = out.positions[polygon[(s + i + 1) % n]];
-          smallest = std::min(smallest, (b - a).cross(c - a).norm());
-        }
-        if (smallest > bestArea) {
-          bestArea = smallest;
-          bestStart = s;
-        }
-      }
-      for (int i = 1; i + 1 < n; ++i) {
-        Triangle piece{polygon[bestStart], polygon[(bestStart + i) % n], polygon[(bestStart + i + 1) % n]};
+      fanSlice(polygon, out.positions, [&](const Triangle& piece) {
         out.triangles.push_back(piece);
-        out.band.push_back(periodic ? band % bandCount : band);
+        out.band.push_back(band % bandCount);
         out.region.push_back(regionOfTriangle[t]);
-      }
+      });
     }
   }
   return out;
@@ -2312,7 +2415,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     sliced = in.strips->refined;
   } else {
     sliced = std::make_shared<const Refined>(
-        sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle));
+        sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle, in.threads));
     if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}, {}};
   }
   const Refined& refined = *sliced;
