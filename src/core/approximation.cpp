@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 
 #include "core/parallel.h"
@@ -37,14 +38,22 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
   order_.resize(count);
   std::vector<Vec3> centroids(count);
   std::vector<Eigen::AlignedBox3d> boxes(count);
-  for (int t = 0; t < count; ++t) {
-    order_[t] = t;
-    const Triangle& tri = triangles[t];
-    centroids[t] = (positions[tri[0]] + positions[tri[1]] + positions[tri[2]]) / 3.0;
-    boxes[t] = Eigen::AlignedBox3d(positions[tri[0]]);
-    boxes[t].extend(positions[tri[1]]);
-    boxes[t].extend(positions[tri[2]]);
-  }
+  // Loops over the triangles in blocks, side by side on `threads` (each block its own triangles).
+  constexpr int kBlock = 4096;
+  auto inBlocks = [&](const std::function<void(int, int)>& range) {
+    const int blocks = (count + kBlock - 1) / kBlock;
+    parallelFor(blocks, threads, [&](int b) { range(b * kBlock, std::min(count, (b + 1) * kBlock)); });
+  };
+  inBlocks([&](int from, int to) {
+    for (int t = from; t < to; ++t) {
+      order_[t] = t;
+      const Triangle& tri = triangles[t];
+      centroids[t] = (positions[tri[0]] + positions[tri[1]] + positions[tri[2]]) / 3.0;
+      boxes[t] = Eigen::AlignedBox3d(positions[tri[0]]);
+      boxes[t].extend(positions[tri[1]]);
+      boxes[t].extend(positions[tri[2]]);
+    }
+  });
   if (count > 0) {
     nodes_.resize(nodeCount(count));
     build(0, count, 0, threads, centroids, boxes);
@@ -54,38 +63,48 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
   triangleBoxes_.resize(count);
   corners_.resize(count);
   slotOf_.resize(count);
-  for (int i = 0; i < count; ++i) {
-    const int t = order_[i];
-    const Triangle& tri = triangles[t];
-    slotOf_[t] = i;
-    triangleBoxes_[i] = boxes[t];
-    corners_[i] = {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
-  }
-  // Edge neighbours (for the walk from a hint; any will do): each side looked up by its edge in an
-  // open-addressed table of the first sides; the second side of an edge joins the two triangles.
+  inBlocks([&](int from, int to) {
+    for (int i = from; i < to; ++i) {
+      const int t = order_[i];
+      const Triangle& tri = triangles[t];
+      slotOf_[t] = i;
+      triangleBoxes_[i] = boxes[t];
+      corners_[i] = {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
+    }
+  });
+  // Edge neighbours (for the walk from a hint; any will do): the triangles' sides grouped by their lower
+  // vertex (a counting sort, in the order of the positions in order_), and each side joined to the first side
+  // of its group with the same upper vertex, while that one has no neighbour yet (an edge's first two sides).
   neighbours_.assign(count, {-1, -1, -1});
-  size_t capacity = 16;
-  while (capacity < 6 * static_cast<size_t>(count)) capacity *= 2;
-  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  std::vector<std::pair<std::uint64_t, int>> table(capacity, {kEmpty, -1});
+  const int vertexCount = static_cast<int>(positions.size());
+  std::vector<int> groupStart(vertexCount + 1, 0);
   for (int i = 0; i < count; ++i) {
     const Triangle& tri = triangles[order_[i]];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t u = static_cast<std::uint32_t>(tri[k]), v = static_cast<std::uint32_t>(tri[(k + 1) % 3]);
-      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(u, v)) << 32) | std::max(u, v);
-      size_t slot = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 17) & (capacity - 1);
-      while (table[slot].first != kEmpty && table[slot].first != key) slot = (slot + 1) & (capacity - 1);
-      if (table[slot].first == kEmpty) {
-        table[slot] = {key, 3 * i + k};
-      } else {
-        const int other = table[slot].second;
-        if (neighbours_[other / 3][other % 3] < 0) {
-          neighbours_[other / 3][other % 3] = i;
-          neighbours_[i][k] = other / 3;
-        }
+    for (int k = 0; k < 3; ++k) ++groupStart[std::min(tri[k], tri[(k + 1) % 3]) + 1];
+  }
+  for (int v = 0; v < vertexCount; ++v) groupStart[v + 1] += groupStart[v];
+  std::vector<std::pair<int, int>> sides(3 * static_cast<size_t>(count));  // (upper vertex, 3 position + k)
+  {
+    std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
+    for (int i = 0; i < count; ++i) {
+      const Triangle& tri = triangles[order_[i]];
+      for (int k = 0; k < 3; ++k) {
+        const int u = tri[k], v = tri[(k + 1) % 3];
+        sides[fill[std::min(u, v)]++] = {std::max(u, v), 3 * i + k};
       }
     }
   }
+  for (int v = 0; v < vertexCount; ++v)
+    for (int j = groupStart[v] + 1; j < groupStart[v + 1]; ++j) {
+      int first = groupStart[v];
+      while (first < j && sides[first].first != sides[j].first) ++first;
+      if (first == j) continue;
+      const int other = sides[first].second, side = sides[j].second;
+      if (neighbours_[other / 3][other % 3] < 0) {
+        neighbours_[other / 3][other % 3] = side / 3;
+        neighbours_[side / 3][side % 3] = other / 3;
+      }
+    }
 }
 
 int TriangleTree::nodeCount(int count) {

@@ -1090,13 +1090,13 @@ bool beyondEveryLoft(const std::vector<Vec3>& positions, const std::vector<Trian
 
 // The edges of a triangle list, numbered as edgeTopology() numbers them (in the order the triangles' sides
 // first name them), with the triangles using each — without an edge topology's list per vertex and per edge.
-// Method: the sides grouped by their lower vertex (a counting sort), each group sorted by the upper vertex, so
-// the sides of one edge lie together.
+// Method: the sides grouped by their lower vertex (a counting sort), the sides of one edge found within the
+// group by their upper vertex.
 struct FlatEdges {
   std::vector<std::array<int, 2>> edges;  // vertex pairs, first < second
   std::vector<int> users;                 // per edge: how many triangles use it
   std::vector<std::array<int, 2>> first;  // per edge: its first two triangles (−1 where fewer)
-  // Per lower vertex, its edges (upper vertex, edge) ascending: edgeIndex's lookup.
+  // Per lower vertex, its sides as (upper vertex, edge), in side order: edgeIndex's lookup.
   std::vector<int> groupStart;
   std::vector<std::pair<int, int>> byLower;
 
@@ -1109,36 +1109,44 @@ struct FlatEdges {
     std::vector<std::pair<int, int>> sides(sideCount);  // (upper vertex, side), grouped by lower vertex
     {
       std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
-      for (int side = 0; side < sideCount; ++side) {
-        const Triangle& t = triangles[side / 3];
-        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
-        sides[fill[std::min(u, v)]++] = {std::max(u, v), side};
-      }
+      for (size_t t = 0; t < triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+          const int u = triangles[t][k], v = triangles[t][(k + 1) % 3];
+          sides[fill[std::min(u, v)]++] = {std::max(u, v), 3 * static_cast<int>(t) + k};
+        }
     }
-    // Per side, the first side of its edge; then the edges numbered by their first sides, ascending.
+    // Per side, the first side of its edge: a group holds its sides in ascending order (filled so), so the
+    // first of the group with the same upper vertex (groups are a vertex's few edges). Then the edges
+    // numbered by their first sides, ascending.
     std::vector<int> firstSide(sideCount);
-    for (int v = 0; v < vertexCount; ++v) {
-      std::sort(sides.begin() + groupStart[v], sides.begin() + groupStart[v + 1]);
-      for (int j = groupStart[v]; j < groupStart[v + 1]; ++j)
-        firstSide[sides[j].second] = j > groupStart[v] && sides[j - 1].first == sides[j].first
-                                         ? firstSide[sides[j - 1].second] : sides[j].second;
-    }
-    std::vector<int> edgeOfSide(sideCount, -1);
-    for (int side = 0; side < sideCount; ++side) {
-      if (firstSide[side] == side) {
-        const Triangle& t = triangles[side / 3];
-        const int u = t[side % 3], v = t[(side % 3 + 1) % 3];
-        edgeOfSide[side] = static_cast<int>(edges.size());
-        edges.push_back({std::min(u, v), std::max(u, v)});
-        users.push_back(0);
-        first.push_back({-1, -1});
-      } else {
-        edgeOfSide[side] = edgeOfSide[firstSide[side]];
+    for (int v = 0; v < vertexCount; ++v)
+      for (int j = groupStart[v]; j < groupStart[v + 1]; ++j) {
+        int i = groupStart[v];
+        while (sides[i].first != sides[j].first) ++i;
+        firstSide[sides[j].second] = sides[i].second;
       }
-      const int e = edgeOfSide[side];
-      if (users[e] < 2) first[e][users[e]] = side / 3;
-      ++users[e];
-    }
+    int edgeCount = 0;
+    for (int side = 0; side < sideCount; ++side) edgeCount += firstSide[side] == side;
+    edges.reserve(edgeCount);
+    users.reserve(edgeCount);
+    first.reserve(edgeCount);
+    std::vector<int> edgeOfSide(sideCount, -1);
+    for (size_t t = 0; t < triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int side = 3 * static_cast<int>(t) + k;
+        if (firstSide[side] == side) {
+          const int u = triangles[t][k], v = triangles[t][(k + 1) % 3];
+          edgeOfSide[side] = static_cast<int>(edges.size());
+          edges.push_back({std::min(u, v), std::max(u, v)});
+          users.push_back(0);
+          first.push_back({-1, -1});
+        } else {
+          edgeOfSide[side] = edgeOfSide[firstSide[side]];
+        }
+        const int e = edgeOfSide[side];
+        if (users[e] < 2) first[e][users[e]] = static_cast<int>(t);
+        ++users[e];
+      }
     byLower.resize(sideCount);
     for (int j = 0; j < sideCount; ++j) byLower[j] = {sides[j].first, edgeOfSide[sides[j].second]};
   }
@@ -2464,22 +2472,40 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   std::vector<int> freshOf;  // reusing: per new triangle, its index among `triangles`
   std::vector<Triangle> fresh;
   if (reusing) {
+    // The memo's triangles by their corners (in any order), in an open-addressed table: each triangle now
+    // looked up there. A triangle is listed once in each (every strip's triangles are its own).
     auto key = [](const Triangle& t) {
       std::array<int, 3> k{t[0], t[1], t[2]};
-      std::sort(k.begin(), k.end());
+      if (k[0] > k[1]) std::swap(k[0], k[1]);
+      if (k[1] > k[2]) std::swap(k[1], k[2]);
+      if (k[0] > k[1]) std::swap(k[0], k[1]);
       return k;
     };
-    std::vector<std::pair<std::array<int, 3>, int>> known(memo->triangles.size());
-    for (size_t i = 0; i < known.size(); ++i) known[i] = {key(memo->triangles[i]), static_cast<int>(i)};
-    std::sort(known.begin(), known.end());
+    auto hashOf = [](const std::array<int, 3>& k) {
+      std::uint64_t h = static_cast<std::uint32_t>(k[0]);
+      h = (h * 0x9E3779B97F4A7C15ull) ^ static_cast<std::uint32_t>(k[1]);
+      h = (h * 0x9E3779B97F4A7C15ull) ^ static_cast<std::uint32_t>(k[2]);
+      h *= 0xBF58476D1CE4E5B9ull;
+      return h ^ (h >> 31);
+    };
+    size_t capacity = 16;
+    while (capacity < 2 * memo->triangles.size()) capacity *= 2;
+    std::vector<std::pair<std::array<int, 3>, int>> table(capacity, {{-1, -1, -1}, -1});
+    for (size_t i = 0; i < memo->triangles.size(); ++i) {
+      const std::array<int, 3> k = key(memo->triangles[i]);
+      size_t slot = static_cast<size_t>(hashOf(k)) & (capacity - 1);
+      while (table[slot].second >= 0 && table[slot].first != k) slot = (slot + 1) & (capacity - 1);
+      if (table[slot].second < 0) table[slot] = {k, static_cast<int>(i)};
+    }
     oldOf.assign(triangles.size(), -1);
     nowOf.assign(memo->triangles.size(), -1);
     for (size_t t = 0; t < triangles.size(); ++t) {
-      const std::pair<std::array<int, 3>, int> probe{key(triangles[t]), -1};
-      const auto found = std::lower_bound(known.begin(), known.end(), probe);
-      if (found != known.end() && found->first == probe.first) {
-        oldOf[t] = found->second;
-        nowOf[found->second] = static_cast<int>(t);
+      const std::array<int, 3> k = key(triangles[t]);
+      size_t slot = static_cast<size_t>(hashOf(k)) & (capacity - 1);
+      while (table[slot].second >= 0 && table[slot].first != k) slot = (slot + 1) & (capacity - 1);
+      if (table[slot].second >= 0) {
+        oldOf[t] = table[slot].second;
+        nowOf[table[slot].second] = static_cast<int>(t);
       } else {
         fresh.push_back(triangles[t]);
         freshOf.push_back(static_cast<int>(t));
@@ -3036,6 +3062,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       const bool speculate = in.threads > 1;
       std::vector<Guess> guess(speculate ? order.size() : 0);  // none on one thread (the wasm build)
       constexpr size_t kBatch = 64;
+      std::vector<int> hullless;  // works of a batch without their hull yet
       auto guessFrom = [&](size_t k) {
         std::vector<size_t> batch;
         for (size_t g = k; g < order.size() && batch.size() < kBatch; ++g) {
@@ -3043,10 +3070,15 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           const int wa = current(pair.first), wb = current(pair.second);
           if (wa == wb || failed.count(memoOf(pair, wa, wb))) continue;
           for (int w : {wa, wb})
-            if (works[w].hull.empty()) works[w].hull = cornerHull(works[w]);
+            if (works[w].hull.empty() && std::find(hullless.begin(), hullless.end(), w) == hullless.end())
+              hullless.push_back(w);
           guess[g] = Guess{wa, wb, works[wa].identity, works[wb].identity, 0, -1, JoinTest{}};
           batch.push_back(g);
         }
+        // The hulls the batch's works lack, side by side (each work's own).
+        parallelFor(static_cast<int>(hullless.size()), in.threads,
+                    [&](int h) { works[hullless[h]].hull = cornerHull(works[hullless[h]]); });
+        hullless.clear();
         parallelFor(static_cast<int>(batch.size()), in.threads, [&](int x) {
           Guess& g = guess[batch[x]];
           g.outcome = 1;
