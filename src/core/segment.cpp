@@ -126,8 +126,12 @@ std::vector<char> closeFeatureLines(const Mesh& surface, const EdgeTopology& top
 
 Segmentation segmentSurface(const Mesh& surface, const std::vector<int>& opening,
                             const std::vector<char>& featureEdgeIn, const SegmentParams& params) {
+  return segmentSurface(surface, edgeTopology(surface), opening, featureEdgeIn, params);
+}
+
+Segmentation segmentSurface(const Mesh& surface, const EdgeTopology& topology, const std::vector<int>& opening,
+                            const std::vector<char>& featureEdgeIn, const SegmentParams& params) {
   Segmentation result;
-  EdgeTopology topology = edgeTopology(surface);
   const int triangles = surface.triangleCount();
   std::vector<char> featureEdge = closeFeatureLines(surface, topology, featureEdgeIn, params, &result.extendedLines);
   auto isFeature = [&](int e) { return e < static_cast<int>(featureEdge.size()) && featureEdge[e]; };
@@ -214,13 +218,22 @@ Segmentation segmentSurface(const Mesh& surface, const std::vector<int>& opening
   result.regionCurvature.assign(result.regions, 0);
   for (int t = 0; t < triangles; ++t) result.regionArea[result.regionOfTriangle[t]] += triangleArea(surface, t);
   // Each interior vertex's defect goes to the region of its triangles, shared by angle-free equal split.
-  std::vector<double> defect = angleDefects(surface, topology);
-  std::vector<std::vector<int>> regionsOfVertex(surface.positions.size());
+  result.vertexDefect = angleDefects(surface, topology);
+  const std::vector<double>& defect = result.vertexDefect;
+  // Per vertex, the regions of its triangles in triangle order (a counting sort of the corners).
+  const int vertexCount = static_cast<int>(surface.positions.size());
+  std::vector<int> start(vertexCount + 1, 0), regionsOfVertex(3 * static_cast<size_t>(triangles));
   for (int t = 0; t < triangles; ++t)
-    for (int v : surface.triangles[t]) regionsOfVertex[v].push_back(result.regionOfTriangle[t]);
-  for (size_t v = 0; v < defect.size(); ++v) {
-    if (regionsOfVertex[v].empty()) continue;
-    for (int r : regionsOfVertex[v]) result.regionCurvature[r] += defect[v] / regionsOfVertex[v].size();
+    for (int v : surface.triangles[t]) ++start[v + 1];
+  for (int v = 0; v < vertexCount; ++v) start[v + 1] += start[v];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int t = 0; t < triangles; ++t)
+      for (int v : surface.triangles[t]) regionsOfVertex[fill[v]++] = result.regionOfTriangle[t];
+  }
+  for (int v = 0; v < static_cast<int>(defect.size()); ++v) {
+    const int count = start[v + 1] - start[v];
+    for (int i = start[v]; i < start[v + 1]; ++i) result.regionCurvature[regionsOfVertex[i]] += defect[v] / count;
   }
   (void)opening;  // the ring is the surface boundary: the flood fill already stops there
   return result;

@@ -28,6 +28,7 @@ struct Segmentation {
   std::vector<char> seamEdge;            // per edge of edgeTopology(surface): a border between two regions
   std::vector<double> regionArea;        // m²
   std::vector<double> regionCurvature;   // ∫K over the region (angle defects of its interior vertices), sr
+  std::vector<double> vertexDefect;      // per vertex: angleDefects(surface, topology)
   int mergedRegions = 0;                 // tiny regions that were joined to a neighbour
   int extendedLines = 0;                 // loose feature ends extended to close a region
 };
@@ -36,6 +37,9 @@ struct Segmentation {
 
 // Regions bounded by `featureEdge` (may be empty: one region per connected component).
 Segmentation segmentSurface(const Mesh& surface, const std::vector<int>& opening,
+                            const std::vector<char>& featureEdge, const SegmentParams& params);
+// The same with the surface's edge topology (edgeTopology(surface)) at hand: `featureEdge` indexes its edges.
+Segmentation segmentSurface(const Mesh& surface, const EdgeTopology& topology, const std::vector<int>& opening,
                             const std::vector<char>& featureEdge, const SegmentParams& params);
 
 // Angle defect 2π − Σθ at each vertex (0 for boundary vertices): the discrete Gaussian curvature.

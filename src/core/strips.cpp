@@ -1262,9 +1262,17 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       if (bandOf[a] != bandOf[b] && !flatRegion[regionOf[a]]) continue;
       parts.unite(a, b);
     }
-    std::map<int, std::vector<int>> members;
-    for (int t = 0; t < triangleCount; ++t) members[parts.find(t)].push_back(t);
-    for (auto& [root, list] : members) S.lists.push_back(std::move(list));
+    // The parts in the order of their roots, each its triangles ascending.
+    std::vector<int> listOfRoot(triangleCount, -1), rootOf(triangleCount);  // −2: a root, numbered next
+    for (int t = 0; t < triangleCount; ++t) listOfRoot[rootOf[t] = parts.find(t)] = -2;
+    int lists = 0;
+    for (int r = 0; r < triangleCount; ++r)
+      if (listOfRoot[r] == -2) listOfRoot[r] = lists++;
+    std::vector<int> sizes(lists, 0);
+    for (int t = 0; t < triangleCount; ++t) ++sizes[listOfRoot[rootOf[t]]];
+    S.lists.resize(lists);
+    for (int l = 0; l < lists; ++l) S.lists[l].reserve(sizes[l]);
+    for (int t = 0; t < triangleCount; ++t) S.lists[listOfRoot[rootOf[t]]].push_back(t);
     setup = made;
     if (cached) {
       cache->setup = setup;
@@ -3636,11 +3644,11 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   SegmentParams segmentParams;
   segmentParams.featureAngle = params.featureAngle;
   segmentParams.minRegionFraction = params.minRegionFraction;
-  Segmentation segmentation = segmentSurface(surface, opening, featureEdge, segmentParams);
+  Segmentation segmentation = segmentSurface(surface, topology, opening, featureEdge, segmentParams);
   // Intrinsically flat regions are developable as they are.
   std::vector<char> flatRegion(segmentation.regions, 1);
   {
-    std::vector<double> defect = angleDefects(surface, topology);
+    const std::vector<double>& defect = segmentation.vertexDefect;
     for (int t = 0; t < surface.triangleCount(); ++t)
       for (int v : surface.triangles[t])
         if (std::abs(defect[v]) > 1e-9) flatRegion[segmentation.regionOfTriangle[t]] = 0;
