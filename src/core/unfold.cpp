@@ -157,39 +157,45 @@ Result<std::vector<Vec2>> unfoldPatch(const std::vector<Vec3>& positions, const 
 }
 
 std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangles, int vertexCount) {
-  // Directed edges sorted; an edge is on the boundary when its reverse is not there. Each edge is one 64-bit
-  // key, the first vertex in the high half: sorted as (first, second) pairs would be, at a fraction of the cost.
+  // A side is on the boundary when its reverse is not a side too. Each vertex's outgoing sides are listed (a
+  // counting sort over the patch's vertices, numbered in a per-thread table of the mesh's), so each side's
+  // reverse is looked up among its end's few; the boundary's sides are then sorted, each one 64-bit key
+  // with the first vertex in the high half: sorted as (first, second) pairs would be.
   auto key = [](int from, int to) {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) | static_cast<std::uint32_t>(to);
   };
   auto fromOf = [](std::uint64_t edge) { return static_cast<int>(edge >> 32); };
   auto toOf = [](std::uint64_t edge) { return static_cast<int>(edge & 0xffffffffu); };
-  std::vector<std::uint64_t> directed;
-  directed.reserve(3 * triangles.size());
+  int largest = vertexCount - 1;
+  for (const Triangle& t : triangles) largest = std::max({largest, t[0], t[1], t[2]});
+  thread_local std::vector<int> localOf;  // per mesh vertex: its number in the patch, −1 between calls
+  if (static_cast<int>(localOf.size()) <= largest) localOf.resize(largest + 1, -1);
+  std::vector<int> vertices;  // per patch vertex: the mesh's
   for (const Triangle& t : triangles)
-    for (int k = 0; k < 3; ++k) directed.push_back(key(t[k], t[(k + 1) % 3]));
-  std::sort(directed.begin(), directed.end());
-  directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
-  // The reverse of each edge looked up in an open-addressed table of them (no key is all ones: vertex
-  // indices are below 2^31).
-  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  size_t capacity = 16;
-  while (capacity < 2 * directed.size()) capacity *= 2;
-  std::vector<std::uint64_t> table(capacity, kEmpty);
-  auto slotOf = [&](std::uint64_t edge) { return static_cast<size_t>((edge * 0x9E3779B97F4A7C15ull) >> 20) & (capacity - 1); };
-  for (std::uint64_t edge : directed) {
-    size_t slot = slotOf(edge);
-    while (table[slot] != kEmpty) slot = (slot + 1) & (capacity - 1);
-    table[slot] = edge;
+    for (int v : t)
+      if (localOf[v] < 0) {
+        localOf[v] = static_cast<int>(vertices.size());
+        vertices.push_back(v);
+      }
+  std::vector<int> outStart(vertices.size() + 1, 0), ends(3 * triangles.size());
+  for (const Triangle& t : triangles)
+    for (int v : t) ++outStart[localOf[v] + 1];
+  for (size_t v = 0; v < vertices.size(); ++v) outStart[v + 1] += outStart[v];
+  {
+    std::vector<int> fill(outStart.begin(), outStart.end() - 1);
+    for (const Triangle& t : triangles)
+      for (int k = 0; k < 3; ++k) ends[fill[localOf[t[k]]]++] = t[(k + 1) % 3];
   }
-  auto present = [&](std::uint64_t edge) {
-    for (size_t slot = slotOf(edge); table[slot] != kEmpty; slot = (slot + 1) & (capacity - 1))
-      if (table[slot] == edge) return true;
-    return false;
-  };
   std::vector<std::uint64_t> boundary;
-  for (std::uint64_t edge : directed)
-    if (!present(key(toOf(edge), fromOf(edge)))) boundary.push_back(edge);
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int from = t[k], to = t[(k + 1) % 3], at = localOf[to];
+      if (std::find(ends.begin() + outStart[at], ends.begin() + outStart[at + 1], from) == ends.begin() + outStart[at + 1])
+        boundary.push_back(key(from, to));
+    }
+  for (int v : vertices) localOf[v] = -1;
+  std::sort(boundary.begin(), boundary.end());
+  boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
   // `boundary` is sorted by its first vertex: walk each loop, taking an unused outgoing edge each time.
   std::vector<char> used(boundary.size(), 0);
   auto outgoing = [&](int vertex) {
@@ -214,7 +220,6 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
     }
     loops.push_back(std::move(loop));
   }
-  (void)vertexCount;
   std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return loops;
 }

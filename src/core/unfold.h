@@ -31,6 +31,7 @@ Result<std::vector<Vec2>> unfoldPatch(const std::vector<Vec3>& positions, const 
 
 // The boundary of a triangulated patch as vertex cycles (each edge used by one triangle, in the direction the
 // triangle runs it: counter-clockwise around the patch for counter-clockwise triangles). Largest first.
+// `vertexCount`: the vertices the triangles index (more are allowed: the work scales with the patch alone).
 std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangles, int vertexCount);
 
 // True when two segments of the list cross properly (interiors intersect at a single point, beyond rounding).
