@@ -94,6 +94,22 @@ void fanSlice(const std::vector<int>& polygon, const std::vector<Vec3>& position
     emit(Triangle{polygon[bestStart], polygon[(bestStart + i) % n], polygon[(bestStart + i + 1) % n]});
 }
 
+// The bands between `levels` (ascending, at least two) that a triangle with field values from `low` to `high`
+// crosses: first and last, clamped to the bands there are; a plateau (low == high) lies in the band below its
+// level.
+std::pair<int, int> bandsSpanned(const std::vector<double>& levels, double low, double high) {
+  const int bands = static_cast<int>(levels.size()) - 1;
+  if (low == high) {
+    const int k = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
+    return {std::max(0, std::min(bands - 1, k)), std::max(0, std::min(bands - 1, k))};
+  }
+  int first = static_cast<int>(std::upper_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
+  int last = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), high) - levels.begin()) - 1;
+  first = std::max(0, std::min(bands - 1, first));
+  last = std::max(first, std::min(bands - 1, last));
+  return {first, last};
+}
+
 // `threads`: a field that is not periodic is sliced on up to that many threads (the same result on any number).
 Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, const FieldSpec& field,
                          const std::vector<int>& regionOfTriangle, int threads = 1) {
@@ -221,16 +237,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
         }
         const double low = std::min({out.value[tri[0]], out.value[tri[1]], out.value[tri[2]]});
         const double high = std::max({out.value[tri[0]], out.value[tri[1]], out.value[tri[2]]});
-        int firstBand, lastBand;
-        if (low == high) {  // a plateau: the band below its level
-          int k = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
-          firstBand = lastBand = std::max(0, std::min(sliceBands - 1, k));
-        } else {
-          firstBand = static_cast<int>(std::upper_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
-          lastBand = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), high) - levels.begin()) - 1;
-          firstBand = std::max(0, std::min(sliceBands - 1, firstBand));
-          lastBand = std::max(firstBand, std::min(sliceBands - 1, lastBand));
-        }
+        const auto [firstBand, lastBand] = bandsSpanned(levels, low, high);
         for (int band = firstBand; band <= lastBand; ++band) {
           double from = band == 0 ? -std::numeric_limits<double>::infinity() : levels[band];
           double to = band == sliceBands - 1 ? std::numeric_limits<double>::infinity() : levels[band + 1];
@@ -330,16 +337,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
     }
     double low = std::min({corner[0], corner[1], corner[2]});
     double high = std::max({corner[0], corner[1], corner[2]});
-    int firstBand, lastBand;
-    if (low == high) {  // a plateau: the band below its level
-      int k = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
-      firstBand = lastBand = std::max(0, std::min(sliceBands - 1, k));
-    } else {
-      firstBand = static_cast<int>(std::upper_bound(levels.begin(), levels.end(), low) - levels.begin()) - 1;
-      lastBand = static_cast<int>(std::lower_bound(levels.begin(), levels.end(), high) - levels.begin()) - 1;
-      firstBand = std::max(0, std::min(sliceBands - 1, firstBand));
-      lastBand = std::max(firstBand, std::min(sliceBands - 1, lastBand));
-    }
+    const auto [firstBand, lastBand] = bandsSpanned(levels, low, high);
     for (int band = firstBand; band <= lastBand; ++band) {
       double from = band == 0 && !periodic ? -std::numeric_limits<double>::infinity() : levels[band];
       double to = band == sliceBands - 1 && !periodic ? std::numeric_limits<double>::infinity() : levels[band + 1];
