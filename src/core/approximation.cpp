@@ -76,27 +76,20 @@ TriangleTree::TriangleTree(const std::vector<Vec3>& positions, const std::vector
   // vertex (a counting sort, in the order of the positions in order_), and each side joined to the first side
   // of its group with the same upper vertex, while that one has no neighbour yet (an edge's first two sides).
   neighbours_.assign(count, {-1, -1, -1});
-  const int vertexCount = static_cast<int>(positions.size());
-  std::vector<int> groupStart(vertexCount + 1, 0);
+  std::vector<int> lower(3 * static_cast<size_t>(count));
+  std::vector<std::pair<int, int>> sides(lower.size());  // (upper vertex, 3 × position + k), grouped by lower vertex
   for (int i = 0; i < count; ++i) {
     const Triangle& tri = triangles[order_[i]];
-    for (int k = 0; k < 3; ++k) ++groupStart[std::min(tri[k], tri[(k + 1) % 3]) + 1];
-  }
-  for (int v = 0; v < vertexCount; ++v) groupStart[v + 1] += groupStart[v];
-  std::vector<std::pair<int, int>> sides(3 * static_cast<size_t>(count));  // (upper vertex, 3 position + k)
-  {
-    std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
-    for (int i = 0; i < count; ++i) {
-      const Triangle& tri = triangles[order_[i]];
-      for (int k = 0; k < 3; ++k) {
-        const int u = tri[k], v = tri[(k + 1) % 3];
-        sides[fill[std::min(u, v)]++] = {std::max(u, v), 3 * i + k};
-      }
+    for (int k = 0; k < 3; ++k) {
+      const int u = tri[k], v = tri[(k + 1) % 3];
+      lower[3 * i + k] = std::min(u, v);
+      sides[3 * i + k] = {std::max(u, v), 3 * i + k};
     }
   }
-  for (int v = 0; v < vertexCount; ++v)
-    for (int j = groupStart[v] + 1; j < groupStart[v + 1]; ++j) {
-      int first = groupStart[v];
+  const std::vector<int> start = groupByKey(lower, static_cast<int>(positions.size()), sides);
+  for (size_t v = 0; v + 1 < start.size(); ++v)
+    for (int j = start[v] + 1; j < start[v + 1]; ++j) {
+      int first = start[v];
       while (first < j && sides[first].first != sides[j].first) ++first;
       if (first == j) continue;
       const int other = sides[first].second, side = sides[j].second;

@@ -35,6 +35,20 @@ inline Vec2 rotated(const Vec2& point, double angle) {
   return {c * point.x() - s * point.y(), s * point.x() + c * point.y()};
 }
 
+// `values` grouped by their `keys` (one each, in 0 … keyCount − 1), in place: a counting sort, stable. Returns
+// each group's start (keyCount + 1 offsets): group k is values[start[k]] … values[start[k + 1] − 1].
+template <typename T>
+std::vector<int> groupByKey(const std::vector<int>& keys, int keyCount, std::vector<T>& values) {
+  std::vector<int> start(static_cast<size_t>(keyCount) + 1, 0);
+  for (int key : keys) ++start[key + 1];
+  for (int k = 0; k < keyCount; ++k) start[k + 1] += start[k];
+  std::vector<T> grouped(values.size());
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (size_t i = 0; i < keys.size(); ++i) grouped[fill[keys[i]]++] = std::move(values[i]);
+  values = std::move(grouped);
+  return start;
+}
+
 BoundingBox boundingBox(const Mesh& mesh);
 Vec3 triangleNormal(const Mesh& mesh, int triangle);  // unit normal (zero for a degenerate triangle)
 double triangleArea(const Mesh& mesh, int triangle);

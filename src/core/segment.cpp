@@ -220,17 +220,16 @@ Segmentation segmentSurface(const Mesh& surface, const EdgeTopology& topology, c
   // Each interior vertex's defect goes to the region of its triangles, shared by angle-free equal split.
   result.vertexDefect = angleDefects(surface, topology);
   const std::vector<double>& defect = result.vertexDefect;
-  // Per vertex, the regions of its triangles in triangle order (a counting sort of the corners).
-  const int vertexCount = static_cast<int>(surface.positions.size());
-  std::vector<int> start(vertexCount + 1, 0), regionsOfVertex(3 * static_cast<size_t>(triangles));
+  // Per vertex, the regions of its triangles, in triangle order.
+  std::vector<int> cornerVertex, regionsOfVertex;
+  cornerVertex.reserve(3 * static_cast<size_t>(triangles));
+  regionsOfVertex.reserve(3 * static_cast<size_t>(triangles));
   for (int t = 0; t < triangles; ++t)
-    for (int v : surface.triangles[t]) ++start[v + 1];
-  for (int v = 0; v < vertexCount; ++v) start[v + 1] += start[v];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int t = 0; t < triangles; ++t)
-      for (int v : surface.triangles[t]) regionsOfVertex[fill[v]++] = result.regionOfTriangle[t];
-  }
+    for (int v : surface.triangles[t]) {
+      cornerVertex.push_back(v);
+      regionsOfVertex.push_back(result.regionOfTriangle[t]);
+    }
+  const std::vector<int> start = groupByKey(cornerVertex, surface.vertexCount(), regionsOfVertex);
   for (int v = 0; v < static_cast<int>(defect.size()); ++v) {
     const int count = start[v + 1] - start[v];
     for (int i = start[v]; i < start[v + 1]; ++i) result.regionCurvature[regionsOfVertex[i]] += defect[v] / count;

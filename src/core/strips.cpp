@@ -1100,22 +1100,18 @@ struct FlatEdges {
 
   FlatEdges(const std::vector<Triangle>& triangles, int vertexCount) {
     const int sideCount = 3 * static_cast<int>(triangles.size());
-    groupStart.assign(vertexCount + 1, 0);
-    for (const Triangle& t : triangles)
-      for (int k = 0; k < 3; ++k) ++groupStart[std::min(t[k], t[(k + 1) % 3]) + 1];
-    for (int v = 0; v < vertexCount; ++v) groupStart[v + 1] += groupStart[v];
+    std::vector<int> lower(sideCount);
     std::vector<std::pair<int, int>> sides(sideCount);  // (upper vertex, side), grouped by lower vertex
-    {
-      std::vector<int> fill(groupStart.begin(), groupStart.end() - 1);
-      for (size_t t = 0; t < triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k) {
-          const int u = triangles[t][k], v = triangles[t][(k + 1) % 3];
-          sides[fill[std::min(u, v)]++] = {std::max(u, v), 3 * static_cast<int>(t) + k};
-        }
-    }
-    // Per side, the first side of its edge: a group holds its sides in ascending order (filled so), so the
-    // first of the group with the same upper vertex (groups are a vertex's few edges). Then the edges
-    // numbered by their first sides, ascending.
+    for (size_t t = 0; t < triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int u = triangles[t][k], v = triangles[t][(k + 1) % 3], side = 3 * static_cast<int>(t) + k;
+        lower[side] = std::min(u, v);
+        sides[side] = {std::max(u, v), side};
+      }
+    groupStart = groupByKey(lower, vertexCount, sides);
+    // Per side, the first side of its edge: a group holds its sides in ascending order, so the first of the
+    // group with the same upper vertex (groups are a vertex's few edges). Then the edges numbered by their
+    // first sides, ascending.
     std::vector<int> firstSide(sideCount);
     for (int v = 0; v < vertexCount; ++v)
       for (int j = groupStart[v]; j < groupStart[v + 1]; ++j) {

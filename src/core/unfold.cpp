@@ -177,21 +177,22 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
         localOf[v] = static_cast<int>(vertices.size());
         vertices.push_back(v);
       }
-  std::vector<int> outStart(vertices.size() + 1, 0), ends(3 * triangles.size());
+  // Per patch vertex, the ends of its outgoing sides.
+  std::vector<int> starts, ends;
+  starts.reserve(3 * triangles.size());
+  ends.reserve(3 * triangles.size());
   for (const Triangle& t : triangles)
-    for (int v : t) ++outStart[localOf[v] + 1];
-  for (size_t v = 0; v < vertices.size(); ++v) outStart[v + 1] += outStart[v];
-  {
-    std::vector<int> fill(outStart.begin(), outStart.end() - 1);
-    for (const Triangle& t : triangles)
-      for (int k = 0; k < 3; ++k) ends[fill[localOf[t[k]]]++] = t[(k + 1) % 3];
-  }
+    for (int k = 0; k < 3; ++k) {
+      starts.push_back(localOf[t[k]]);
+      ends.push_back(t[(k + 1) % 3]);
+    }
+  const std::vector<int> outStart = groupByKey(starts, static_cast<int>(vertices.size()), ends);
   std::vector<std::uint64_t> boundary;
   for (const Triangle& t : triangles)
     for (int k = 0; k < 3; ++k) {
       const int from = t[k], to = t[(k + 1) % 3], at = localOf[to];
-      if (std::find(ends.begin() + outStart[at], ends.begin() + outStart[at + 1], from) == ends.begin() + outStart[at + 1])
-        boundary.push_back(key(from, to));
+      const auto first = ends.begin() + outStart[at], last = ends.begin() + outStart[at + 1];
+      if (std::find(first, last, from) == last) boundary.push_back(key(from, to));
     }
   for (int v : vertices) localOf[v] = -1;
   std::sort(boundary.begin(), boundary.end());
