@@ -298,7 +298,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
     double corner[3];
     for (int k = 0; k < 3; ++k) corner[k] = out.value[tri[k]];
     bool poleCorner[3] = {isPole(tri[0]), isPole(tri[1]), isPole(tri[2])};
-    if (periodic) {
+    {
       // Unwrap around the first corner that has a value; a pole corner copies a neighbour's value.
       int baseCorner = poleCorner[0] ? (poleCorner[1] ? 2 : 1) : 0;
       double base = corner[baseCorner];
@@ -324,7 +324,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
       points.clear();
       for (auto it = first; it != last; ++it) {
         int levelIndex = static_cast<int>(it - levels.begin());
-        int key = periodic ? levelIndex % bandCount : levelIndex;  // one period on, the same level
+        int key = levelIndex % bandCount;  // one period on, the same level
         // The crossing is computed from the edge's canonical direction so both triangles agree exactly.
         int ca = topology.edges[edge][0], cb = topology.edges[edge][1];
         double vca = ca == a ? va : vb, vcb = ca == a ? vb : va;
@@ -339,8 +339,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
     double high = std::max({corner[0], corner[1], corner[2]});
     const auto [firstBand, lastBand] = bandsSpanned(levels, low, high);
     for (int band = firstBand; band <= lastBand; ++band) {
-      double from = band == 0 && !periodic ? -std::numeric_limits<double>::infinity() : levels[band];
-      double to = band == sliceBands - 1 && !periodic ? std::numeric_limits<double>::infinity() : levels[band + 1];
+      double from = levels[band], to = levels[band + 1];
       if (low == high) from = -std::numeric_limits<double>::infinity(), to = -from;
       polygon.clear();
       for (const Point& p : perimeter)
