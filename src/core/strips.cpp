@@ -228,7 +228,7 @@ Refined sliceAlongLevels(const Mesh& surface, const EdgeTopology& topology, cons
           const double va = out.value[tri[k]], vb = out.value[tri[(k + 1) % 3]];
           perimeter.push_back({tri[k], va});
           const int e = topology.triangleEdges[t][k];
-          if (va == vb || firstId[e] < 0) continue;
+          if (firstId[e] < 0) continue;  // no level crosses it (nor any, where va == vb)
           // The edge's crossings run from a to b: ascending when the field rises that way.
           for (int i = 0; i < crossings[e]; ++i) {
             const int j = va < vb ? i : crossings[e] - 1 - i;
@@ -3063,9 +3063,9 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       const bool speculate = in.threads > 1;
       std::vector<Guess> guess(speculate ? order.size() : 0);  // none on one thread (the wasm build)
       constexpr size_t kBatch = 64;
-      std::vector<int> hullless;  // works of a batch without their hull yet
       auto guessFrom = [&](size_t k) {
         std::vector<size_t> batch;
+        std::vector<int> hullless;  // the batch's works without their hull yet
         for (size_t g = k; g < order.size() && batch.size() < kBatch; ++g) {
           const auto& pair = order[g].second;
           const int wa = current(pair.first), wb = current(pair.second);
@@ -3079,7 +3079,6 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         // The hulls the batch's works lack, side by side (each work's own).
         parallelFor(static_cast<int>(hullless.size()), in.threads,
                     [&](int h) { works[hullless[h]].hull = cornerHull(works[hullless[h]]); });
-        hullless.clear();
         parallelFor(static_cast<int>(batch.size()), in.threads, [&](int x) {
           Guess& g = guess[batch[x]];
           g.outcome = 1;
