@@ -2844,6 +2844,21 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       while (!pending.empty()) {
         Work next = std::move(pending.back());
         pending.pop_back();
+        // A work too large for the sheet (most long strips, before they are split) is split without being
+        // assembled and checked for overlaps: its corners are the assembly's points, so it would not fit either.
+        if (next.triangles.size() > 1) {
+          std::vector<Vec2> points;
+          points.reserve(3 * next.corners.size());
+          for (const auto& c : next.corners) points.insert(points.end(), c.begin(), c.end());
+          if (!fitOnSheet(points, local.sheet, nullptr)) {
+            auto halves = local.split(next);
+            if (!halves.first.triangles.empty() && !halves.second.triangles.empty()) {
+              pending.push_back(std::move(halves.first));
+              pending.push_back(std::move(halves.second));
+              continue;
+            }
+          }
+        }
         Assembled assembled;
         const bool good = local.acceptable(next, &assembled);
         if (good || next.triangles.size() <= 1) {
