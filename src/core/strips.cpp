@@ -830,6 +830,7 @@ struct PartBuild {
   int fallbackParts = 0;
   int windowedParts = 0;  // parts whose loft missed the tolerance, lofted again in windows
   int keptWindows = 0;    // windows of those that still missed it with no rung left to cut along
+  std::vector<int> missedParts;  // with `missAbove`: the parts (by name) whose strips miss it (see buildStrips)
 };
 
 inline long long edgeKey(int u, int v) {
@@ -1164,21 +1165,6 @@ struct StripSetup {
   std::vector<std::vector<int>> lists;
 };
 
-// What a measure of some bands, with every strip built, leaves for a later measure of the same slices (the
-// final build after the check, which replaces the lofts of a few parts). Per sample of the surface (see
-// buildOnce's slots): its distance, whether exact, and its nearest developable triangle; per developable
-// triangle: its samples' largest distance, the sum of the exact ones' squares and how many are exact.
-struct MeasureMemo {
-  double enough = 0;                // the measure's `enough`
-  std::vector<char> band;           // per band: measured (empty: no memo)
-  std::vector<Triangle> triangles;  // the developable triangles measured against
-  std::vector<double> distance;     // per sample slot
-  std::vector<int> nearest;         // per sample slot: its nearest triangle (in `triangles`), −1 not measured
-  std::vector<char> exact;          // per sample slot
-  std::vector<double> triangleMax, triangleSquares;  // per triangle (of a measured band)
-  std::vector<int> triangleExact;                    // per triangle: exact samples, −1 not measured
-};
-
 // The surface sliced along the levels last asked for, and what a build of every band of that slicing leaves
 // for the next build of the same (see buildStrips). The surface and the field's values stay for one
 // refinement, so the same levels give the same slices: the check and the final builds make every strip of
@@ -1188,7 +1174,6 @@ struct StripCache {
   std::shared_ptr<const Refined> refined;
   std::shared_ptr<const StripSetup> setup;  // null: none made yet for these slices
   std::vector<PartBuild> parts;             // per part, as built with no part kept (empty: none yet)
-  MeasureMemo measure;                      // the last measure that left one (for these slices)
 };
 
 // Turns every part (connected triangles of one band and region) into a strip.
@@ -1199,7 +1184,7 @@ struct StripCache {
 PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldSpec& field,
                       const std::vector<char>& flatRegion, double maxEdgeLength, LoftCache& lofts,
                       const std::vector<char>* keepPart = nullptr, const std::vector<char>* onlyBands = nullptr,
-                      double windowLimit = 0, int threads = 1, StripCache* cache = nullptr) {
+                      double windowLimit = 0, int threads = 1, StripCache* cache = nullptr, double missAbove = 0) {
   const Refined& refined = *sliced;
   // A build of every band of the cache's slices: it takes from the cache, and leaves there, what such builds share.
   const bool cached = cache && !onlyBands && cache->refined == sliced;
@@ -1795,6 +1780,23 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     const int part = byCost[k];
     if (reuse && !flagged(*lists[part])) built[part] = cache->parts[part];
     else buildPart(*lists[part], built[part]);
+    if (missAbove > 0) {
+      // Whether the part's strips lie farther than `missAbove` from its own triangles somewhere, or its own
+      // triangles from them (partLoftDistance): a bound on their distance to the surface, found part by part.
+      const std::vector<int>& list = *lists[part];
+      std::vector<Triangle> own, made;
+      own.reserve(list.size());
+      for (int t : list) own.push_back(mesh.triangles[t]);
+      bool lofted = false;
+      for (const Strip& strip : built[part].strips) {
+        lofted = lofted || !strip.kept;
+        made.insert(made.end(), strip.triangles.begin(), strip.triangles.end());
+      }
+      thread_local std::vector<int> localOf;
+      if (localOf.size() < refined.positions.size()) localOf.resize(refined.positions.size(), -1);
+      if (lofted && partLoftDistance(refined.positions, own, made, missAbove, localOf) > missAbove)
+        built[part].missedParts.push_back(originalOf[list[0]]);
+    }
   });
   if (cached && !keepPart && cache->parts.empty()) cache->parts = built;
   PartBuild build;
@@ -1803,6 +1805,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     build.fallbackParts += part.fallbackParts;
     build.windowedParts += part.windowedParts;
     build.keptWindows += part.keptWindows;
+    build.missedParts.insert(build.missedParts.end(), part.missedParts.begin(), part.missedParts.end());
   }
   return build;
 }
@@ -2368,9 +2371,6 @@ struct Attempt {
   std::vector<double> bandSquares; // per band: the sum of the squared distances measured
   std::vector<long> bandSamples;   // per band: how many distances were measured
   std::vector<char> bandFallback; // per band: a part kept the input's triangles (a saddle of the field)
-  std::vector<double> stripError; // per strip, measured (only where measured)
-  std::vector<int> stripBand;     // per strip: its band
-  std::vector<int> stripPart;     // per strip: its part's name (Strip::firstTriangle)
   bool ok = false;
   Error error;
 };
@@ -2390,7 +2390,7 @@ struct Inputs {
   double* assemblyMs = nullptr;            // adds the time spent making pieces from the strips, when not null
   // Distances at most this are not needed exactly (0: all are): every decision compares a distance with 0.9
   // of the tolerance or more, so a sample's search may stop at the first triangle within `enough` (an upper
-  // bound on its distance, itself at most `enough`). The RMS is then taken over every eighth sample, measured
+  // bound on its distance, itself at most `enough`). The RMS is then taken over every 32nd sample, measured
   // exactly; and a result whose largest distance is at most `enough` is measured again exactly.
   double enough = 0;
   LoftCache* lofts = nullptr;  // lofts made so far (not null)
@@ -2408,15 +2408,9 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 // positive `settleAt` (may be null) is measured only until its error passes that value: what is decided for
 // it (split it into the most parts, or keep its parts above the tolerance) is decided then, and its exact
 // error is not needed (it is measured again where it is).
-// `memoUse` (with `in.strips`, and no `settleAt`): Record leaves the measure in the strip cache's MeasureMemo;
-// Reuse takes from it what stayed the same: a triangle measured then has the same distances to the surface
-// now, and a sample whose nearest triangle then is still there can only be nearer to one of the new triangles
-// (searched alone, within its distance then). The result is the one a measure from scratch gives, up to which
-// samples give the RMS (and, at most `enough`, which upper bounds are taken).
-enum class Memo { None, Record, Reuse };
 Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& params, bool withPieces,
                   const std::vector<char>* measureBand = nullptr, const std::vector<char>* keepPart = nullptr,
-                  bool buildAll = false, const std::vector<double>* settleAt = nullptr, Memo memoUse = Memo::None) {
+                  bool buildAll = false, const std::vector<double>* settleAt = nullptr) {
   Attempt attempt;
   StripsResult& result = attempt.result;
   std::shared_ptr<const Refined> sliced;
@@ -2425,17 +2419,12 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   } else {
     sliced = std::make_shared<const Refined>(
         sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle, in.threads));
-    if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}, {}};
+    if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}};
   }
   const Refined& refined = *sliced;
   PartBuild parts = buildStrips(sliced, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
                                 withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0,
                                 in.threads, in.strips);
-  attempt.stripError.assign(parts.strips.size(), 0);
-  for (const Strip& strip : parts.strips) {
-    attempt.stripBand.push_back(strip.band);
-    attempt.stripPart.push_back(strip.firstTriangle);
-  }
   result.fallbackParts = parts.fallbackParts;
   result.keptWindows = parts.keptWindows;
   attempt.bandFallback.assign(std::max(static_cast<int>(field.levels.size()) - 1, 1), 0);
@@ -2460,75 +2449,6 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   attempt.bandSamples.assign(bandSlots, 0);
   bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
   TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{}, in.threads);
-  // Sample slots (for the memo): the surface samples first, then ten per refined triangle (its centroid, then
-  // three points along each of its edges).
-  const size_t refinedSlots = in.surfaceSamples.size();
-  const size_t slotCount = refinedSlots + 10 * refined.triangles.size();
-  MeasureMemo* memo = in.strips && !settleAt && memoUse != Memo::None ? &in.strips->measure : nullptr;
-  const bool reusing = memo && memoUse == Memo::Reuse && anyMeasured && memo->band.size() == static_cast<size_t>(bandSlots) &&
-                       memo->enough == in.enough && memo->distance.size() == slotCount;
-  const bool recording = memo && memoUse == Memo::Record && anyMeasured;
-  std::vector<int> oldOf;    // reusing: per developable triangle, the same triangle in the memo (−1: new)
-  std::vector<int> nowOf;    // reusing: per memo triangle, the same triangle now (−1: gone)
-  std::vector<int> freshOf;  // reusing: per new triangle, its index among `triangles`
-  std::vector<Triangle> fresh;
-  if (reusing) {
-    // The memo's triangles by their corners (in any order), in an open-addressed table: each triangle now
-    // looked up there. A triangle is listed once in each (every strip's triangles are its own).
-    auto key = [](const Triangle& t) {
-      std::array<int, 3> k{t[0], t[1], t[2]};
-      if (k[0] > k[1]) std::swap(k[0], k[1]);
-      if (k[1] > k[2]) std::swap(k[1], k[2]);
-      if (k[0] > k[1]) std::swap(k[0], k[1]);
-      return k;
-    };
-    auto hashOf = [](const std::array<int, 3>& k) {
-      std::uint64_t h = static_cast<std::uint32_t>(k[0]);
-      h = (h * 0x9E3779B97F4A7C15ull) ^ static_cast<std::uint32_t>(k[1]);
-      h = (h * 0x9E3779B97F4A7C15ull) ^ static_cast<std::uint32_t>(k[2]);
-      h *= 0xBF58476D1CE4E5B9ull;
-      return h ^ (h >> 31);
-    };
-    size_t capacity = 16;
-    while (capacity < 2 * memo->triangles.size()) capacity *= 2;
-    std::vector<std::pair<std::array<int, 3>, int>> table(capacity, {{-1, -1, -1}, -1});
-    for (size_t i = 0; i < memo->triangles.size(); ++i) {
-      const std::array<int, 3> k = key(memo->triangles[i]);
-      size_t slot = static_cast<size_t>(hashOf(k)) & (capacity - 1);
-      while (table[slot].second >= 0 && table[slot].first != k) slot = (slot + 1) & (capacity - 1);
-      if (table[slot].second < 0) table[slot] = {k, static_cast<int>(i)};
-    }
-    oldOf.assign(triangles.size(), -1);
-    nowOf.assign(memo->triangles.size(), -1);
-    for (size_t t = 0; t < triangles.size(); ++t) {
-      const std::array<int, 3> k = key(triangles[t]);
-      size_t slot = static_cast<size_t>(hashOf(k)) & (capacity - 1);
-      while (table[slot].second >= 0 && table[slot].first != k) slot = (slot + 1) & (capacity - 1);
-      if (table[slot].second >= 0) {
-        oldOf[t] = table[slot].second;
-        nowOf[table[slot].second] = static_cast<int>(t);
-      } else {
-        fresh.push_back(triangles[t]);
-        freshOf.push_back(static_cast<int>(t));
-      }
-    }
-  } else if (memo) {
-    *memo = MeasureMemo{};
-  }
-  if (recording) {
-    memo->enough = in.enough;
-    memo->band = measureBand ? *measureBand : std::vector<char>(bandSlots, 1);
-    memo->triangles = triangles;
-    memo->distance.assign(slotCount, 0);
-    memo->nearest.assign(slotCount, -1);
-    memo->exact.assign(slotCount, 0);
-    memo->triangleMax.assign(triangles.size(), 0);
-    memo->triangleSquares.assign(triangles.size(), 0);
-    memo->triangleExact.assign(triangles.size(), -1);
-  }
-  const TriangleTree freshTree(positions, fresh, in.threads);
-  // Reusing: whether sample `slot` was measured then and its nearest triangle then is still there.
-  auto stayed = [&](size_t slot) { return memo->nearest[slot] >= 0 && nowOf[memo->nearest[slot]] >= 0; };
   // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
   // both surfaces exactly, so nothing to measure there.
   auto onLevel = [&](int u, int v) {
@@ -2537,15 +2457,14 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   };
   // The measure is cut into runs of work of a fixed size (surface samples, refined triangles, developable
   // triangles), each with its own partial measures, search hint (the nearest triangle of its previous sample:
-  // consecutive samples lie close together) and count of samples (with `in.enough`, every eighth of a run's
+  // consecutive samples lie close together) and count of samples (with `in.enough`, every 32nd of a run's
   // samples is measured exactly: the RMS). The runs are measured in parallel (in waves, below) and their
   // measures combined in order, so the result is the same whatever the number of threads.
   struct Partial {
-    std::vector<double> bandError, bandSquares, stripError;
+    std::vector<double> bandError, bandSquares;
     std::vector<long> bandSamples;
     long count = 0;
-    int hint = -1, freshHint = -1;
-    bool freshFar = false;  // reusing: no new triangle is near enough to the samples being taken
+    int hint = -1;
   };
   enum class RunKind { SurfaceSamples, RefinedTriangles, DevelopableTriangles };
   struct Run {
@@ -2568,49 +2487,26 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   auto settled = [&](const Partial& part, int band) {
     return settleAt && (*settleAt)[band] > 0 && (settledBefore[band] || part.bandError[band] > (*settleAt)[band]);
   };
-  auto record = [&](Partial& part, int band, int strip, double d, bool exact) {
-    if (strip >= 0) part.stripError[strip] = std::max(part.stripError[strip], d);
+  auto record = [&](Partial& part, int band, double d, bool exact) {
     part.bandError[band] = std::max(part.bandError[band], d);
     if (exact) {
       part.bandSquares[band] += d * d;
       ++part.bandSamples[band];
     }
   };
-  // The distance from a point of the surface (in `band`, sample `slot`) to the developable triangles, kept
-  // per band and per strip (the strip of the nearest triangle).
-  auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band, size_t slot) {
+  // The distance from a point of the surface (in `band`) to the developable triangles, kept per band.
+  auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band) {
     if (settled(part, band)) return;
-    if (reusing && memo->band[band] && stayed(slot)) {
-      // Its nearest triangle then is still there: only a new one can be nearer.
-      const double then = memo->distance[slot];
-      const bool exact = memo->exact[slot];
-      int nearest = -1;
-      const double d = part.freshFar ? std::numeric_limits<double>::infinity()
-                                     : freshTree.distance(p, &nearest, part.freshHint, exact ? 0 : in.enough, then);
-      if (nearest >= 0) {
-        part.freshHint = nearest;
-        record(part, band, stripOfTriangle[freshOf[nearest]], d, exact);
-      } else {
-        record(part, band, stripOfTriangle[nowOf[memo->nearest[slot]]], then, exact);
-      }
-      return;
-    }
     int nearest = -1;
-    const bool exact = in.enough <= 0 || part.count++ % 8 == 0;
+    const bool exact = in.enough <= 0 || part.count++ % 32 == 0;
     double d = developableTree.distance(p, &nearest, part.hint, exact ? 0 : in.enough);
     part.hint = nearest;
-    if (recording) {
-      memo->distance[slot] = d;
-      memo->nearest[slot] = nearest;
-      memo->exact[slot] = exact;
-    }
-    record(part, band, nearest >= 0 ? stripOfTriangle[nearest] : -1, d, exact);
+    record(part, band, d, exact);
   };
   auto measureRun = [&](const Run& run, Partial& part) {
     part.bandError.assign(bandSlots, 0);
     part.bandSquares.assign(bandSlots, 0);
     part.bandSamples.assign(bandSlots, 0);
-    part.stripError.assign(parts.strips.size(), 0);
     if (run.kind == RunKind::SurfaceSamples) {
       for (size_t i = run.begin; i < run.end; ++i) {
         double v = in.sampleValue[i];
@@ -2618,7 +2514,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
         band = std::max(0, std::min(bandCount - 1, band));
         if (measureBand && !(*measureBand)[band]) continue;
-        measureSurfacePoint(part, in.surfaceSamples[i], band, i);
+        measureSurfacePoint(part, in.surfaceSamples[i], band);
       }
     } else if (run.kind == RunKind::RefinedTriangles) {
       // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
@@ -2634,21 +2530,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         // A triangle no level cut is one of the input's, whose centroid was measured with the samples.
         const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
                            refined.parentVertex[tri[2]] >= 0;
-        const size_t slot = refinedSlots + 10 * t;
-        const Vec3 centroid = (a + b + c) / 3;
-        if (reusing && memo->band[band]) {
-          // One search for the triangle's samples whose nearest triangle stayed: a new triangle nearer to one
-          // of them than its distance then lies within the largest of those plus the triangle's radius of
-          // the centroid.
-          double largest = -1;
-          for (size_t s = slot; s < slot + 10; ++s)
-            if (stayed(s)) largest = std::max(largest, memo->distance[s]);
-          if (largest >= 0) {
-            const double radius = std::sqrt(std::max({(a - centroid).squaredNorm(), (b - centroid).squaredNorm(), (c - centroid).squaredNorm()}));
-            part.freshFar = std::isinf(freshTree.distance(centroid, nullptr, part.freshHint, 0, largest + radius));
-          }
-        }
-        if (!uncut) measureSurfacePoint(part, centroid, band, slot);
+        if (!uncut) measureSurfacePoint(part, (a + b + c) / 3, band);
         for (int k = 0; k < 3; ++k) {
           // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
           // or a level, both on the pieces too).
@@ -2657,9 +2539,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
           const Vec3& from = positions[tri[k]];
           const Vec3& to = positions[tri[(k + 1) % 3]];
-          for (int f = 1; f <= 3; ++f) measureSurfacePoint(part, from + (f / 4.0) * (to - from), band, slot + 3 * k + f);
+          for (int f = 1; f <= 3; ++f) measureSurfacePoint(part, from + (f / 4.0) * (to - from), band);
         }
-        part.freshFar = false;
       }
     } else {
       // The developable triangles: centroids and points every quarter along each edge, and every eighth where
@@ -2675,26 +2556,13 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
         if (measureBand && !(*measureBand)[band]) continue;
         if (parts.strips[strip].kept) continue;
         if (settled(part, band)) continue;
-        if (reusing && oldOf[t] >= 0 && memo->triangleExact[oldOf[t]] >= 0) {
-          // Measured then: the same distances to the surface.
-          const int then = oldOf[t];
-          part.stripError[strip] = std::max(part.stripError[strip], memo->triangleMax[then]);
-          part.bandError[band] = std::max(part.bandError[band], memo->triangleMax[then]);
-          part.bandSquares[band] += memo->triangleSquares[then];
-          part.bandSamples[band] += memo->triangleExact[then];
-          continue;
-        }
         const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-        double largest = 0, squares = 0;
-        int exactCount = 0;
         // (With `in.enough`, a distance at most that is an upper bound: an eighth point may be measured that
         // exact distances would skip, never one they would take.)
         auto measure = [&](const Vec3& p) {
-          const bool exact = in.enough <= 0 || part.count++ % 8 == 0;
+          const bool exact = in.enough <= 0 || part.count++ % 32 == 0;
           double d = in.surfaceTree.distance(p, &part.hint, part.hint, exact ? 0 : in.enough);
-          record(part, band, strip, d, exact);
-          largest = std::max(largest, d);
-          if (exact) squares += d * d, ++exactCount;
+          record(part, band, d, exact);
           return d;
         };
         measure((a + b + c) / 3);
@@ -2710,11 +2578,6 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           for (int step = 0; step < 4; ++step)
             if (0.5 * (value[step] + value[step + 1] + quarter) > in.splitAbove)
               measure(from + ((2 * step + 1) / 8.0) * (to - from));
-        }
-        if (recording) {
-          memo->triangleMax[t] = largest;
-          memo->triangleSquares[t] = squares;
-          memo->triangleExact[t] = exactCount;
         }
       }
     }
@@ -2738,7 +2601,6 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       attempt.bandSamples[k] += part.bandSamples[k];
       result.hausdorff = std::max(result.hausdorff, part.bandError[k]);
     }
-    for (size_t k = 0; k < part.stripError.size(); ++k) attempt.stripError[k] = std::max(attempt.stripError[k], part.stripError[k]);
   }
   {
     double squares = 0;
@@ -3849,11 +3711,11 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     }
     if (measuredHausdorff > tolerance) {
       // Lofts that splitting their band did not bring within the tolerance (a band part with a long side,
-      // such as a tongue ending at a feature line, or a curl narrower than minStripWidth) keep the surface's
-      // own triangles instead: exact, at the price of more pieces there. The strips' errors come first (no
-      // pieces yet), then the pieces are made once with those parts kept.
-      // A strip's error is the largest distance of a sample nearest to it, and that sample's band has at least
-      // that error: measuring only the bands above the keep threshold finds every strip above it.
+      // such as a tongue ending at a feature line, or a curl narrower than minStripWidth) are lofted again in
+      // windows (buildStrips). Which parts: those of the bands above the keep threshold whose strips miss it
+      // against their own triangles, found part by part (no measure of the whole); then the pieces are made
+      // once with those parts windowed, and the bands above the threshold (whose measures in the refinement
+      // may have stopped once past their settling distance) and their neighbours are measured again.
       const int bandCount = static_cast<int>(measured.bandError.size());
       auto withNeighbours = [&](const std::vector<char>& bands) {
         std::vector<char> widened(bandCount, 0);
@@ -3868,37 +3730,24 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       };
       std::vector<char> badBand(bandCount, 0);
       for (int k = 0; k < bandCount; ++k) badBand[k] = measured.bandError[k] > 0.95 * tolerance;
-      // Every strip is built, so each sample finds its nearest strip wherever it lies.
-      Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true, nullptr, Memo::Record);
-      if (!full.ok) return full.error;
+      // The parts of those bands whose strips miss the threshold, part by part (a part's strips against its own
+      // triangles bound their distance to the surface): they are lofted again in windows.
+      if (!strips.refined || strips.levels != field.levels)
+        strips = StripCache{field.levels, std::make_shared<const Refined>(sliceAlongLevels(
+                                              surface, topology, field, segmentation.regionOfTriangle, threads)),
+                            nullptr, {}};
+      PartBuild missed = buildStrips(strips.refined, field, flatRegion, usable / 2, lofts, nullptr, &badBand, 0,
+                                     threads, nullptr, 0.95 * tolerance);
       lap(phases.check);
-      // The bad bands' measures of the refinement may have stopped early (settleAt): they are replaced by
-      // these, taken whole with every strip built.
-      measuredHausdorff = measuredSquares = 0;
-      measuredCount = 0;
-      for (int k = 0; k < bandCount; ++k) {
-        if (badBand[k]) {
-          measured.bandError[k] = full.bandError[k];
-          measured.bandSquares[k] = full.bandSquares[k];
-          measured.bandSamples[k] = full.bandSamples[k];
-        }
-        measuredHausdorff = std::max(measuredHausdorff, measured.bandError[k]);
-        measuredSquares += measured.bandSquares[k];
-        measuredCount += measured.bandSamples[k];
-      }
       std::vector<char> keepPart;
-      std::vector<char> changedBand(bandCount, 0);
-      for (size_t k = 0; k < full.stripError.size(); ++k)
-        if (full.stripError[k] > 0.95 * tolerance) {
-          const size_t part = static_cast<size_t>(full.stripPart[k]);
-          if (keepPart.size() <= part) keepPart.resize(part + 1, 0);
-          keepPart[part] = 1;
-          changedBand[full.stripBand[k]] = 1;
-        }
-      // Only the bands holding kept parts change, so only they and their neighbours (whose samples may have
-      // been nearest to the lofts replaced) are measured again; the other bands keep their measures.
-      changedBand = withNeighbours(changedBand);
-      Attempt exact = buildOnce(inputs, field, params, true, &changedBand, &keepPart, false, nullptr, Memo::Reuse);
+      for (int name : missed.missedParts) {
+        if (keepPart.size() <= static_cast<size_t>(name)) keepPart.resize(name + 1, 0);
+        keepPart[name] = 1;
+      }
+      // Only the bands holding windowed parts change, so only they and their neighbours (whose samples may have
+      // been nearest to the lofts replaced) need measuring again; the other bands keep their measures.
+      const std::vector<char> changedBand = withNeighbours(badBand);
+      Attempt exact = buildOnce(inputs, field, params, true, &changedBand, &keepPart);
       if (!exact.ok) return exact.error;
       lap(phases.build);
       double exactHausdorff = 0, exactSquares = 0;
@@ -3908,6 +3757,26 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         exactHausdorff = std::max(exactHausdorff, remeasured ? exact.bandError[k] : measured.bandError[k]);
         exactSquares += remeasured ? exact.bandSquares[k] : measured.bandSquares[k];
         exactCount += remeasured ? exact.bandSamples[k] : measured.bandSamples[k];
+      }
+      if (!(exactHausdorff < measuredHausdorff)) {
+        // Not below the refinement's largest distance, which may be short of the bands' own (their measures
+        // stopped once past their settling distance): the bands above the threshold are measured whole, every
+        // strip built as the refinement left them, to compare the two exactly and report the one kept.
+        Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true);
+        if (!full.ok) return full.error;
+        lap(phases.check);
+        measuredHausdorff = measuredSquares = 0;
+        measuredCount = 0;
+        for (int k = 0; k < bandCount; ++k) {
+          if (badBand[k]) {
+            measured.bandError[k] = full.bandError[k];
+            measured.bandSquares[k] = full.bandSquares[k];
+            measured.bandSamples[k] = full.bandSamples[k];
+          }
+          measuredHausdorff = std::max(measuredHausdorff, measured.bandError[k]);
+          measuredSquares += measured.bandSquares[k];
+          measuredCount += measured.bandSamples[k];
+        }
       }
       if (exactHausdorff < measuredHausdorff) {
         exact.result.hausdorff = exactHausdorff;
