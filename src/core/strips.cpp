@@ -2095,10 +2095,17 @@ struct PieceBuilder {
     for (size_t i = from; i < w.triangles.size(); ++i) slotOfTriangle[w.triangles[i]] = static_cast<int>(i);
   }
 
-  bool acceptable(const Work& work, Assembled* assembledOut = nullptr) {
+  // The work's corners joined into one piece (assemble()).
+  Assembled assembled(const Work& work) {
     for (size_t i = 0; i < work.triangles.size(); ++i) localOf[work.triangles[i]] = static_cast<int>(i);
-    Assembled assembled = assemble(work, graph, positions, triangles, localOf);
+    Assembled out = assemble(work, graph, positions, triangles, localOf);
     for (int t : work.triangles) localOf[t] = -1;
+    return out;
+  }
+
+  // Whether the work flattens as one simple disc that fits the sheet (its assembly in `assembledOut`).
+  bool acceptable(const Work& work, Assembled* assembledOut = nullptr) {
+    Assembled assembled = this->assembled(work);
     bool good = !overlapsOrLeaks(assembled) && fitOnSheet(assembled.positions2d, sheet, nullptr);
     if (assembledOut) *assembledOut = std::move(assembled);
     return good;
@@ -3125,7 +3132,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     const int workCount = static_cast<int>(works.size());
     std::vector<PieceBuilder> scratch(workerCount(workCount, in.threads), builder);
     parallelForWorkers(workCount, in.threads,
-                       [&](int w, int worker) { scratch[worker].acceptable(works[w], &assembled[w]); });
+                       [&](int w, int worker) { assembled[w] = scratch[worker].assembled(works[w]); });
   }
   for (size_t w = 0; w < works.size(); ++w) {
     for (int l : assembled[w].joinedLinks) joinedLink[l] = 1;
