@@ -434,10 +434,11 @@ void qArrivalTerms(int lo, int hi, const double* __restrict px, const double* __
 // rungs. Only rungs whose arc-length positions along P and Q are within a corridor are considered: the two
 // borders of a band run side by side, and the corridor keeps the cost near linear in the chain lengths.
 // `sideOfP`/`sideOfQ` (optional) give each chain vertex a bit per side of the part it lies on; a rung joining
-// two vertices of one side is never used (its triangle would fold over the side). Empty when no loft exists.
+// two vertices of one side is never used (its triangle would fold over the side). `narrow`: the corridor of
+// a chain pair without sides (for windows of a band). Empty when no loft exists.
 std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::vector<int>& P,
                                  const std::vector<int>& Q, const std::vector<char>& sideOfP = {},
-                                 const std::vector<char>& sideOfQ = {}) {
+                                 const std::vector<char>& sideOfQ = {}, bool narrow = false) {
   const int n = static_cast<int>(P.size()) - 1, m = static_cast<int>(Q.size()) - 1;
   std::vector<Triangle> result;
   if (n < 0 || m < 0 || n + m == 0) return result;
@@ -460,8 +461,10 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
   }
   // Corridor per row i: the columns j with |arcP[i] − arcQ[j]| ≤ width (always at least a few cells).
   // A closed band's two loops run side by side all the way round: a narrow corridor. A band with sides
-  // needs a wide one (its fans at the corners stray far from equal arc fractions).
-  const double width = sideOfP.empty() ? 0.08 : 0.25;
+  // needs a wide one (its fans at the corners stray far from equal arc fractions), unless `narrow`: a window
+  // of a band (cut across it along rungs, short sides but at the band's own ends) runs side by side like a
+  // closed band; where its loft is not found in the narrow corridor, the window is cut again.
+  const double width = sideOfP.empty() || narrow ? 0.08 : 0.25;
   std::vector<int> firstColumn(n + 1), lastColumn(n + 1);
   for (int i = 0; i <= n; ++i) {
     int lowJ = static_cast<int>(std::lower_bound(arcQ.begin(), arcQ.end(), arcP[i] - width) - arcQ.begin());
@@ -637,7 +640,8 @@ std::vector<Triangle> loftChains(const std::vector<Vec3>& positions, const std::
 class LoftCache {
  public:
   std::vector<Triangle> loft(const std::vector<Vec3>& positions, const std::vector<int>& P, const std::vector<int>& Q,
-                             const std::vector<char>& sideOfP = {}, const std::vector<char>& sideOfQ = {}) {
+                             const std::vector<char>& sideOfP = {}, const std::vector<char>& sideOfQ = {},
+                             bool narrow = false) {
     Key key;
     key.points.reserve(P.size() + Q.size());
     for (int v : P) key.points.push_back(positions[v]);
@@ -646,6 +650,7 @@ class LoftCache {
     key.sides.assign(sideOfP.begin(), sideOfP.end());
     key.sides.push_back(2);  // between the two lists (their bits are 0 or 1)
     key.sides.insert(key.sides.end(), sideOfQ.begin(), sideOfQ.end());
+    key.sides.push_back(narrow ? 3 : 4);
     std::uint64_t hash = 1469598103934665603ull;
     auto mix = [&](const void* data, size_t bytes) {
       const unsigned char* byte = static_cast<const unsigned char*>(data);
@@ -664,7 +669,7 @@ class LoftCache {
     }
     // Made outside the lock: parts are lofted in parallel. Two threads may make the same loft at once; both
     // get the same triangles, and one copy is kept.
-    std::vector<Triangle> triangles = loftChains(positions, P, Q, sideOfP, sideOfQ);
+    std::vector<Triangle> triangles = loftChains(positions, P, Q, sideOfP, sideOfQ, narrow);
     Entry entry;
     entry.key = std::move(key);
     // The path: each triangle is the move along P, (P_i, P_i+1, Q_j), or along Q, (P_i, Q_j+1, Q_j).
@@ -1300,7 +1305,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       std::vector<char> sideOfP, sideOfQ;
       if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ) &&
           !beyondEveryLoft(refined.positions, own, P, Q, windowLimit)) {
-        std::vector<Triangle> loft = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ);
+        std::vector<Triangle> loft = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ, true);
         // Per thread, the local index of each refined vertex (−1 between calls).
         thread_local std::vector<int> localOf;
         if (localOf.size() < refined.positions.size()) localOf.resize(refined.positions.size(), -1);
