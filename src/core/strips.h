@@ -117,8 +117,9 @@ struct StripsResult {
                                      // they were cut, kept as the input's triangles
   std::vector<std::string> notes;    // what a person should know (budget not met, fallbacks, ...)
   // Where the time went, wall milliseconds (for bench/pieces_profile; not written to any file): the
-  // subdivision, segmentation and fields; the refinement rounds; the check of the bands still above the
-  // tolerance with every strip built; the final strips (windows included) and their measure; the pieces
+  // subdivision, segmentation and fields; the refinement rounds; the check, part by part, of which parts of the
+  // bands still above the tolerance miss it (and, rarely, those bands measured whole), or the exact measure
+  // of a result well within it; the final strips (windows included) and their measure; the pieces
   // unfolded, split to fit and merged. Summed over the fields tried (bands and gores run side by side, so
   // the sum can exceed the stage's wall time).
   struct Phases {
