@@ -1172,8 +1172,8 @@ struct StripSetup {
 
 // The surface sliced along the levels last asked for, and what a build of every band of that slicing leaves
 // for the next build of the same (see buildStrips). The surface and the field's values stay for one
-// refinement, so the same levels give the same slices: the check and the final builds make every strip of
-// the levels the refinement settled on.
+// refinement, so the same levels give the same slices: the check reads the slicing of the levels the
+// refinement settled on, and the final build makes every strip of them.
 struct StripCache {
   std::vector<double> levels;
   std::shared_ptr<const Refined> refined;
@@ -2414,6 +2414,16 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The surface sliced along `field`'s levels: the strip cache's slicing when it has these levels, else sliced
+// now (and left in the cache, when there is one).
+std::shared_ptr<const Refined> slicingFor(const Inputs& in, const FieldSpec& field) {
+  if (in.strips && in.strips->refined && in.strips->levels == field.levels) return in.strips->refined;
+  auto sliced = std::make_shared<const Refined>(
+      sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle, in.threads));
+  if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}};
+  return sliced;
+}
+
 // Builds strips and pieces for one set of levels and measures them.
 // `measureBand` (may be null: all) limits the distance measurement to the bands flagged, and without pieces
 // also the strips built, unless `buildAll`; `keepPart` (may be null) is passed to buildStrips. A band with a
@@ -2425,14 +2435,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
                   bool buildAll = false, const std::vector<double>* settleAt = nullptr) {
   Attempt attempt;
   StripsResult& result = attempt.result;
-  std::shared_ptr<const Refined> sliced;
-  if (in.strips && in.strips->refined && in.strips->levels == field.levels) {
-    sliced = in.strips->refined;
-  } else {
-    sliced = std::make_shared<const Refined>(
-        sliceAlongLevels(in.surface, in.topology, field, in.segmentation.regionOfTriangle, in.threads));
-    if (in.strips) *in.strips = StripCache{field.levels, sliced, nullptr, {}};
-  }
+  const std::shared_ptr<const Refined> sliced = slicingFor(in, field);
   const Refined& refined = *sliced;
   PartBuild parts = buildStrips(sliced, field, in.flatRegion, in.maxEdgeLength, *in.lofts, keepPart,
                                 withPieces || buildAll ? nullptr : measureBand, keepPart ? in.splitAbove : 0,
@@ -3716,11 +3719,16 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     Attempt measured = std::move(attempt);
     double measuredHausdorff = 0, measuredSquares = 0;
     long measuredCount = 0;
-    for (size_t k = 0; k < measured.bandError.size(); ++k) {
-      measuredHausdorff = std::max(measuredHausdorff, measured.bandError[k]);
-      measuredSquares += measured.bandSquares[k];
-      measuredCount += measured.bandSamples[k];
-    }
+    auto sumMeasured = [&]() {
+      measuredHausdorff = measuredSquares = 0;
+      measuredCount = 0;
+      for (size_t k = 0; k < measured.bandError.size(); ++k) {
+        measuredHausdorff = std::max(measuredHausdorff, measured.bandError[k]);
+        measuredSquares += measured.bandSquares[k];
+        measuredCount += measured.bandSamples[k];
+      }
+    };
+    sumMeasured();
     if (measuredHausdorff > tolerance) {
       // Lofts that splitting their band did not bring within the tolerance (a band part with a long side,
       // such as a tongue ending at a feature line, or a curl narrower than minStripWidth) are lofted again in
@@ -3744,20 +3752,17 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       for (int k = 0; k < bandCount; ++k) badBand[k] = measured.bandError[k] > 0.95 * tolerance;
       // The parts of those bands whose strips miss the threshold, part by part (a part's strips against its own
       // triangles bound their distance to the surface): they are lofted again in windows.
-      if (!strips.refined || strips.levels != field.levels)
-        strips = StripCache{field.levels, std::make_shared<const Refined>(sliceAlongLevels(
-                                              surface, topology, field, segmentation.regionOfTriangle, threads)),
-                            nullptr, {}};
-      PartBuild missed = buildStrips(strips.refined, field, flatRegion, usable / 2, lofts, nullptr, &badBand, 0,
-                                     threads, nullptr, 0.95 * tolerance);
+      PartBuild missed = buildStrips(slicingFor(inputs, field), field, flatRegion, inputs.maxEdgeLength, lofts,
+                                     nullptr, &badBand, 0, threads, nullptr, 0.95 * tolerance);
       lap(phases.check);
       std::vector<char> keepPart;
       for (int name : missed.missedParts) {
         if (keepPart.size() <= static_cast<size_t>(name)) keepPart.resize(name + 1, 0);
         keepPart[name] = 1;
       }
-      // Only the bands holding windowed parts change, so only they and their neighbours (whose samples may have
-      // been nearest to the lofts replaced) need measuring again; the other bands keep their measures.
+      // The bands above the threshold (holding the windowed parts, their measures perhaps stopped early) and
+      // their neighbours (whose samples may have been nearest to the lofts replaced) are measured again; the
+      // other bands keep their measures.
       const std::vector<char> changedBand = withNeighbours(badBand);
       Attempt exact = buildOnce(inputs, field, params, true, &changedBand, &keepPart);
       if (!exact.ok) return exact.error;
@@ -3777,18 +3782,13 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         Attempt full = buildOnce(inputs, field, params, false, &badBand, nullptr, true);
         if (!full.ok) return full.error;
         lap(phases.check);
-        measuredHausdorff = measuredSquares = 0;
-        measuredCount = 0;
-        for (int k = 0; k < bandCount; ++k) {
+        for (int k = 0; k < bandCount; ++k)
           if (badBand[k]) {
             measured.bandError[k] = full.bandError[k];
             measured.bandSquares[k] = full.bandSquares[k];
             measured.bandSamples[k] = full.bandSamples[k];
           }
-          measuredHausdorff = std::max(measuredHausdorff, measured.bandError[k]);
-          measuredSquares += measured.bandSquares[k];
-          measuredCount += measured.bandSamples[k];
-        }
+        sumMeasured();
       }
       if (exactHausdorff < measuredHausdorff) {
         exact.result.hausdorff = exactHausdorff;
