@@ -2304,13 +2304,21 @@ struct PieceBuilder {
   std::pair<Work, Work> split(const Work& work) {
     const int count = static_cast<int>(work.triangles.size());
     for (int i = 0; i < count; ++i) localOf[work.triangles[i]] = i;
-    std::vector<std::vector<std::pair<int, int>>> adjacency(count);  // (neighbour, tree index)
+    // Per triangle, its tree neighbours as (neighbour, tree index), in tree order: adjacency[start[x] ...
+    // start[x + 1] − 1] (grouped by triangle, groupByKey).
+    std::vector<int> keys;
+    std::vector<std::pair<int, int>> adjacency;
+    keys.reserve(2 * work.tree.size());
+    adjacency.reserve(2 * work.tree.size());
     for (size_t k = 0; k < work.tree.size(); ++k) {
       const auto& link = graph.links[work.tree[k]];
       int a = localOf[link.a], b = localOf[link.b];
-      adjacency[a].push_back({b, static_cast<int>(k)});
-      adjacency[b].push_back({a, static_cast<int>(k)});
+      keys.push_back(a);
+      adjacency.push_back({b, static_cast<int>(k)});
+      keys.push_back(b);
+      adjacency.push_back({a, static_cast<int>(k)});
     }
+    const std::vector<int> start = groupByKey(keys, count, adjacency);
     // Subtree sizes from root 0 (iterative depth-first order).
     std::vector<int> parent(count, -1), parentLink(count, -1), order;
     std::vector<char> seen(count, 0);
@@ -2320,8 +2328,8 @@ struct PieceBuilder {
       int x = stack.back();
       stack.pop_back();
       order.push_back(x);
-      for (auto [y, k] : adjacency[x])
-        if (!seen[y]) {
+      for (int j = start[x]; j < start[x + 1]; ++j)
+        if (const auto [y, k] = adjacency[j]; !seen[y]) {
           seen[y] = 1;
           parent[y] = x;
           parentLink[y] = k;
@@ -2345,8 +2353,8 @@ struct PieceBuilder {
       while (!below.empty()) {
         int x = below.back();
         below.pop_back();
-        for (auto [y, k] : adjacency[x])
-          if (!side[y] && y != parent[x]) {
+        for (int j = start[x]; j < start[x + 1]; ++j)
+          if (const int y = adjacency[j].first; !side[y] && y != parent[x]) {
             side[y] = 1;
             below.push_back(y);
           }
