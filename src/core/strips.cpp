@@ -1016,12 +1016,22 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
   double worst = 0;
   int hint = -1;
   std::vector<char> vertexDone;
-  std::unordered_set<long long> edgeDone;
+  // The edges sampled so far, by edgeKey, in an open-addressed table (−1: empty) sized for every side.
+  std::vector<long long> edgeDone;
+  auto firstVisit = [&](long long key) {
+    const size_t mask = edgeDone.size() - 1;
+    size_t slot = static_cast<size_t>((static_cast<unsigned long long>(key) * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+    while (edgeDone[slot] >= 0 && edgeDone[slot] != key) slot = (slot + 1) & mask;
+    if (edgeDone[slot] == key) return false;
+    edgeDone[slot] = key;
+    return true;
+  };
   auto sampleTriangles = [&](const std::vector<Triangle>& triangles, const TriangleTree& other, bool vertices,
                              std::initializer_list<double> steps) {
     vertexDone.assign(compact.size(), 0);
-    edgeDone.clear();
-    edgeDone.reserve(2 * triangles.size());
+    size_t capacity = 16;
+    while (capacity < 6 * triangles.size()) capacity *= 2;
+    edgeDone.assign(capacity, -1);
     for (const Triangle& t : triangles) {
       const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
       worst = std::max(worst, other.distance((a + b + c) / 3, &hint, hint, limit));
@@ -1030,7 +1040,7 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
           vertexDone[t[k]] = 1;
           worst = std::max(worst, other.distance(compact[t[k]], &hint, hint, limit));
         }
-        if (!edgeDone.insert(edgeKey(t[k], t[(k + 1) % 3])).second) continue;
+        if (!firstVisit(edgeKey(t[k], t[(k + 1) % 3]))) continue;
         const Vec3& from = compact[t[k]];
         const Vec3& to = compact[t[(k + 1) % 3]];
         for (double f : steps) worst = std::max(worst, other.distance(from + f * (to - from), &hint, hint, limit));
@@ -1523,19 +1533,23 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     own.reserve(list.size());
     for (int t : list) own.push_back(mesh.triangles[t]);
     auto cycles = patchBoundary(own, mesh.vertexCount());
-    std::vector<char> onBoundary;
-    std::unordered_map<int, char> boundaryVertex;
-    for (const auto& cycle : cycles)
-      for (int v : cycle) boundaryVertex[v] = 1;
+    // The part's inner vertices, in the order its triangles first name them. Per thread, a mark per vertex of
+    // `mesh` (1 on the part's border, 2 an inner vertex listed; 0 between calls).
     std::vector<int> interior;
     {
-      std::unordered_map<int, char> seen;
+      thread_local std::vector<char> mark;
+      if (mark.size() < static_cast<size_t>(mesh.vertexCount())) mark.resize(mesh.vertexCount(), 0);
+      for (const auto& cycle : cycles)
+        for (int v : cycle) mark[v] = 1;
       for (const Triangle& t : own)
         for (int v : t)
-          if (!boundaryVertex.count(v) && !seen[v]) {
-            seen[v] = 1;
+          if (!mark[v]) {
+            mark[v] = 2;
             interior.push_back(v);
           }
+      for (const auto& cycle : cycles)
+        for (int v : cycle) mark[v] = 0;
+      for (int v : interior) mark[v] = 0;
     }
     bool flat = true;
     for (int v : interior)
@@ -2003,22 +2017,17 @@ Assembled assemble(const Work& work, const Graph& graph, const std::vector<Vec3>
       out.joinedLinks.push_back(linkId);
     }
   }
-  std::unordered_map<int, int> vertexOfRoot;
+  std::vector<int> vertexOfRoot(3 * count, -1);  // per corner that is its set's root: its piece vertex
   out.triangles.resize(count);
   for (int local = 0; local < count; ++local)
     for (int k = 0; k < 3; ++k) {
-      int root = corners.find(3 * local + k);
-      auto found = vertexOfRoot.find(root);
-      int id;
-      if (found == vertexOfRoot.end()) {
+      int& id = vertexOfRoot[corners.find(3 * local + k)];
+      if (id < 0) {
         id = static_cast<int>(out.positions2d.size());
-        vertexOfRoot.emplace(root, id);
         int developable = triangles[work.triangles[local]][k];
         out.positions2d.push_back(work.corners[local][k]);
         out.positions3d.push_back(positions[developable]);
         out.developableVertex.push_back(developable);
-      } else {
-        id = found->second;
       }
       out.triangles[local][k] = id;
     }
@@ -2122,18 +2131,25 @@ struct PieceBuilder {
     Rim rim;
     if (assembled.boundary.size() != 1) return rim;
     const long long vertexCount = static_cast<long long>(assembled.positions2d.size());
-    std::unordered_map<long long, int> triangleOfEdge;  // directed piece edge → local triangle
-    triangleOfEdge.reserve(3 * assembled.triangles.size());
+    // Directed piece edges (x → y) grouped by x, each with its local triangle, in triangle order.
+    std::vector<int> from;
+    std::vector<std::pair<int, int>> edges;  // (y, local triangle)
+    from.reserve(3 * assembled.triangles.size());
+    edges.reserve(3 * assembled.triangles.size());
     for (size_t local = 0; local < assembled.triangles.size(); ++local)
-      for (int k = 0; k < 3; ++k)
-        triangleOfEdge[assembled.triangles[local][k] * vertexCount + assembled.triangles[local][(k + 1) % 3]] =
-            static_cast<int>(local);
+      for (int k = 0; k < 3; ++k) {
+        from.push_back(assembled.triangles[local][k]);
+        edges.push_back({assembled.triangles[local][(k + 1) % 3], static_cast<int>(local)});
+      }
+    const std::vector<int> start = groupByKey(from, static_cast<int>(vertexCount), edges);
     const auto& loop = assembled.boundary[0];
     for (size_t i = 0; i < loop.size(); ++i) {
       const int x = loop[i], y = loop[(i + 1) % loop.size()];
-      auto found = triangleOfEdge.find(x * vertexCount + y);
-      if (found == triangleOfEdge.end()) return Rim();
-      const int t = work.triangles[found->second];
+      int local = -1;  // the last triangle with the edge x → y
+      for (int j = start[x]; j < start[x + 1]; ++j)
+        if (edges[j].first == y) local = edges[j].second;
+      if (local < 0) return Rim();
+      const int t = work.triangles[local];
       const int u = assembled.developableVertex[x], v = assembled.developableVertex[y];
       rim.point.push_back(assembled.positions2d[x]);
       rim.vertex.push_back(u);
@@ -2716,13 +2732,15 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       for (int l : links)
         if (forest.unite(graph.links[l].a, graph.links[l].b)) work.tree.push_back(l);
       std::vector<Triangle> own;
-      std::unordered_map<int, int> localIndex;
+      own.reserve(work.triangles.size());
       for (size_t i = 0; i < work.triangles.size(); ++i) {
-        localIndex[work.triangles[i]] = static_cast<int>(i);
+        local.localOf[work.triangles[i]] = static_cast<int>(i);
         own.push_back(triangles[work.triangles[i]]);
       }
-      std::vector<std::array<int, 2>> hinges;
-      for (int l : work.tree) hinges.push_back({localIndex[graph.links[l].a], localIndex[graph.links[l].b]});
+      std::vector<std::array<int, 2>> hinges;  // the tree's links as pairs of the strip's own triangles
+      hinges.reserve(work.tree.size());
+      for (int l : work.tree) hinges.push_back({local.localOf[graph.links[l].a], local.localOf[graph.links[l].b]});
+      for (int t : work.triangles) local.localOf[t] = -1;
       work.corners = unfoldAcrossHinges(positions, own, hinges);
       std::vector<Work> pending;
       pending.push_back(std::move(work));
