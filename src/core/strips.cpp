@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
@@ -651,14 +652,24 @@ class LoftCache {
     key.sides.push_back(2);  // between the two lists (their bits are 0 or 1)
     key.sides.insert(key.sides.end(), sideOfQ.begin(), sideOfQ.end());
     key.sides.push_back(narrow ? 3 : 4);
+    // The key's hash, a 64-bit word at a time (the coordinates' bits, the sides' bytes).
     std::uint64_t hash = 1469598103934665603ull;
-    auto mix = [&](const void* data, size_t bytes) {
-      const unsigned char* byte = static_cast<const unsigned char*>(data);
-      for (size_t b = 0; b < bytes; ++b) hash = (hash ^ byte[b]) * 1099511628211ull;
+    auto mix = [&](std::uint64_t word) {
+      hash = (hash ^ word) * 0x9E3779B97F4A7C15ull;
+      hash ^= hash >> 29;
     };
-    mix(&key.split, sizeof key.split);
-    for (const Vec3& point : key.points) mix(point.data(), 3 * sizeof(double));
-    mix(key.sides.data(), key.sides.size());
+    mix(key.split);
+    for (const Vec3& point : key.points)
+      for (int c = 0; c < 3; ++c) {
+        std::uint64_t bits;
+        std::memcpy(&bits, point.data() + c, sizeof bits);
+        mix(bits);
+      }
+    for (size_t i = 0; i < key.sides.size(); i += 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, key.sides.data() + i, std::min<size_t>(8, key.sides.size() - i));
+      mix(word);
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto found = entries_.find(hash);
