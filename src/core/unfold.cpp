@@ -39,12 +39,18 @@ std::vector<std::array<Vec2, 3>> unfoldAcrossHinges(const std::vector<Vec3>& pos
                                                     const std::vector<std::array<int, 2>>& hinges) {
   const int count = static_cast<int>(triangles.size());
   std::vector<std::array<Vec2, 3>> corners(count);
-  std::vector<std::vector<int>> neighbours(count);
+  // Per triangle, its hinged neighbours in hinge order: neighbours[start[t] … start[t + 1] − 1].
+  std::vector<int> keys, neighbours;
+  keys.reserve(2 * hinges.size());
+  neighbours.reserve(2 * hinges.size());
   for (const auto& hinge : hinges) {
     if (hinge[0] < 0 || hinge[1] < 0 || hinge[0] >= count || hinge[1] >= count) continue;
-    neighbours[hinge[0]].push_back(hinge[1]);
-    neighbours[hinge[1]].push_back(hinge[0]);
+    keys.push_back(hinge[0]);
+    neighbours.push_back(hinge[1]);
+    keys.push_back(hinge[1]);
+    neighbours.push_back(hinge[0]);
   }
+  const std::vector<int> start = groupByKey(keys, count, neighbours);
   std::vector<char> placed(count, 0);
   std::queue<int> queue;
   for (int root = 0; root < count; ++root) {
@@ -61,7 +67,8 @@ std::vector<std::array<Vec2, 3>> unfoldAcrossHinges(const std::vector<Vec3>& pos
       int current = queue.front();
       queue.pop();
       const Triangle& c = triangles[current];
-      for (int next : neighbours[current]) {
+      for (int j = start[current]; j < start[current + 1]; ++j) {
+        const int next = neighbours[j];
         if (placed[next]) continue;
         const Triangle& n = triangles[next];
         // Find the shared edge: in `next` it runs q→p (the reverse of how `current` runs it).
