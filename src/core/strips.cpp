@@ -368,10 +368,6 @@ struct Strip {
   std::vector<std::array<int, 2>> forcedCuts;  // vertex pairs that must stay cut (a closed band's ruling)
 };
 
-struct LoftContext {
-  const std::vector<Vec3>& positions;
-};
-
 // The loft's moves j = lo..hi of one row (see loftChains): each triangle's unit normal (ox, oy, oz), first edge ×
 // second edge over its length (0 for a triangle of no area) as Vec3::cross and norm give it, and its step penalty
 // (10 below `limit` in area, else 0). The first edge is (ex, ey, ez) for moves along P (the row's edge along P),
@@ -844,7 +840,6 @@ bool levelChains(const Refined& refined, const FieldSpec& field, int band, const
 struct PartBuild {
   std::vector<Strip> strips;
   int fallbackParts = 0;
-  int windowedParts = 0;  // parts whose loft missed the tolerance, lofted again in windows
   int keptWindows = 0;    // windows of those that still missed it with no rung left to cut along
   std::vector<int> missedParts;  // with `missAbove`: the parts (by name) whose strips miss it (see buildStrips)
 };
@@ -1598,7 +1593,6 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       double bending = 0;
       for (int v : interior) bending += std::abs(defectOf(v));
       if (windowLimit > 0 && bending >= 0.1) {
-        ++build.windowedParts;
         windowPart(list, strip, true, build);
         return;
       }
@@ -1833,7 +1827,6 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
   for (PartBuild& part : built) {
     for (Strip& strip : part.strips) build.strips.push_back(std::move(strip));
     build.fallbackParts += part.fallbackParts;
-    build.windowedParts += part.windowedParts;
     build.keptWindows += part.keptWindows;
     build.missedParts.insert(build.missedParts.end(), part.missedParts.begin(), part.missedParts.end());
   }
