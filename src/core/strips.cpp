@@ -854,6 +854,8 @@ inline long long edgeKey(int u, int v) {
 struct TriangleAdjacency {
   std::vector<std::array<int, 3>> across;
   std::vector<std::array<long long, 3>> key;
+  bool manifold = true;  // no edge with more than two sides
+  TriangleAdjacency() = default;
   // Across each side: the other triangle on its edge (−1 on the border). The sides sorted by edge (then by
   // position, 3 × triangle + corner): an edge's first and last triangle name each other; on an edge with more
   // than two, the first names the last and the others the first.
@@ -871,12 +873,25 @@ struct TriangleAdjacency {
       while (last + 1 < sides.size() && sides[last + 1].first == sides[first].first) ++last;
       const int firstTriangle = sides[first].second / 3;
       const int lastTriangle = last > first ? sides[last].second / 3 : -1;
+      if (last > first + 1) manifold = false;
       for (size_t j = first; j <= last; ++j) {
         const int triangle = sides[j].second / 3;
         across[triangle][sides[j].second % 3] = triangle == firstTriangle ? lastTriangle : firstTriangle;
       }
       first = last + 1;
     }
+  }
+  // The adjacency of a subset of a manifold adjacency's triangles, `subset[i]` the triangle of the whole that is
+  // the subset's i-th, `positionIn[t]` the subset position of the whole's triangle t (−1: not in the subset):
+  // the same as made from the subset's own triangles, as on a manifold list an edge's other side is across it.
+  TriangleAdjacency(const TriangleAdjacency& whole, const std::vector<int>& subset, const std::vector<int>& positionIn)
+      : across(subset.size()), key(subset.size()) {
+    for (size_t i = 0; i < subset.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const int other = whole.across[subset[i]][k];
+        across[i][k] = other < 0 ? -1 : positionIn[other];
+        key[i][k] = whole.key[subset[i]][k];
+      }
   }
   // (number of pieces, piece of each triangle).
   std::pair<int, std::vector<int>> components(const std::vector<long long>& cut) const {
@@ -916,9 +931,10 @@ struct RungTree {
   std::vector<int> enter, leave;
   bool inSubtree(int root, int segment) const { return enter[root] <= enter[segment] && leave[segment] <= leave[root]; }
 };
+// `isRung` (may be null: looked up in `rungs`): per triangle and side, whether it is one of `rungs`.
 RungTree rungTree(const TriangleAdjacency& adjacency, const std::vector<long long>& rungs,
                   const std::vector<std::pair<long long, std::array<int, 2>>>& rungSides, size_t firstRung,
-                  const std::vector<double>& area) {
+                  const std::vector<double>& area, const std::vector<std::array<char, 3>>* isRung = nullptr) {
   RungTree tree;
   const int count = static_cast<int>(adjacency.across.size());
   if (count == 0) return tree;
@@ -936,7 +952,7 @@ RungTree rungTree(const TriangleAdjacency& adjacency, const std::vector<long lon
       for (int k = 0; k < 3; ++k) {
         const int other = adjacency.across[i][k];
         if (other < 0 || tree.segmentOf[other] >= 0) continue;
-        if (std::binary_search(rungs.begin(), rungs.end(), adjacency.key[i][k])) continue;
+        if (isRung ? (*isRung)[i][k] : std::binary_search(rungs.begin(), rungs.end(), adjacency.key[i][k])) continue;
         tree.segmentOf[other] = segments;
         stack.push_back(other);
       }
@@ -1062,13 +1078,44 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
   return worst;
 }
 
-// Whether some vertex of `own` (a part's triangles, bounded by chains P and Q) lies farther than `limit` from
-// every loft between P and Q: then no loft of the part passes partLoftDistance(own, loft, limit), which samples
-// every vertex of `own`, and the loft need not be made. A loft's triangles have their corners on P and Q, so
-// it lies in their convex hull; a vertex is at least d from that hull when a plane through it, across its
-// normal, has every chain vertex at least d on one side (the bulge of a curved band beyond the chord between
-// its levels). Method: per inner vertex, its normal from the area-weighted normals of its triangles, and the
-// least distance of the chain vertices below (and above) the plane; a margin far above rounding.
+// Whether some vertex of a part's triangles, bounded by chains P and Q, lies farther than `limit` from every
+// loft between P and Q: then no loft of the part passes partLoftDistance(own, loft, limit), which samples every
+// vertex of the part, and the loft need not be made. A loft's triangles have their corners on P and Q, so it
+// lies in their convex hull; a vertex is at least d from that hull when a plane through it, across its normal,
+// has every chain vertex at least d on one side (the bulge of a curved band beyond the chord between its
+// levels). `inner(visit)` calls visit(x, n) for each inner vertex (not on a chain) with its unit normal (from
+// the area-weighted normals of its triangles); a margin far above rounding. Each vertex's scan of the chains
+// starts where the last one's ended (neighbouring vertices meet chain vertices on both sides of their plane
+// near the same place): the answer does not depend on the order.
+template <typename Inner>
+bool beyondChains(const std::vector<Vec3>& positions, const std::vector<int>& P, const std::vector<int>& Q,
+                  double limit, Inner&& inner) {
+  std::vector<Vec3> chain;
+  chain.reserve(P.size() + Q.size());
+  for (int p : P) chain.push_back(positions[p]);
+  for (int q : Q) chain.push_back(positions[q]);
+  const size_t m = chain.size();
+  const double margin = limit * (1 + 1e-6);
+  size_t start = 0;
+  bool beyond = false;
+  inner([&](const Vec3& x, const Vec3& n) {
+    if (beyond || m == 0) return;
+    double below = std::numeric_limits<double>::infinity(), above = below;
+    for (size_t j = 0, i = start; j < m; ++j, i = i + 1 == m ? 0 : i + 1) {
+      const double height = n.dot(x - chain[i]);
+      below = std::min(below, height);
+      above = std::min(above, -height);
+      if (below <= margin && above <= margin) {
+        start = i;
+        return;
+      }
+    }
+    if (below > margin || above > margin) beyond = true;
+  });
+  return beyond;
+}
+
+// beyondChains for the triangles `own`, each inner vertex's normal from them.
 bool beyondEveryLoft(const std::vector<Vec3>& positions, const std::vector<Triangle>& own, const std::vector<int>& P,
                      const std::vector<int>& Q, double limit) {
   // The inner vertices (of `own`, not on a chain) in order, each with its area-weighted normal.
@@ -1088,23 +1135,13 @@ bool beyondEveryLoft(const std::vector<Vec3>& positions, const std::vector<Trian
     const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
     for (int v : t) sums[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()] += n;
   }
-  const double margin = limit * (1 + 1e-6);
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    const double length = sums[i].norm();
-    if (onChain[i] || !(length > 0)) continue;
-    const Vec3 n = sums[i] / length;
-    const Vec3& x = positions[vertices[i]];
-    double below = std::numeric_limits<double>::infinity(), above = below;
-    for (const std::vector<int>* chain : {&P, &Q})
-      for (int p : *chain) {
-        const double height = n.dot(x - positions[p]);
-        below = std::min(below, height);
-        above = std::min(above, -height);
-        if (below <= margin && above <= margin) break;
-      }
-    if (below > margin || above > margin) return true;
-  }
-  return false;
+  return beyondChains(positions, P, Q, limit, [&](auto&& visit) {
+    for (size_t i = 0; i < vertices.size(); ++i) {
+      const double length = sums[i].norm();
+      if (onChain[i] || !(length > 0)) continue;
+      visit(positions[vertices[i]], Vec3(sums[i] / length));
+    }
+  });
 }
 
 // The edges of a triangle list, numbered as edgeTopology() numbers them (in the order the triangles' sides
@@ -1304,10 +1341,69 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
         if ((refined.positions[t[k]] - refined.positions[t[(k + 1) % 3]]).norm() > maxEdgeLength) return false;
     return !loft.empty();
   };
+  // What every window of one part shares, made once for the part (the windows are sets of its triangles cut
+  // apart along its rungs): the part's adjacency, its rungs, its triangles' areas and its vertices' normals.
+  // Only for a part with no edge of more than two sides (`adjacency.manifold`), where a window's adjacency is the
+  // part's restricted to the window.
+  struct WindowFrame {
+    std::vector<int> part;         // the part's triangles of `mesh`, ascending
+    TriangleAdjacency adjacency;   // of the part
+    std::vector<std::pair<long long, std::array<int, 2>>> rungSides;  // its rungs (in its positions), by key
+    std::vector<std::array<char, 3>> isRung;  // per triangle and side: a rung
+    std::vector<double> area;                 // per triangle: twice its area
+    std::vector<int> vertexOf;                // per refined vertex: its number in the part (−1: none)
+    std::vector<int> vertices;                // per part vertex: the refined vertex
+    std::vector<Vec3> normalSum;              // per part vertex: its triangles' area-weighted normals, summed
+    std::vector<int> triangleCount;           // per part vertex: its triangles in the part
+    std::vector<int> positionIn;              // scratch: per triangle, its position in a window (−1)
+    std::vector<int> seen;                    // scratch: per part vertex, a window's count of it (0)
+  };
+  auto makeFrame = [&](const std::vector<int>& list, const std::vector<Triangle>& own, int band, WindowFrame& frame) {
+    frame.part = list;
+    frame.adjacency = TriangleAdjacency(own);
+    if (!frame.adjacency.manifold) return;
+    const int count = static_cast<int>(own.size());
+    std::vector<int> vertices;
+    for (const Triangle& t : own)
+      for (int v : t) vertices.push_back(v);
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    const std::vector<char> kindList = levelKinds(refined, field, band, vertices);
+    frame.vertexOf.assign(refined.positions.size(), -1);
+    for (size_t i = 0; i < vertices.size(); ++i) frame.vertexOf[vertices[i]] = static_cast<int>(i);
+    frame.vertices = vertices;
+    auto kindOf = [&](int v) { return kindList[frame.vertexOf[v]]; };
+    frame.isRung.assign(count, {0, 0, 0});
+    for (int i = 0; i < count; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const int other = frame.adjacency.across[i][k];
+        if (other < 0 || kindOf(own[i][k]) * kindOf(own[i][(k + 1) % 3]) != 2) continue;
+        frame.isRung[i][k] = 1;
+        if (other > i) frame.rungSides.push_back({frame.adjacency.key[i][k], {i, other}});
+      }
+    std::sort(frame.rungSides.begin(), frame.rungSides.end());
+    frame.area.resize(count);
+    frame.normalSum.assign(vertices.size(), Vec3::Zero());
+    frame.triangleCount.assign(vertices.size(), 0);
+    for (int i = 0; i < count; ++i) {
+      const Triangle& t = own[i];
+      const Vec3 normal = (refined.positions[t[1]] - refined.positions[t[0]]).cross(refined.positions[t[2]] - refined.positions[t[0]]);
+      frame.area[i] = normal.norm();
+      for (int v : t) {
+        frame.normalSum[frame.vertexOf[v]] += normal;
+        ++frame.triangleCount[frame.vertexOf[v]];
+      }
+    }
+    frame.positionIn.assign(count, -1);
+    frame.seen.assign(vertices.size(), 0);
+  };
   // Lofts a part (triangles of `mesh`, ascending) in windows between natural rungs (see the caller).
-  // `whole`: the part itself, whose loft is known to miss (it is not tried again).
-  std::function<void(const std::vector<int>&, const Strip&, bool, PartBuild&)> windowPart =
-      [&](const std::vector<int>& list, const Strip& of, bool whole, PartBuild& build) {
+  // `whole`: the part itself, whose loft is known to miss (it is not tried again); it makes the part's frame,
+  // which its windows are given with their positions in the part (`frame` null, or not manifold: each window's
+  // own adjacency, rungs and normals, the same as the frame's restricted to it).
+  std::function<void(const std::vector<int>&, const Strip&, bool, PartBuild&, WindowFrame*, const std::vector<int>&)>
+      windowPart = [&](const std::vector<int>& list, const Strip& of, bool whole, PartBuild& build,
+                       WindowFrame* frame, const std::vector<int>& inPart) {
     Strip piece;
     piece.region = of.region;
     piece.band = of.band;
@@ -1315,12 +1411,51 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     std::vector<Triangle> own;
     own.reserve(list.size());
     for (int t : list) own.push_back(mesh.triangles[t]);
+    WindowFrame made;
+    if (whole) {
+      makeFrame(list, own, piece.band, made);
+      frame = &made;
+    }
+    const bool framed = frame && frame->adjacency.manifold;
     auto cycles = patchBoundary(own, mesh.vertexCount());
     if (cycles.size() == 1 && !whole) {
       std::vector<int> P, Q;
       std::vector<char> sideOfP, sideOfQ;
-      if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ) &&
-          !beyondEveryLoft(refined.positions, own, P, Q, windowLimit)) {
+      // Whether no loft can pass (beyondChains), each inner vertex's normal from the frame where all its
+      // triangles of the part are in the window (the same sum in the same order), else from the window's.
+      auto beyond = [&]() {
+        if (!framed) return beyondEveryLoft(refined.positions, own, P, Q, windowLimit);
+        for (const std::vector<int>* chain : {&P, &Q})
+          for (int v : *chain) frame->seen[frame->vertexOf[v]] = -1;  // on a chain: not inner
+        for (const Triangle& t : own)
+          for (int v : t)
+            if (frame->seen[frame->vertexOf[v]] >= 0) ++frame->seen[frame->vertexOf[v]];
+        const bool answer = beyondChains(refined.positions, P, Q, windowLimit, [&](auto&& visit) {
+          for (const Triangle& t : own)
+            for (int v : t) {
+              int& seen = frame->seen[frame->vertexOf[v]];
+              if (seen <= 0) continue;  // on a chain, or visited
+              const int local = frame->vertexOf[v];
+              Vec3 sum = frame->normalSum[local];
+              if (seen != frame->triangleCount[local]) {
+                sum = Vec3::Zero();
+                for (const Triangle& u : own)
+                  for (int w : u)
+                    if (w == v)
+                      sum += (refined.positions[u[1]] - refined.positions[u[0]]).cross(refined.positions[u[2]] - refined.positions[u[0]]);
+              }
+              seen = 0;
+              const double length = sum.norm();
+              if (length > 0) visit(refined.positions[v], Vec3(sum / length));
+            }
+        });
+        for (const Triangle& t : own)
+          for (int v : t) frame->seen[frame->vertexOf[v]] = 0;
+        for (const std::vector<int>* chain : {&P, &Q})
+          for (int v : *chain) frame->seen[frame->vertexOf[v]] = 0;
+        return answer;
+      };
+      if (levelChains(refined, field, piece.band, cycles[0], &P, &Q, &sideOfP, &sideOfQ) && !beyond()) {
         std::vector<Triangle> loft = lofts.loft(refined.positions, P, Q, sideOfP, sideOfQ, true);
         // Per thread, the local index of each refined vertex (−1 between calls).
         thread_local std::vector<int> localOf;
@@ -1333,31 +1468,51 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       }
     }
     // Natural rungs: inner edges of the window from a vertex on its low level to one on its high level.
-    const TriangleAdjacency adjacency(own);
-    std::vector<int> vertices;
-    for (const Triangle& t : own)
-      for (int v : t) vertices.push_back(v);
-    std::sort(vertices.begin(), vertices.end());
-    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-    std::vector<char> kindList = levelKinds(refined, field, piece.band, vertices);
-    auto kindOf = [&](int v) { return kindList[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()]; };
+    TriangleAdjacency adjacency;
     // Each rung with the two triangles beside it, in the order of their edge keys.
     std::vector<std::pair<long long, std::array<int, 2>>> rungSides;
-    for (size_t i = 0; i < own.size(); ++i)
-      for (int k = 0; k < 3; ++k)
-        if (adjacency.across[i][k] > static_cast<int>(i) && kindOf(own[i][k]) * kindOf(own[i][(k + 1) % 3]) == 2)
-          rungSides.push_back({adjacency.key[i][k], {static_cast<int>(i), adjacency.across[i][k]}});
-    std::sort(rungSides.begin(), rungSides.end());
+    std::vector<double> area(list.size());
+    std::vector<std::array<char, 3>> isRung;
+    if (framed) {
+      std::vector<int> positions(list.size());
+      if (whole) std::iota(positions.begin(), positions.end(), 0);
+      else positions = inPart;
+      for (size_t i = 0; i < positions.size(); ++i) frame->positionIn[positions[i]] = static_cast<int>(i);
+      adjacency = TriangleAdjacency(frame->adjacency, positions, frame->positionIn);
+      for (const auto& [key, sides] : frame->rungSides) {
+        const int a = frame->positionIn[sides[0]], b = frame->positionIn[sides[1]];
+        if (a >= 0 && b >= 0) rungSides.push_back({key, {a, b}});
+      }
+      isRung.resize(list.size());
+      for (size_t i = 0; i < positions.size(); ++i) {
+        area[i] = frame->area[positions[i]];
+        isRung[i] = frame->isRung[positions[i]];
+      }
+      for (int p : positions) frame->positionIn[p] = -1;
+    } else {
+      adjacency = TriangleAdjacency(own);
+      std::vector<int> vertices;
+      for (const Triangle& t : own)
+        for (int v : t) vertices.push_back(v);
+      std::sort(vertices.begin(), vertices.end());
+      vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+      std::vector<char> kindList = levelKinds(refined, field, piece.band, vertices);
+      auto kindOf = [&](int v) { return kindList[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()]; };
+      for (size_t i = 0; i < own.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+          if (adjacency.across[i][k] > static_cast<int>(i) && kindOf(own[i][k]) * kindOf(own[i][(k + 1) % 3]) == 2)
+            rungSides.push_back({adjacency.key[i][k], {static_cast<int>(i), adjacency.across[i][k]}});
+      std::sort(rungSides.begin(), rungSides.end());
+      for (size_t i = 0; i < list.size(); ++i) {
+        const Triangle& t = own[i];
+        area[i] = (refined.positions[t[1]] - refined.positions[t[0]]).cross(refined.positions[t[2]] - refined.positions[t[0]]).norm();
+      }
+    }
     std::vector<long long> rungs;
     rungs.reserve(rungSides.size());
     for (const auto& rung : rungSides) rungs.push_back(rung.first);
-    std::vector<double> area(list.size());
     double total = 0;
-    for (size_t i = 0; i < list.size(); ++i) {
-      const Triangle& t = own[i];
-      area[i] = (refined.positions[t[1]] - refined.positions[t[0]]).cross(refined.positions[t[2]] - refined.positions[t[0]]).norm();
-      total += area[i];
-    }
+    for (size_t i = 0; i < list.size(); ++i) total += area[i];
     auto components = [&](const std::vector<long long>& cut) { return adjacency.components(cut); };
     // The cut that halves the window's area best: one rung for an open window, two for a closed band.
     const bool closed = cycles.size() == 2;
@@ -1372,7 +1527,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     // area then estimates each candidate's balance, and only a candidate whose estimate could beat the best so
     // far is summed exactly, triangle by triangle in the same order as a component search gives: the same cut
     // as a search per candidate would choose, without the searches.
-    const RungTree tree = rungTree(adjacency, rungs, rungSides, closed ? 1 : 0, area);
+    const RungTree tree = rungTree(adjacency, rungs, rungSides, closed ? 1 : 0, area, framed ? &isRung : nullptr);
     const double margin = 1e-9 * total;  // far above the rounding of either sum
     for (size_t r = closed ? 1 : 0; r < rungs.size(); r += stride) {
       std::vector<long long> cut = firstCut;
@@ -1405,10 +1560,13 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     }
     auto [count, component] = components(best);
     for (int c = 0; c < count; ++c) {
-      std::vector<int> half;
+      std::vector<int> half, halfInPart;
       for (size_t i = 0; i < list.size(); ++i)
-        if (component[i] == c) half.push_back(list[i]);
-      windowPart(half, of, false, build);
+        if (component[i] == c) {
+          half.push_back(list[i]);
+          if (framed) halfInPart.push_back(whole ? static_cast<int>(i) : inPart[i]);
+        }
+      windowPart(half, of, false, build, framed ? frame : nullptr, halfInPart);
     }
   };
   // A part with sides whose border touches the levels in three or more runs (a saddle of the field between
@@ -1593,7 +1751,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       double bending = 0;
       for (int v : interior) bending += std::abs(defectOf(v));
       if (windowLimit > 0 && bending >= 0.1) {
-        windowPart(list, strip, true, build);
+        windowPart(list, strip, true, build, nullptr, {});
         return;
       }
       keep(true);
