@@ -1357,6 +1357,9 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     std::vector<int> triangleCount;           // per part vertex: its triangles in the part
     std::vector<int> positionIn;              // scratch: per triangle, its position in a window (−1)
     std::vector<int> seen;                    // scratch: per part vertex, a window's count of it (0)
+    // No triangle with a repeated corner, and each edge's two sides run opposite ways: a window's boundary is
+    // then its sides with no triangle across (patchBoundary's).
+    bool oriented = true;
   };
   auto makeFrame = [&](const std::vector<int>& list, const std::vector<Triangle>& own, int band, WindowFrame& frame) {
     frame.part = list;
@@ -1396,6 +1399,18 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     }
     frame.positionIn.assign(count, -1);
     frame.seen.assign(vertices.size(), 0);
+    for (int i = 0; i < count && frame.oriented; ++i) {
+      const Triangle& t = own[i];
+      if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) frame.oriented = false;
+      for (int k = 0; k < 3; ++k) {
+        const int other = frame.adjacency.across[i][k];
+        if (other < 0) continue;
+        bool opposite = false;
+        for (int l = 0; l < 3; ++l)
+          opposite = opposite || (own[other][l] == t[(k + 1) % 3] && own[other][(l + 1) % 3] == t[k]);
+        if (!opposite) frame.oriented = false;
+      }
+    }
   };
   // Lofts a part (triangles of `mesh`, ascending) in windows between natural rungs (see the caller).
   // `whole`: the part itself, whose loft is known to miss (it is not tried again); it makes the part's frame,
@@ -1417,7 +1432,30 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       frame = &made;
     }
     const bool framed = frame && frame->adjacency.manifold;
-    auto cycles = patchBoundary(own, mesh.vertexCount());
+    // The window's positions in the part (with a frame).
+    std::vector<int> positions;
+    if (framed) {
+      positions.resize(list.size());
+      if (whole) std::iota(positions.begin(), positions.end(), 0);
+      else positions = inPart;
+    }
+    // Natural rungs (below) are inner edges of the window; with a frame its adjacency is the part's restricted.
+    TriangleAdjacency adjacency;
+    if (framed) {
+      for (size_t i = 0; i < positions.size(); ++i) frame->positionIn[positions[i]] = static_cast<int>(i);
+      adjacency = TriangleAdjacency(frame->adjacency, positions, frame->positionIn);
+      for (int p : positions) frame->positionIn[p] = -1;
+    }
+    std::vector<std::vector<int>> cycles;
+    if (framed && frame->oriented) {
+      std::vector<std::array<int, 2>> sides;
+      for (size_t i = 0; i < own.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+          if (adjacency.across[i][k] < 0) sides.push_back({own[i][k], own[i][(k + 1) % 3]});
+      cycles = boundaryLoops(sides);
+    } else {
+      cycles = patchBoundary(own, mesh.vertexCount());
+    }
     if (cycles.size() == 1 && !whole) {
       std::vector<int> P, Q;
       std::vector<char> sideOfP, sideOfQ;
@@ -1468,17 +1506,12 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       }
     }
     // Natural rungs: inner edges of the window from a vertex on its low level to one on its high level.
-    TriangleAdjacency adjacency;
     // Each rung with the two triangles beside it, in the order of their edge keys.
     std::vector<std::pair<long long, std::array<int, 2>>> rungSides;
     std::vector<double> area(list.size());
     std::vector<std::array<char, 3>> isRung;
     if (framed) {
-      std::vector<int> positions(list.size());
-      if (whole) std::iota(positions.begin(), positions.end(), 0);
-      else positions = inPart;
       for (size_t i = 0; i < positions.size(); ++i) frame->positionIn[positions[i]] = static_cast<int>(i);
-      adjacency = TriangleAdjacency(frame->adjacency, positions, frame->positionIn);
       for (const auto& [key, sides] : frame->rungSides) {
         const int a = frame->positionIn[sides[0]], b = frame->positionIn[sides[1]];
         if (a >= 0 && b >= 0) rungSides.push_back({key, {a, b}});

@@ -163,6 +163,48 @@ Result<std::vector<Vec2>> unfoldPatch(const std::vector<Vec3>& positions, const 
   return result;
 }
 
+namespace {
+
+// The boundary cycles from its sides as 64-bit keys (first vertex in the high half), in any order: sorted and
+// made unique, then walked (see patchBoundary).
+std::vector<std::vector<int>> loopsOfSides(std::vector<std::uint64_t> boundary) {
+  auto key = [](int from, int to) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) | static_cast<std::uint32_t>(to);
+  };
+  auto fromOf = [](std::uint64_t edge) { return static_cast<int>(edge >> 32); };
+  auto toOf = [](std::uint64_t edge) { return static_cast<int>(edge & 0xffffffffu); };
+  std::sort(boundary.begin(), boundary.end());
+  boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
+  // `boundary` is sorted by its first vertex: walk each loop, taking an unused outgoing edge each time.
+  std::vector<char> used(boundary.size(), 0);
+  auto outgoing = [&](int vertex) {
+    auto it = std::lower_bound(boundary.begin(), boundary.end(), key(vertex, 0));
+    for (; it != boundary.end() && fromOf(*it) == vertex; ++it)
+      if (!used[it - boundary.begin()]) return static_cast<int>(it - boundary.begin());
+    return -1;
+  };
+  std::vector<std::vector<int>> loops;
+  for (size_t start = 0; start < boundary.size(); ++start) {
+    if (used[start]) continue;
+    used[start] = 1;
+    const int first = fromOf(boundary[start]);
+    std::vector<int> loop{first};
+    int current = toOf(boundary[start]);
+    while (current != first) {
+      loop.push_back(current);
+      int next = outgoing(current);
+      if (next < 0) break;  // an open chain (a non-manifold patch): keep what was walked
+      used[next] = 1;
+      current = toOf(boundary[next]);
+    }
+    loops.push_back(std::move(loop));
+  }
+  std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return loops;
+}
+
+}  // namespace
+
 std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangles, int vertexCount) {
   // A side is on the boundary when its reverse is not a side too. Each vertex's outgoing sides are listed (a
   // counting sort over the patch's vertices, numbered in a per-thread table of the mesh's), so each side's
@@ -171,8 +213,6 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
   auto key = [](int from, int to) {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) | static_cast<std::uint32_t>(to);
   };
-  auto fromOf = [](std::uint64_t edge) { return static_cast<int>(edge >> 32); };
-  auto toOf = [](std::uint64_t edge) { return static_cast<int>(edge & 0xffffffffu); };
   int largest = vertexCount - 1;
   for (const Triangle& t : triangles) largest = std::max({largest, t[0], t[1], t[2]});
   thread_local std::vector<int> localOf;  // per mesh vertex: its number in the patch, −1 between calls
@@ -202,34 +242,16 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
       if (std::find(first, last, from) == last) boundary.push_back(key(from, to));
     }
   for (int v : vertices) localOf[v] = -1;
-  std::sort(boundary.begin(), boundary.end());
-  boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
-  // `boundary` is sorted by its first vertex: walk each loop, taking an unused outgoing edge each time.
-  std::vector<char> used(boundary.size(), 0);
-  auto outgoing = [&](int vertex) {
-    auto it = std::lower_bound(boundary.begin(), boundary.end(), key(vertex, 0));
-    for (; it != boundary.end() && fromOf(*it) == vertex; ++it)
-      if (!used[it - boundary.begin()]) return static_cast<int>(it - boundary.begin());
-    return -1;
-  };
-  std::vector<std::vector<int>> loops;
-  for (size_t start = 0; start < boundary.size(); ++start) {
-    if (used[start]) continue;
-    used[start] = 1;
-    const int first = fromOf(boundary[start]);
-    std::vector<int> loop{first};
-    int current = toOf(boundary[start]);
-    while (current != first) {
-      loop.push_back(current);
-      int next = outgoing(current);
-      if (next < 0) break;  // an open chain (a non-manifold patch): keep what was walked
-      used[next] = 1;
-      current = toOf(boundary[next]);
-    }
-    loops.push_back(std::move(loop));
-  }
-  std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
-  return loops;
+  return loopsOfSides(std::move(boundary));
+}
+
+std::vector<std::vector<int>> boundaryLoops(const std::vector<std::array<int, 2>>& sides) {
+  std::vector<std::uint64_t> boundary;
+  boundary.reserve(sides.size());
+  for (const auto& side : sides)
+    boundary.push_back((static_cast<std::uint64_t>(static_cast<std::uint32_t>(side[0])) << 32) |
+                       static_cast<std::uint32_t>(side[1]));
+  return loopsOfSides(std::move(boundary));
 }
 
 namespace {

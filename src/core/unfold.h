@@ -34,6 +34,10 @@ Result<std::vector<Vec2>> unfoldPatch(const std::vector<Vec3>& positions, const 
 // `vertexCount`: the vertices the triangles index (more are allowed: the work scales with the patch alone).
 std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangles, int vertexCount);
 
+// The cycles patchBoundary makes from a patch's boundary sides (from, to), given in any order (a side given
+// twice counts once): for a caller that knows its patch's boundary sides already.
+std::vector<std::vector<int>> boundaryLoops(const std::vector<std::array<int, 2>>& sides);
+
 // True when two segments of the list cross properly (interiors intersect at a single point, beyond rounding).
 // Segments that share a vertex index, touch at an endpoint or overlap collinearly do not count: two pieces may
 // meet along a cut line. With `minimumDepth` > 0 a crossing counts only when every endpoint lies further than
