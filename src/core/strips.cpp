@@ -3673,15 +3673,23 @@ void insertPoles(Subdivided& surface, const Vec3& axis) {
   for (size_t e = 0; e < topology.edges.size(); ++e)
     if (e < surface.featureEdge.size() && surface.featureEdge[e]) feature[{topology.edges[e][0], topology.edges[e][1]}] = 1;
   double scale = boundingBox(mesh).diagonal();
+  // Per vertex: its angle around the axis, and whether it lies on it.
+  const int vertexCount = mesh.vertexCount();
+  std::vector<double> angleOf(vertexCount);
+  std::vector<char> onAxisOf(vertexCount);
+  for (int v = 0; v < vertexCount; ++v) {
+    Vec3 d = mesh.positions[v] - axis;
+    onAxisOf[v] = std::hypot(d.x(), d.y()) < 1e-9 * scale;
+    angleOf[v] = std::atan2(d.y(), d.x());
+  }
   std::vector<Triangle> triangles;
   bool changed = false;
   for (const Triangle& t : mesh.triangles) {
     double angle[3];
     bool onAxis = false;
     for (int k = 0; k < 3; ++k) {
-      Vec3 d = mesh.positions[t[k]] - axis;
-      if (std::hypot(d.x(), d.y()) < 1e-9 * scale) onAxis = true;
-      angle[k] = std::atan2(d.y(), d.x());
+      if (onAxisOf[t[k]]) onAxis = true;
+      angle[k] = angleOf[t[k]];
     }
     double winding = 0;
     for (int k = 0; k < 3; ++k) winding += std::remainder(angle[(k + 1) % 3] - angle[k], 2 * kPi);
@@ -3749,7 +3757,31 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
   SegmentParams segmentParams;
   segmentParams.featureAngle = params.featureAngle;
   segmentParams.minRegionFraction = params.minRegionFraction;
-  Segmentation segmentation = segmentSurface(surface, topology, opening, featureEdge, segmentParams);
+  // The segmentation, and beside it (independent of it) the surface's search tree and its samples (its
+  // vertices, then its triangles' centroids) in the order of a curve through space (Morton order of their
+  // cells in the surface's box): consecutive samples lie close together, so each one's search starts from the
+  // last one's nearest triangle (in the order they are made they jump about the surface).
+  Segmentation segmentation;
+  std::optional<TriangleTree> treeOfSurface;
+  std::vector<Vec3> samples;
+  std::vector<int> sampleOrder;
+  parallelFor(2, threads, [&](int which) {
+    if (which == 0) {
+      segmentation = segmentSurface(surface, topology, opening, featureEdge, segmentParams);
+      return;
+    }
+    treeOfSurface.emplace(surface.positions, surface.triangles, 1);
+    samples = surface.positions;
+    for (int t = 0; t < surface.triangleCount(); ++t) {
+      const Triangle& tri = surface.triangles[t];
+      samples.push_back((surface.positions[tri[0]] + surface.positions[tri[1]] + surface.positions[tri[2]]) / 3);
+    }
+    sampleOrder = mortonOrder(samples);
+    std::vector<Vec3> ordered(samples.size());
+    for (size_t i = 0; i < sampleOrder.size(); ++i) ordered[i] = samples[sampleOrder[i]];
+    samples = std::move(ordered);
+  });
+  const TriangleTree& surfaceTree = *treeOfSurface;
   // Intrinsically flat regions are developable as they are.
   std::vector<char> flatRegion(segmentation.regions, 1);
   {
@@ -3758,47 +3790,38 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       for (int v : surface.triangles[t])
         if (std::abs(defect[v]) > 1e-9) flatRegion[segmentation.regionOfTriangle[t]] = 0;
   }
-  TriangleTree surfaceTree(surface.positions, surface.triangles, threads);
-  std::vector<Vec3> samples = surface.positions;
-  for (int t = 0; t < surface.triangleCount(); ++t) {
-    const Triangle& tri = surface.triangles[t];
-    samples.push_back((surface.positions[tri[0]] + surface.positions[tri[1]] + surface.positions[tri[2]]) / 3);
-  }
   // Height field: bands.
   std::vector<double> height(surface.vertexCount());
   for (int v = 0; v < surface.vertexCount(); ++v) height[v] = surface.positions[v].z();
   double ringHeight = std::numeric_limits<double>::infinity();
   for (int v : opening) ringHeight = std::min(ringHeight, height[v]);
   for (int v : opening) height[v] = ringHeight;  // the ring is the first level exactly
-  // The samples in the order of a curve through space (Morton order of their cells in the surface's box):
-  // consecutive samples lie close together, so each one's search starts from the last one's nearest triangle.
-  // In the order they are made (the vertices, then the centroids) they jump about the surface.
-  const std::vector<int> sampleOrder = mortonOrder(samples);
+  // Values per sample (vertices, then centroids) in the samples' order.
   auto inSampleOrder = [&](const std::vector<double>& values) {
     std::vector<double> ordered(values.size());
     for (size_t i = 0; i < sampleOrder.size(); ++i) ordered[i] = values[sampleOrder[i]];
     return ordered;
   };
-  {
-    std::vector<Vec3> ordered(samples.size());
-    for (size_t i = 0; i < sampleOrder.size(); ++i) ordered[i] = samples[sampleOrder[i]];
-    samples = std::move(ordered);
-  }
   std::vector<double> sampleValue;
   for (int v = 0; v < surface.vertexCount(); ++v) sampleValue.push_back(height[v]);
   for (const Triangle& tri : surface.triangles) sampleValue.push_back((height[tri[0]] + height[tri[1]] + height[tri[2]]) / 3);
   sampleValue = inSampleOrder(sampleValue);
-  // Angle around the ring's axis: gores. The axis meets the top of the surface at a pole vertex.
-  std::vector<char> pole(surface.vertexCount(), 0);
-  std::vector<double> angle(surface.vertexCount(), 0);
-  double scale = boundingBox(surface).diagonal();
-  for (int v = 0; v < surface.vertexCount(); ++v) {
-    Vec3 d = surface.positions[v] - axis;
-    if (std::hypot(d.x(), d.y()) < 1e-9 * scale) pole[v] = 1;
-    angle[v] = std::atan2(d.y(), d.x());
-  }
-  std::vector<double> sampleAngle;
-  for (const Vec3& p : samples) sampleAngle.push_back(std::atan2(p.y() - axis.y(), p.x() - axis.x()));
+  // Angle around the ring's axis: gores (made below, when gores are built). The axis meets the top of the
+  // surface at a pole vertex.
+  std::vector<char> pole;
+  std::vector<double> angle, sampleAngle;
+  auto makeAngleField = [&]() {
+    pole.assign(surface.vertexCount(), 0);
+    angle.assign(surface.vertexCount(), 0);
+    const double scale = boundingBox(surface).diagonal();
+    for (int v = 0; v < surface.vertexCount(); ++v) {
+      Vec3 d = surface.positions[v] - axis;
+      if (std::hypot(d.x(), d.y()) < 1e-9 * scale) pole[v] = 1;
+      angle[v] = std::atan2(d.y(), d.x());
+    }
+    sampleAngle.clear();
+    for (const Vec3& p : samples) sampleAngle.push_back(std::atan2(p.y() - axis.y(), p.x() - axis.x()));
+  };
 
   double low = *std::min_element(height.begin(), height.end());
   double high = *std::max_element(height.begin(), height.end());
@@ -4115,6 +4138,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     }
     goresMayServe = total > 0 && outward >= 0.95 * total;
   }
+  if ((params.mode == StripMode::Auto && goresMayServe) || params.mode == StripMode::Gores) makeAngleField();
   StripsResult best;
   bool haveBest = false;
   double tolerance = params.tolerance;
