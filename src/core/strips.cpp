@@ -1006,10 +1006,11 @@ RungTree rungTree(const TriangleAdjacency& adjacency, const std::vector<long lon
 // centroids and edge quarter points; `loft` samples: centroids and edge eighth points; each vertex and each
 // edge sampled once, not once per triangle using it): returns the largest distance sampled when that is above
 // `limit` (stopping at the first such sample), else a value at most `limit` (each sample's search stops at the
-// first triangle within `limit`, which answers the question without finding the nearest). Both sets index
-// `positions`; they are copied into a compact local frame first (`localOf`: per position, −1 on entry and on
-// return). The part's tree is made only when the loft's samples are reached (most parts that fail, fail
-// before).
+// first triangle within `limit`, which answers the question without finding the nearest). A vertex or edge
+// the two share (the loft's chains run along the part's border) lies on both, so its samples are within
+// `limit` of the other side and are not searched: the answer is the same. Both sets index `positions`; they are
+// copied into a compact local frame first (`localOf`: per position, −1 on entry and on return). The part's
+// tree is made only when the loft's samples are reached (most parts that fail, fail before).
 double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Triangle>& own,
                         const std::vector<Triangle>& loft, double limit, std::vector<int>& localOf) {
   std::vector<int> touched;
@@ -1035,46 +1036,76 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
   const std::vector<Triangle> ownLocal = localise(own), loftLocal = localise(loft);
   for (int v : touched) localOf[v] = -1;
   const TriangleTree loftTree(compact, loftLocal);
+  // Sets of edges by edgeKey, open-addressed (−1: empty), sized for a list's sides.
+  struct EdgeSet {
+    std::vector<long long> slots;
+    explicit EdgeSet(size_t sides) {
+      size_t capacity = 16;
+      while (capacity < 2 * sides) capacity *= 2;
+      slots.assign(capacity, -1);
+    }
+    size_t slotOf(long long key) const {
+      const size_t mask = slots.size() - 1;
+      size_t slot = static_cast<size_t>((static_cast<unsigned long long>(key) * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+      while (slots[slot] >= 0 && slots[slot] != key) slot = (slot + 1) & mask;
+      return slot;
+    }
+    bool insert(long long key) {  // whether it was not there yet
+      const size_t slot = slotOf(key);
+      if (slots[slot] == key) return false;
+      slots[slot] = key;
+      return true;
+    }
+    bool contains(long long key) const { return slots[slotOf(key)] == key; }
+  };
+  // The loft's edges and vertices, for the part's samples that lie on them.
+  EdgeSet loftEdges(3 * loftLocal.size());
+  std::vector<char> onLoft(compact.size(), 0);
+  for (const Triangle& t : loftLocal)
+    for (int k = 0; k < 3; ++k) {
+      loftEdges.insert(edgeKey(t[k], t[(k + 1) % 3]));
+      onLoft[t[k]] = 1;
+    }
   double worst = 0;
   int hint = -1;
-  std::vector<char> vertexDone;
-  // The edges sampled so far, by edgeKey, in an open-addressed table (−1: empty) sized for every side.
-  std::vector<long long> edgeDone;
-  auto firstVisit = [&](long long key) {
-    const size_t mask = edgeDone.size() - 1;
-    size_t slot = static_cast<size_t>((static_cast<unsigned long long>(key) * 0x9E3779B97F4A7C15ull) >> 20) & mask;
-    while (edgeDone[slot] >= 0 && edgeDone[slot] != key) slot = (slot + 1) & mask;
-    if (edgeDone[slot] == key) return false;
-    edgeDone[slot] = key;
-    return true;
-  };
-  auto sampleTriangles = [&](const std::vector<Triangle>& triangles, const TriangleTree& other, bool vertices,
-                             std::initializer_list<double> steps) {
-    vertexDone.assign(compact.size(), 0);
-    size_t capacity = 16;
-    while (capacity < 6 * triangles.size()) capacity *= 2;
-    edgeDone.assign(capacity, -1);
-    for (const Triangle& t : triangles) {
+  // The part's vertices (those not on the loft), centroids and edge quarter points (of edges not the loft's).
+  EdgeSet ownEdges(3 * ownLocal.size());
+  {
+    std::vector<char> vertexDone(compact.size(), 0);
+    for (const Triangle& t : ownLocal) {
       const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
-      worst = std::max(worst, other.distance((a + b + c) / 3, &hint, hint, limit));
+      worst = std::max(worst, loftTree.distance((a + b + c) / 3, &hint, hint, limit));
       for (int k = 0; k < 3; ++k) {
-        if (vertices && !vertexDone[t[k]]) {
+        if (!vertexDone[t[k]]) {
           vertexDone[t[k]] = 1;
-          worst = std::max(worst, other.distance(compact[t[k]], &hint, hint, limit));
+          if (!onLoft[t[k]]) worst = std::max(worst, loftTree.distance(compact[t[k]], &hint, hint, limit));
         }
-        if (!firstVisit(edgeKey(t[k], t[(k + 1) % 3]))) continue;
+        const long long key = edgeKey(t[k], t[(k + 1) % 3]);
+        if (!ownEdges.insert(key) || loftEdges.contains(key)) continue;
         const Vec3& from = compact[t[k]];
         const Vec3& to = compact[t[(k + 1) % 3]];
-        for (double f : steps) worst = std::max(worst, other.distance(from + f * (to - from), &hint, hint, limit));
+        for (double f : {0.25, 0.5, 0.75}) worst = std::max(worst, loftTree.distance(from + f * (to - from), &hint, hint, limit));
       }
-      if (worst > limit) return;
+      if (worst > limit) return worst;
     }
-  };
-  sampleTriangles(ownLocal, loftTree, true, {0.25, 0.5, 0.75});
-  if (worst > limit) return worst;
+  }
+  // The loft's centroids and edge eighth points (of edges not the part's).
   const TriangleTree ownTree(compact, ownLocal);
   hint = -1;
-  sampleTriangles(loftLocal, ownTree, false, {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875});
+  EdgeSet loftDone(3 * loftLocal.size());
+  for (const Triangle& t : loftLocal) {
+    const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
+    worst = std::max(worst, ownTree.distance((a + b + c) / 3, &hint, hint, limit));
+    for (int k = 0; k < 3; ++k) {
+      const long long key = edgeKey(t[k], t[(k + 1) % 3]);
+      if (!loftDone.insert(key) || ownEdges.contains(key)) continue;
+      const Vec3& from = compact[t[k]];
+      const Vec3& to = compact[t[(k + 1) % 3]];
+      for (double f : {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875})
+        worst = std::max(worst, ownTree.distance(from + f * (to - from), &hint, hint, limit));
+    }
+    if (worst > limit) return worst;
+  }
   return worst;
 }
 
