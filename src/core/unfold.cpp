@@ -168,19 +168,24 @@ namespace {
 // The boundary cycles from its sides as 64-bit keys (first vertex in the high half), in any order: sorted and
 // made unique, then walked (see patchBoundary).
 std::vector<std::vector<int>> loopsOfSides(std::vector<std::uint64_t> boundary) {
-  auto key = [](int from, int to) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) | static_cast<std::uint32_t>(to);
-  };
   auto fromOf = [](std::uint64_t edge) { return static_cast<int>(edge >> 32); };
   auto toOf = [](std::uint64_t edge) { return static_cast<int>(edge & 0xffffffffu); };
   std::sort(boundary.begin(), boundary.end());
   boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
-  // `boundary` is sorted by its first vertex: walk each loop, taking an unused outgoing edge each time.
+  // `boundary` is sorted by its first vertex: walk each loop, taking an unused outgoing edge each time (the
+  // first of its vertex's, in order). Each vertex's first outgoing side is kept in a per-thread table of the
+  // mesh's vertices (−1 between calls).
+  thread_local std::vector<int> firstOut;
+  for (const std::uint64_t side : boundary) {
+    const int from = fromOf(side);
+    if (static_cast<int>(firstOut.size()) <= from) firstOut.resize(from + 1, -1);
+  }
+  for (size_t i = boundary.size(); i-- > 0;) firstOut[fromOf(boundary[i])] = static_cast<int>(i);
   std::vector<char> used(boundary.size(), 0);
   auto outgoing = [&](int vertex) {
-    auto it = std::lower_bound(boundary.begin(), boundary.end(), key(vertex, 0));
-    for (; it != boundary.end() && fromOf(*it) == vertex; ++it)
-      if (!used[it - boundary.begin()]) return static_cast<int>(it - boundary.begin());
+    if (vertex < 0 || vertex >= static_cast<int>(firstOut.size()) || firstOut[vertex] < 0) return -1;
+    for (size_t i = firstOut[vertex]; i < boundary.size() && fromOf(boundary[i]) == vertex; ++i)
+      if (!used[i]) return static_cast<int>(i);
     return -1;
   };
   std::vector<std::vector<int>> loops;
@@ -199,6 +204,7 @@ std::vector<std::vector<int>> loopsOfSides(std::vector<std::uint64_t> boundary) 
     }
     loops.push_back(std::move(loop));
   }
+  for (const std::uint64_t side : boundary) firstOut[fromOf(side)] = -1;
   std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return loops;
 }
