@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   std::printf("%-12s %8.1f  subdivision, segmentation, fields, search tree\n", "setup", median(setup));
   std::printf("%-12s %8.1f  levels split band by band until within the tolerance\n", "refinement", median(refinement));
   std::printf("%-12s %8.1f  the parts above it found part by part; a result within it measured exactly\n", "check", median(check));
-  std::printf("%-12s %8.1f  the final strips (windows of lofts that missed) and their measure\n", "build", median(build));
-  std::printf("%-12s %8.1f  unfolded, split to fit the sheet, merged into pieces\n", "assembly", median(assembly));
+  std::printf("%-12s %8.1f  the final strips (windows of lofts that missed)\n", "build", median(build));
+  std::printf("%-12s %8.1f  unfolded, split to fit the sheet, merged into pieces; the final measure beside\n", "assembly", median(assembly));
   return 0;
 }

@@ -15,6 +15,8 @@
 #include <numeric>
 #include <optional>
 #include <set>
+#include <system_error>
+#include <thread>
 #include <unordered_map>
 #include <unordered_set>
 #include <queue>
@@ -2709,174 +2711,221 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   // Measured error per band, both directions.
   const int bandCount = static_cast<int>(field.levels.size()) - 1;
   const int bandSlots = std::max(bandCount, 1);
-  attempt.bandError.assign(bandSlots, 0);
-  attempt.bandSquares.assign(bandSlots, 0);
-  attempt.bandSamples.assign(bandSlots, 0);
-  bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
-  TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{}, in.threads);
-  // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
-  // both surfaces exactly, so nothing to measure there.
-  auto onLevel = [&](int u, int v) {
-    const double value = refined.value[u];
-    return value == refined.value[v] && std::binary_search(field.levels.begin(), field.levels.end(), value);
-  };
-  // The measure is cut into runs of work of a fixed size (surface samples, refined triangles, developable
-  // triangles), each with its own partial measures, search hint (the nearest triangle of its previous sample:
-  // consecutive samples lie close together) and count of samples (with `in.enough`, every 32nd of a run's
-  // samples is measured exactly: the RMS). The runs are measured in parallel (in waves, below) and their
-  // measures combined in order, so the result is the same whatever the number of threads.
-  struct Partial {
+  // The measure (into `out`, on `threads`: the same result on any number).
+  struct Measured {
     std::vector<double> bandError, bandSquares;
     std::vector<long> bandSamples;
-    long count = 0;
-    int hint = -1;
+    double hausdorff = 0, rms = 0;
   };
-  enum class RunKind { SurfaceSamples, RefinedTriangles, DevelopableTriangles };
-  struct Run {
-    RunKind kind;
-    size_t begin, end;
-  };
-  std::vector<Run> runs;
-  if (anyMeasured) {
-    constexpr size_t kRunLength = 1024;
-    auto addRuns = [&](RunKind kind, size_t total) {
-      for (size_t first = 0; first < total; first += kRunLength) runs.push_back({kind, first, std::min(total, first + kRunLength)});
+  auto measureAll = [&](Measured& out, int threads) {
+    out.bandError.assign(bandSlots, 0);
+    out.bandSquares.assign(bandSlots, 0);
+    out.bandSamples.assign(bandSlots, 0);
+    bool anyMeasured = !measureBand || std::find(measureBand->begin(), measureBand->end(), 1) != measureBand->end();
+    TriangleTree developableTree(positions, anyMeasured ? triangles : std::vector<Triangle>{}, threads);
+    // Whether the refined edge (u, v) runs along a level (or the ring, the first level): a strip border, on
+    // both surfaces exactly, so nothing to measure there.
+    auto onLevel = [&](int u, int v) {
+      const double value = refined.value[u];
+      return value == refined.value[v] && std::binary_search(field.levels.begin(), field.levels.end(), value);
     };
-    addRuns(RunKind::SurfaceSamples, in.surfaceSamples.size());
-    addRuns(RunKind::RefinedTriangles, refined.triangles.size());
-    addRuns(RunKind::DevelopableTriangles, triangles.size());
-  }
-  // A band whose error has passed its `settleAt`, in this run or in an earlier wave of runs, is not measured
-  // further.
-  std::vector<char> settledBefore(bandSlots, 0);
-  auto settled = [&](const Partial& part, int band) {
-    return settleAt && (*settleAt)[band] > 0 && (settledBefore[band] || part.bandError[band] > (*settleAt)[band]);
-  };
-  auto record = [&](Partial& part, int band, double d, bool exact) {
-    part.bandError[band] = std::max(part.bandError[band], d);
-    if (exact) {
-      part.bandSquares[band] += d * d;
-      ++part.bandSamples[band];
+    // The measure is cut into runs of work of a fixed size (surface samples, refined triangles, developable
+    // triangles), each with its own partial measures, search hint (the nearest triangle of its previous sample:
+    // consecutive samples lie close together) and count of samples (with `in.enough`, every 32nd of a run's
+    // samples is measured exactly: the RMS). The runs are measured in parallel (in waves, below) and their
+    // measures combined in order, so the result is the same whatever the number of threads.
+    struct Partial {
+      std::vector<double> bandError, bandSquares;
+      std::vector<long> bandSamples;
+      long count = 0;
+      int hint = -1;
+    };
+    enum class RunKind { SurfaceSamples, RefinedTriangles, DevelopableTriangles };
+    struct Run {
+      RunKind kind;
+      size_t begin, end;
+    };
+    std::vector<Run> runs;
+    if (anyMeasured) {
+      constexpr size_t kRunLength = 1024;
+      auto addRuns = [&](RunKind kind, size_t total) {
+        for (size_t first = 0; first < total; first += kRunLength) runs.push_back({kind, first, std::min(total, first + kRunLength)});
+      };
+      addRuns(RunKind::SurfaceSamples, in.surfaceSamples.size());
+      addRuns(RunKind::RefinedTriangles, refined.triangles.size());
+      addRuns(RunKind::DevelopableTriangles, triangles.size());
     }
-  };
-  // The distance from a point of the surface (in `band`) to the developable triangles, kept per band.
-  auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band) {
-    if (settled(part, band)) return;
-    int nearest = -1;
-    const bool exact = in.enough <= 0 || part.count++ % 32 == 0;
-    double d = developableTree.distance(p, &nearest, part.hint, exact ? 0 : in.enough);
-    part.hint = nearest;
-    record(part, band, d, exact);
-  };
-  auto measureRun = [&](const Run& run, Partial& part) {
-    part.bandError.assign(bandSlots, 0);
-    part.bandSquares.assign(bandSlots, 0);
-    part.bandSamples.assign(bandSlots, 0);
-    if (run.kind == RunKind::SurfaceSamples) {
-      for (size_t i = run.begin; i < run.end; ++i) {
-        double v = in.sampleValue[i];
-        if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
-        int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
-        band = std::max(0, std::min(bandCount - 1, band));
-        if (measureBand && !(*measureBand)[band]) continue;
-        measureSurfacePoint(part, in.surfaceSamples[i], band);
+    // A band whose error has passed its `settleAt`, in this run or in an earlier wave of runs, is not measured
+    // further.
+    std::vector<char> settledBefore(bandSlots, 0);
+    auto settled = [&](const Partial& part, int band) {
+      return settleAt && (*settleAt)[band] > 0 && (settledBefore[band] || part.bandError[band] > (*settleAt)[band]);
+    };
+    auto record = [&](Partial& part, int band, double d, bool exact) {
+      part.bandError[band] = std::max(part.bandError[band], d);
+      if (exact) {
+        part.bandSquares[band] += d * d;
+        ++part.bandSamples[band];
       }
-    } else if (run.kind == RunKind::RefinedTriangles) {
-      // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
-      // points along their edges. The input's own vertices and centroids alone miss the farthest points where
-      // an input triangle is larger than a band (the distance peaks part way along an edge, where a rung
-      // passes).
-      for (size_t t = run.begin; t < run.end; ++t) {
-        int band = refined.band[t];
-        if (band < 0 || band >= bandCount) continue;
-        if (measureBand && !(*measureBand)[band]) continue;
-        const Triangle& tri = refined.triangles[t];
-        const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-        // A triangle no level cut is one of the input's, whose centroid was measured with the samples.
-        const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
-                           refined.parentVertex[tri[2]] >= 0;
-        if (!uncut) measureSurfacePoint(part, (a + b + c) / 3, band);
-        for (int k = 0; k < 3; ++k) {
-          // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
-          // or a level, both on the pieces too).
-          if (tri[k] > tri[(k + 1) % 3]) continue;
-          // An edge along a level (or the ring, the first level) is a strip border: on the pieces exactly.
-          if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
-          const Vec3& from = positions[tri[k]];
-          const Vec3& to = positions[tri[(k + 1) % 3]];
-          for (int f = 1; f <= 3; ++f) measureSurfacePoint(part, from + (f / 4.0) * (to - from), band);
+    };
+    // The distance from a point of the surface (in `band`) to the developable triangles, kept per band.
+    auto measureSurfacePoint = [&](Partial& part, const Vec3& p, int band) {
+      if (settled(part, band)) return;
+      int nearest = -1;
+      const bool exact = in.enough <= 0 || part.count++ % 32 == 0;
+      double d = developableTree.distance(p, &nearest, part.hint, exact ? 0 : in.enough);
+      part.hint = nearest;
+      record(part, band, d, exact);
+    };
+    auto measureRun = [&](const Run& run, Partial& part) {
+      part.bandError.assign(bandSlots, 0);
+      part.bandSquares.assign(bandSlots, 0);
+      part.bandSamples.assign(bandSlots, 0);
+      if (run.kind == RunKind::SurfaceSamples) {
+        for (size_t i = run.begin; i < run.end; ++i) {
+          double v = in.sampleValue[i];
+          if (field.period > 0) v = field.levels[0] + std::fmod(std::fmod(v - field.levels[0], field.period) + field.period, field.period);
+          int band = static_cast<int>(std::upper_bound(field.levels.begin(), field.levels.end(), v) - field.levels.begin()) - 1;
+          band = std::max(0, std::min(bandCount - 1, band));
+          if (measureBand && !(*measureBand)[band]) continue;
+          measureSurfacePoint(part, in.surfaceSamples[i], band);
+        }
+      } else if (run.kind == RunKind::RefinedTriangles) {
+        // The surface cut along the levels (band-sized pieces of the input's triangles): their centroids and
+        // points along their edges. The input's own vertices and centroids alone miss the farthest points where
+        // an input triangle is larger than a band (the distance peaks part way along an edge, where a rung
+        // passes).
+        for (size_t t = run.begin; t < run.end; ++t) {
+          int band = refined.band[t];
+          if (band < 0 || band >= bandCount) continue;
+          if (measureBand && !(*measureBand)[band]) continue;
+          const Triangle& tri = refined.triangles[t];
+          const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+          // A triangle no level cut is one of the input's, whose centroid was measured with the samples.
+          const bool uncut = refined.parentVertex[tri[0]] >= 0 && refined.parentVertex[tri[1]] >= 0 &&
+                             refined.parentVertex[tri[2]] >= 0;
+          if (!uncut) measureSurfacePoint(part, (a + b + c) / 3, band);
+          for (int k = 0; k < 3; ++k) {
+            // Each edge once: from the triangle that runs it upwards (an edge with one triangle lies on the ring
+            // or a level, both on the pieces too).
+            if (tri[k] > tri[(k + 1) % 3]) continue;
+            // An edge along a level (or the ring, the first level) is a strip border: on the pieces exactly.
+            if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
+            const Vec3& from = positions[tri[k]];
+            const Vec3& to = positions[tri[(k + 1) % 3]];
+            for (int f = 1; f <= 3; ++f) measureSurfacePoint(part, from + (f / 4.0) * (to - from), band);
+          }
+        }
+      } else {
+        // The developable triangles: centroids and points every quarter along each edge, and every eighth where
+        // the distance could exceed the split threshold between quarters (a rung's distance to the surface peaks
+        // where it passes over an edge of the input, anywhere along it). The distance is 1-Lipschitz and zero at
+        // the ends (on the surface), so between samples a and b, δ apart, it stays below (a + b + δ)/2: an eighth
+        // point is skipped only when it cannot change a split. A part that keeps its own triangles lies on the
+        // surface: nothing to measure there.
+        for (size_t t = run.begin; t < run.end; ++t) {
+          const Triangle& tri = triangles[t];
+          const int strip = stripOfTriangle[t];
+          const int band = parts.strips[strip].band;
+          if (measureBand && !(*measureBand)[band]) continue;
+          if (parts.strips[strip].kept) continue;
+          if (settled(part, band)) continue;
+          const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
+          // (With `in.enough`, a distance at most that is an upper bound: an eighth point may be measured that
+          // exact distances would skip, never one they would take.)
+          auto measure = [&](const Vec3& p) {
+            const bool exact = in.enough <= 0 || part.count++ % 32 == 0;
+            double d = in.surfaceTree.distance(p, &part.hint, part.hint, exact ? 0 : in.enough);
+            record(part, band, d, exact);
+            return d;
+          };
+          measure((a + b + c) / 3);
+          for (int k = 0; k < 3; ++k) {
+            // Each inner edge once; a strip's border edges along a level or the ring lie on the surface.
+            if (tri[k] > tri[(k + 1) % 3]) continue;
+            if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
+            const Vec3& from = positions[tri[k]];
+            const Vec3& to = positions[tri[(k + 1) % 3]];
+            const double quarter = 0.25 * (to - from).norm();
+            double value[5] = {0, 0, 0, 0, 0};
+            for (int step = 1; step < 4; ++step) value[step] = measure(from + (step / 4.0) * (to - from));
+            for (int step = 0; step < 4; ++step)
+              if (0.5 * (value[step] + value[step + 1] + quarter) > in.splitAbove)
+                measure(from + ((2 * step + 1) / 8.0) * (to - from));
+          }
         }
       }
-    } else {
-      // The developable triangles: centroids and points every quarter along each edge, and every eighth where
-      // the distance could exceed the split threshold between quarters (a rung's distance to the surface peaks
-      // where it passes over an edge of the input, anywhere along it). The distance is 1-Lipschitz and zero at
-      // the ends (on the surface), so between samples a and b, δ apart, it stays below (a + b + δ)/2: an eighth
-      // point is skipped only when it cannot change a split. A part that keeps its own triangles lies on the
-      // surface: nothing to measure there.
-      for (size_t t = run.begin; t < run.end; ++t) {
-        const Triangle& tri = triangles[t];
-        const int strip = stripOfTriangle[t];
-        const int band = parts.strips[strip].band;
-        if (measureBand && !(*measureBand)[band]) continue;
-        if (parts.strips[strip].kept) continue;
-        if (settled(part, band)) continue;
-        const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &c = positions[tri[2]];
-        // (With `in.enough`, a distance at most that is an upper bound: an eighth point may be measured that
-        // exact distances would skip, never one they would take.)
-        auto measure = [&](const Vec3& p) {
-          const bool exact = in.enough <= 0 || part.count++ % 32 == 0;
-          double d = in.surfaceTree.distance(p, &part.hint, part.hint, exact ? 0 : in.enough);
-          record(part, band, d, exact);
-          return d;
-        };
-        measure((a + b + c) / 3);
-        for (int k = 0; k < 3; ++k) {
-          // Each inner edge once; a strip's border edges along a level or the ring lie on the surface.
-          if (tri[k] > tri[(k + 1) % 3]) continue;
-          if (onLevel(tri[k], tri[(k + 1) % 3])) continue;
-          const Vec3& from = positions[tri[k]];
-          const Vec3& to = positions[tri[(k + 1) % 3]];
-          const double quarter = 0.25 * (to - from).norm();
-          double value[5] = {0, 0, 0, 0, 0};
-          for (int step = 1; step < 4; ++step) value[step] = measure(from + (step / 4.0) * (to - from));
-          for (int step = 0; step < 4; ++step)
-            if (0.5 * (value[step] + value[step + 1] + quarter) > in.splitAbove)
-              measure(from + ((2 * step + 1) / 8.0) * (to - from));
-        }
+    };
+    // With `settleAt`, the runs go in waves of a fixed number (whatever the thread count), so a band settled in
+    // one wave is skipped by the next; without, in one wave (no thread waits for the slowest run of a wave).
+    std::vector<Partial> partials(runs.size());
+    const int wave = settleAt ? 8 : std::max(1, static_cast<int>(runs.size()));
+    for (int first = 0; first < static_cast<int>(runs.size()); first += wave) {
+      const int size = std::min(wave, static_cast<int>(runs.size()) - first);
+      parallelFor(size, threads, [&](int r) { measureRun(runs[first + r], partials[first + r]); });
+      if (settleAt)
+        for (int r = first; r < first + size; ++r)
+          for (int k = 0; k < bandSlots; ++k)
+            if ((*settleAt)[k] > 0 && partials[r].bandError[k] > (*settleAt)[k]) settledBefore[k] = 1;
+    }
+    for (const Partial& part : partials) {
+      for (int k = 0; k < bandSlots; ++k) {
+        out.bandError[k] = std::max(out.bandError[k], part.bandError[k]);
+        out.bandSquares[k] += part.bandSquares[k];
+        out.bandSamples[k] += part.bandSamples[k];
+        out.hausdorff = std::max(out.hausdorff, part.bandError[k]);
       }
     }
-  };
-  // With `settleAt`, the runs go in waves of a fixed number (whatever the thread count), so a band settled in
-  // one wave is skipped by the next; without, in one wave (no thread waits for the slowest run of a wave).
-  std::vector<Partial> partials(runs.size());
-  const int wave = settleAt ? 8 : std::max(1, static_cast<int>(runs.size()));
-  for (int first = 0; first < static_cast<int>(runs.size()); first += wave) {
-    const int size = std::min(wave, static_cast<int>(runs.size()) - first);
-    parallelFor(size, in.threads, [&](int r) { measureRun(runs[first + r], partials[first + r]); });
-    if (settleAt)
-      for (int r = first; r < first + size; ++r)
-        for (int k = 0; k < bandSlots; ++k)
-          if ((*settleAt)[k] > 0 && partials[r].bandError[k] > (*settleAt)[k]) settledBefore[k] = 1;
-  }
-  for (const Partial& part : partials) {
-    for (int k = 0; k < bandSlots; ++k) {
-      attempt.bandError[k] = std::max(attempt.bandError[k], part.bandError[k]);
-      attempt.bandSquares[k] += part.bandSquares[k];
-      attempt.bandSamples[k] += part.bandSamples[k];
-      result.hausdorff = std::max(result.hausdorff, part.bandError[k]);
+    {
+      double squares = 0;
+      long samples = 0;
+      for (int k = 0; k < static_cast<int>(out.bandSquares.size()); ++k) squares += out.bandSquares[k], samples += out.bandSamples[k];
+      out.rms = samples > 0 ? std::sqrt(squares / samples) : 0;
     }
-  }
-  {
-    double squares = 0;
-    long samples = 0;
-    for (int k = 0; k < static_cast<int>(attempt.bandSquares.size()); ++k) squares += attempt.bandSquares[k], samples += attempt.bandSamples[k];
-    result.rms = samples > 0 ? std::sqrt(squares / samples) : 0;
-  }
+  };
+  // Keeps the measure's results.
+  auto take = [&](Measured& measured) {
+    attempt.bandError = std::move(measured.bandError);
+    attempt.bandSquares = std::move(measured.bandSquares);
+    attempt.bandSamples = std::move(measured.bandSamples);
+    result.hausdorff = measured.hausdorff;
+    result.rms = measured.rms;
+  };
+  Measured measured;
   result.levels = bandCount;
   if (!withPieces) {
+    measureAll(measured, in.threads);
+    take(measured);
     attempt.ok = true;
     return attempt;
+  }
+  // With pieces, the measure runs on a thread of its own beside the assembly (which only reads the same
+  // strips, and leaves threads idle while it joins works one by one), joined before its results are taken
+  // (and on every return: `measured` outlives the thread).
+  std::thread measurer;
+  struct Joiner {
+    std::thread& thread;
+    ~Joiner() {
+      if (thread.joinable()) thread.join();
+    }
+  } joiner{measurer};
+  {
+    bool started = false;
+#if defined(__cpp_exceptions)
+    if (in.threads > 1) {
+      try {
+        measurer = std::thread([&]() { measureAll(measured, 1); });
+        started = true;
+      } catch (const std::system_error&) {
+      }
+    }
+#else
+    if (in.threads > 1) {
+      measurer = std::thread([&]() { measureAll(measured, 1); });
+      started = true;
+    }
+#endif
+    if (!started) measureAll(measured, in.threads);
   }
   const auto assemblyStart = std::chrono::steady_clock::now();
   struct AddTime {
@@ -3534,6 +3583,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
     result.featureEdgesOnSeams = total > 0 ? onSeams / total : 1.0;
   }
   result.pieceCount = static_cast<int>(result.pieces.pieces.size());
+  if (measurer.joinable()) measurer.join();
+  take(measured);
   attempt.ok = true;
   return attempt;
 }
