@@ -1188,6 +1188,7 @@ struct FlatEdges {
   // Per lower vertex, its sides as (upper vertex, edge), in side order: edgeIndex's lookup.
   std::vector<int> groupStart;
   std::vector<std::pair<int, int>> byLower;
+  std::vector<int> edgeOfSide;  // per side (3 × triangle + k): its edge
 
   FlatEdges(const std::vector<Triangle>& triangles, int vertexCount) {
     const int sideCount = 3 * static_cast<int>(triangles.size());
@@ -1215,7 +1216,7 @@ struct FlatEdges {
     edges.reserve(edgeCount);
     users.reserve(edgeCount);
     first.reserve(edgeCount);
-    std::vector<int> edgeOfSide(sideCount, -1);
+    edgeOfSide.assign(sideCount, -1);
     for (size_t t = 0; t < triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) {
         const int side = 3 * static_cast<int>(t) + k;
@@ -3645,24 +3646,50 @@ namespace {
 // edges.
 struct Subdivided {
   Mesh mesh;
-  std::vector<char> featureEdge;
+  std::vector<char> featureEdge;  // per edge of `mesh`, numbered as edgeTopology() numbers them
   std::vector<int> opening;
-  EdgeTopology topology;  // of `mesh`
+  EdgeTopology topology;  // of `mesh` unless `stale` (then of the surface before it was changed)
+  bool stale = false;
+  std::optional<FlatEdges> edges;  // of `mesh` once it has changed (edgeTopology()'s numbering)
+  // The edge of triangle t's side k, the ends of edge e, the number of edges, the edge joining a and b (−1).
+  int edgeOf(int t, int k) const { return edges ? edges->edgeOfSide[3 * t + k] : topology.triangleEdges[t][k]; }
+  const std::array<int, 2>& ends(int e) const { return edges ? edges->edges[e] : topology.edges[e]; }
+  size_t edgeCount() const { return edges ? edges->edges.size() : topology.edges.size(); }
+  int edgeIndex(int a, int b) const { return edges ? edges->edgeIndex(a, b) : topology.edgeIndex(a, b); }
+  // `mesh` changed: its edges (made as a FlatEdges, the full topology only once, by finish()), and the feature
+  // flags carried over by vertex pair.
+  void changed(const std::map<std::pair<int, int>, char>& feature) {
+    edges.emplace(mesh.triangles, mesh.vertexCount());
+    stale = true;
+    featureEdge.assign(edges->edges.size(), 0);
+    for (size_t e = 0; e < edges->edges.size(); ++e)
+      if (feature.count({edges->edges[e][0], edges->edges[e][1]})) featureEdge[e] = 1;
+  }
+  // The full topology of `mesh`, when it changed.
+  void finish() {
+    if (!stale) return;
+    topology = edgeTopology(mesh);
+    stale = false;
+    edges.reset();
+  }
 };
 // `surfaceTopology`: the edge topology of `surface` (made once by the caller, and kept when nothing is split).
 Subdivided subdivideLongEdges(const Mesh& surface, EdgeTopology surfaceTopology, const std::vector<char>& featureEdge,
                               const std::vector<int>& opening, double maxLength) {
-  Subdivided out{surface, featureEdge, opening, std::move(surfaceTopology)};
+  Subdivided out;
+  out.mesh = surface;
+  out.featureEdge = featureEdge;
+  out.opening = opening;
+  out.topology = std::move(surfaceTopology);
   for (int pass = 0; pass < 32; ++pass) {
-    const EdgeTopology& topology = out.topology;
-    std::vector<int> midpoint(topology.edges.size(), -1);
+    std::vector<int> midpoint(out.edgeCount(), -1);
     bool any = false;
     for (int t = 0; t < out.mesh.triangleCount(); ++t) {
       int longest = -1;
       double longestLength = maxLength;
       for (int k = 0; k < 3; ++k) {
-        int e = topology.triangleEdges[t][k];
-        double length = (out.mesh.positions[topology.edges[e][0]] - out.mesh.positions[topology.edges[e][1]]).norm();
+        int e = out.edgeOf(t, k);
+        double length = (out.mesh.positions[out.ends(e)[0]] - out.mesh.positions[out.ends(e)[1]]).norm();
         if (length > longestLength) {
           longestLength = length;
           longest = e;
@@ -3670,17 +3697,17 @@ Subdivided subdivideLongEdges(const Mesh& surface, EdgeTopology surfaceTopology,
       }
       if (longest >= 0 && midpoint[longest] < 0) {
         midpoint[longest] = out.mesh.vertexCount();
-        out.mesh.positions.push_back(0.5 * (out.mesh.positions[topology.edges[longest][0]] +
-                                            out.mesh.positions[topology.edges[longest][1]]));
+        out.mesh.positions.push_back(0.5 * (out.mesh.positions[out.ends(longest)[0]] +
+                                            out.mesh.positions[out.ends(longest)[1]]));
         any = true;
       }
     }
     if (!any) break;
     // Feature flags by vertex pair, carried to the halves.
     std::map<std::pair<int, int>, char> feature;
-    for (size_t e = 0; e < topology.edges.size(); ++e)
+    for (size_t e = 0; e < out.edgeCount(); ++e)
       if (e < out.featureEdge.size() && out.featureEdge[e]) {
-        int a = topology.edges[e][0], b = topology.edges[e][1];
+        int a = out.ends(e)[0], b = out.ends(e)[1];
         if (midpoint[e] >= 0) {
           feature[{std::min(a, midpoint[e]), std::max(a, midpoint[e])}] = 1;
           feature[{std::min(b, midpoint[e]), std::max(b, midpoint[e])}] = 1;
@@ -3694,7 +3721,7 @@ Subdivided subdivideLongEdges(const Mesh& surface, EdgeTopology surfaceTopology,
       int mid[3];
       int count = 0;
       for (int k = 0; k < 3; ++k) {
-        mid[k] = midpoint[topology.triangleEdges[t][k]];
+        mid[k] = midpoint[out.edgeOf(t, k)];
         count += mid[k] >= 0;
       }
       if (count == 0) {
@@ -3731,16 +3758,12 @@ Subdivided subdivideLongEdges(const Mesh& surface, EdgeTopology surfaceTopology,
     for (size_t i = 0; i < out.opening.size(); ++i) {
       int a = out.opening[i], b = out.opening[(i + 1) % out.opening.size()];
       opening.push_back(a);
-      int e = topology.edgeIndex(a, b);
+      int e = out.edgeIndex(a, b);
       if (e >= 0 && midpoint[e] >= 0) opening.push_back(midpoint[e]);
     }
     out.opening = opening;
     out.mesh.triangles = triangles;
-    EdgeTopology next = edgeTopology(out.mesh);
-    out.featureEdge.assign(next.edges.size(), 0);
-    for (size_t e = 0; e < next.edges.size(); ++e)
-      if (feature.count({next.edges[e][0], next.edges[e][1]})) out.featureEdge[e] = 1;
-    out.topology = std::move(next);
+    out.changed(feature);
   }
   return out;
 }
@@ -3750,10 +3773,9 @@ Subdivided subdivideLongEdges(const Mesh& surface, EdgeTopology surfaceTopology,
 // every gore border meets.
 void insertPoles(Subdivided& surface, const Vec3& axis) {
   Mesh& mesh = surface.mesh;
-  const EdgeTopology& topology = surface.topology;
   std::map<std::pair<int, int>, char> feature;
-  for (size_t e = 0; e < topology.edges.size(); ++e)
-    if (e < surface.featureEdge.size() && surface.featureEdge[e]) feature[{topology.edges[e][0], topology.edges[e][1]}] = 1;
+  for (size_t e = 0; e < surface.edgeCount(); ++e)
+    if (e < surface.featureEdge.size() && surface.featureEdge[e]) feature[{surface.ends(e)[0], surface.ends(e)[1]}] = 1;
   double scale = boundingBox(mesh).diagonal();
   // Per vertex: its angle around the axis, and whether it lies on it.
   const int vertexCount = mesh.vertexCount();
@@ -3796,11 +3818,7 @@ void insertPoles(Subdivided& surface, const Vec3& axis) {
   }
   if (!changed) return;
   mesh.triangles = triangles;
-  EdgeTopology next = edgeTopology(mesh);
-  surface.featureEdge.assign(next.edges.size(), 0);
-  for (size_t e = 0; e < next.edges.size(); ++e)
-    if (feature.count({next.edges[e][0], next.edges[e][1]})) surface.featureEdge[e] = 1;
-  surface.topology = std::move(next);
+  surface.changed(feature);
 }
 
 }  // namespace
@@ -3832,6 +3850,7 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
     axis = 0.5 * (box.min + box.max);
   }
   insertPoles(subdivided, axis);
+  subdivided.finish();
   const Mesh& surface = subdivided.mesh;
   const std::vector<int>& opening = subdivided.opening;
   const EdgeTopology& topology = subdivided.topology;  // of `surface`, kept through the subdivision and the poles
