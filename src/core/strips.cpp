@@ -1113,7 +1113,7 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
 
 // Whether some vertex of a part's triangles, bounded by chains P and Q, lies farther than `limit` from every
 // loft between P and Q: then no loft of the part passes partLoftDistance(own, loft, limit), which samples every
-// vertex of the part, and the loft need not be made. A loft's triangles have their corners on P and Q, so it
+// vertex of the part not on the loft (every inner one), and the loft need not be made. A loft's triangles have their corners on P and Q, so it
 // lies in their convex hull; a vertex is at least d from that hull when a plane through it, across its normal,
 // has every chain vertex at least d on one side (the bulge of a curved band beyond the chord between its
 // levels). `inner(visit)` calls visit(x, n) for each inner vertex (not on a chain) with its unit normal (from
@@ -1380,13 +1380,11 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
   // Only for a part with no edge of more than two sides (`adjacency.manifold`), where a window's adjacency is the
   // part's restricted to the window.
   struct WindowFrame {
-    std::vector<int> part;         // the part's triangles of `mesh`, ascending
     TriangleAdjacency adjacency;   // of the part
     std::vector<std::pair<long long, std::array<int, 2>>> rungSides;  // its rungs (in its positions), by key
     std::vector<std::array<char, 3>> isRung;  // per triangle and side: a rung
     std::vector<double> area;                 // per triangle: twice its area
     std::vector<int> vertexOf;                // per refined vertex: its number in the part (−1: none)
-    std::vector<int> vertices;                // per part vertex: the refined vertex
     std::vector<Vec3> normalSum;              // per part vertex: its triangles' area-weighted normals, summed
     std::vector<int> triangleCount;           // per part vertex: its triangles in the part
     std::vector<int> positionIn;              // scratch: per triangle, its position in a window (−1)
@@ -1395,8 +1393,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     // then its sides with no triangle across (patchBoundary's).
     bool oriented = true;
   };
-  auto makeFrame = [&](const std::vector<int>& list, const std::vector<Triangle>& own, int band, WindowFrame& frame) {
-    frame.part = list;
+  auto makeFrame = [&](const std::vector<Triangle>& own, int band, WindowFrame& frame) {
     frame.adjacency = TriangleAdjacency(own);
     if (!frame.adjacency.manifold) return;
     const int count = static_cast<int>(own.size());
@@ -1408,7 +1405,6 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     const std::vector<char> kindList = levelKinds(refined, field, band, vertices);
     frame.vertexOf.assign(refined.positions.size(), -1);
     for (size_t i = 0; i < vertices.size(); ++i) frame.vertexOf[vertices[i]] = static_cast<int>(i);
-    frame.vertices = vertices;
     auto kindOf = [&](int v) { return kindList[frame.vertexOf[v]]; };
     frame.isRung.assign(count, {0, 0, 0});
     for (int i = 0; i < count; ++i)
@@ -1462,7 +1458,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
     for (int t : list) own.push_back(mesh.triangles[t]);
     WindowFrame made;
     if (whole) {
-      makeFrame(list, own, piece.band, made);
+      makeFrame(own, piece.band, made);
       frame = &made;
     }
     const bool framed = frame && frame->adjacency.manifold;
@@ -1473,11 +1469,25 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       if (whole) std::iota(positions.begin(), positions.end(), 0);
       else positions = inPart;
     }
-    // Natural rungs (below) are inner edges of the window; with a frame its adjacency is the part's restricted.
+    // Natural rungs (the cuts below) are inner edges of the window from a vertex on its low level to one on its
+    // high level; each with the two triangles beside it, in the order of their edge keys. With a frame, the
+    // window's adjacency, rungs and areas are the part's restricted to it.
     TriangleAdjacency adjacency;
+    std::vector<std::pair<long long, std::array<int, 2>>> rungSides;
+    std::vector<double> area(list.size());
+    std::vector<std::array<char, 3>> isRung;
     if (framed) {
       for (size_t i = 0; i < positions.size(); ++i) frame->positionIn[positions[i]] = static_cast<int>(i);
       adjacency = TriangleAdjacency(frame->adjacency, positions, frame->positionIn);
+      for (const auto& [key, sides] : frame->rungSides) {
+        const int a = frame->positionIn[sides[0]], b = frame->positionIn[sides[1]];
+        if (a >= 0 && b >= 0) rungSides.push_back({key, {a, b}});
+      }
+      isRung.resize(list.size());
+      for (size_t i = 0; i < positions.size(); ++i) {
+        area[i] = frame->area[positions[i]];
+        isRung[i] = frame->isRung[positions[i]];
+      }
       for (int p : positions) frame->positionIn[p] = -1;
     }
     std::vector<std::vector<int>> cycles;
@@ -1539,24 +1549,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
         }
       }
     }
-    // Natural rungs: inner edges of the window from a vertex on its low level to one on its high level.
-    // Each rung with the two triangles beside it, in the order of their edge keys.
-    std::vector<std::pair<long long, std::array<int, 2>>> rungSides;
-    std::vector<double> area(list.size());
-    std::vector<std::array<char, 3>> isRung;
-    if (framed) {
-      for (size_t i = 0; i < positions.size(); ++i) frame->positionIn[positions[i]] = static_cast<int>(i);
-      for (const auto& [key, sides] : frame->rungSides) {
-        const int a = frame->positionIn[sides[0]], b = frame->positionIn[sides[1]];
-        if (a >= 0 && b >= 0) rungSides.push_back({key, {a, b}});
-      }
-      isRung.resize(list.size());
-      for (size_t i = 0; i < positions.size(); ++i) {
-        area[i] = frame->area[positions[i]];
-        isRung[i] = frame->isRung[positions[i]];
-      }
-      for (int p : positions) frame->positionIn[p] = -1;
-    } else {
+    if (!framed) {
       adjacency = TriangleAdjacency(own);
       std::vector<int> vertices;
       for (const Triangle& t : own)
