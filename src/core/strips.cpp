@@ -1496,7 +1496,7 @@ PartBuild buildStrips(const std::shared_ptr<const Refined>& sliced, const FieldS
       for (size_t i = 0; i < own.size(); ++i)
         for (int k = 0; k < 3; ++k)
           if (adjacency.across[i][k] < 0) sides.push_back({own[i][k], own[i][(k + 1) % 3]});
-      cycles = boundaryLoops(sides);
+      cycles = loopsOfBoundarySides(sides);
     } else {
       cycles = patchBoundary(own, mesh.vertexCount());
     }
@@ -3641,8 +3641,7 @@ struct Subdivided {
   Mesh mesh;
   std::vector<char> featureEdge;  // per edge of `mesh`, numbered as edgeTopology() numbers them
   std::vector<int> opening;
-  EdgeTopology topology;  // of `mesh` unless `stale` (then of the surface before it was changed)
-  bool stale = false;
+  EdgeTopology topology;  // of `mesh`, unless `edges` is set (then of the surface before it was changed)
   std::optional<FlatEdges> edges;  // of `mesh` once it has changed (edgeTopology()'s numbering)
   // The edge of triangle t's side k, the ends of edge e, the number of edges, the edge joining a and b (−1).
   int edgeOf(int t, int k) const { return edges ? edges->edgeOfSide[3 * t + k] : topology.triangleEdges[t][k]; }
@@ -3653,16 +3652,14 @@ struct Subdivided {
   // flags carried over by vertex pair.
   void changed(const std::map<std::pair<int, int>, char>& feature) {
     edges.emplace(mesh.triangles, mesh.vertexCount());
-    stale = true;
     featureEdge.assign(edges->edges.size(), 0);
     for (size_t e = 0; e < edges->edges.size(); ++e)
       if (feature.count({edges->edges[e][0], edges->edges[e][1]})) featureEdge[e] = 1;
   }
   // The full topology of `mesh`, when it changed.
   void finish() {
-    if (!stale) return;
+    if (!edges) return;
     topology = edgeTopology(mesh);
-    stale = false;
     edges.reset();
   }
 };

@@ -165,8 +165,13 @@ Result<std::vector<Vec2>> unfoldPatch(const std::vector<Vec3>& positions, const 
 
 namespace {
 
-// The boundary cycles from its sides as 64-bit keys (first vertex in the high half), in any order: sorted and
-// made unique, then walked (see patchBoundary).
+// A side (from, to) as one 64-bit key, the first vertex in the high half: keys sort as (from, to) pairs do.
+std::uint64_t sideKey(int from, int to) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) | static_cast<std::uint32_t>(to);
+}
+
+// The boundary cycles from its sides as keys (sideKey), in any order: sorted and made unique, then walked (see
+// patchBoundary).
 std::vector<std::vector<int>> loopsOfSides(std::vector<std::uint64_t> boundary) {
   auto fromOf = [](std::uint64_t edge) { return static_cast<int>(edge >> 32); };
   auto toOf = [](std::uint64_t edge) { return static_cast<int>(edge & 0xffffffffu); };
@@ -216,9 +221,6 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
   // counting sort over the patch's vertices, numbered in a per-thread table of the mesh's), so each side's
   // reverse is looked up among its end's few; the boundary's sides are then sorted, each one 64-bit key
   // with the first vertex in the high half: sorted as (first, second) pairs would be.
-  auto key = [](int from, int to) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) | static_cast<std::uint32_t>(to);
-  };
   int largest = vertexCount - 1;
   for (const Triangle& t : triangles) largest = std::max({largest, t[0], t[1], t[2]});
   thread_local std::vector<int> localOf;  // per mesh vertex: its number in the patch, −1 between calls
@@ -245,18 +247,16 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
     for (int k = 0; k < 3; ++k) {
       const int from = t[k], to = t[(k + 1) % 3], at = localOf[to];
       const auto first = ends.begin() + outStart[at], last = ends.begin() + outStart[at + 1];
-      if (std::find(first, last, from) == last) boundary.push_back(key(from, to));
+      if (std::find(first, last, from) == last) boundary.push_back(sideKey(from, to));
     }
   for (int v : vertices) localOf[v] = -1;
   return loopsOfSides(std::move(boundary));
 }
 
-std::vector<std::vector<int>> boundaryLoops(const std::vector<std::array<int, 2>>& sides) {
+std::vector<std::vector<int>> loopsOfBoundarySides(const std::vector<std::array<int, 2>>& sides) {
   std::vector<std::uint64_t> boundary;
   boundary.reserve(sides.size());
-  for (const auto& side : sides)
-    boundary.push_back((static_cast<std::uint64_t>(static_cast<std::uint32_t>(side[0])) << 32) |
-                       static_cast<std::uint32_t>(side[1]));
+  for (const auto& side : sides) boundary.push_back(sideKey(side[0], side[1]));
   return loopsOfSides(std::move(boundary));
 }
 

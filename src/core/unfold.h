@@ -36,7 +36,7 @@ std::vector<std::vector<int>> patchBoundary(const std::vector<Triangle>& triangl
 
 // The cycles patchBoundary makes from a patch's boundary sides (from, to), given in any order (a side given
 // twice counts once): for a caller that knows its patch's boundary sides already.
-std::vector<std::vector<int>> boundaryLoops(const std::vector<std::array<int, 2>>& sides);
+std::vector<std::vector<int>> loopsOfBoundarySides(const std::vector<std::array<int, 2>>& sides);
 
 // True when two segments of the list cross properly (interiors intersect at a single point, beyond rounding).
 // Segments that share a vertex index, touch at an endpoint or overlap collinearly do not count: two pieces may
