@@ -3444,43 +3444,46 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
   // Seams: cut links grouped by the pair of pieces and by shared vertices along the cut.
   std::vector<int> seamOfLink(graph.links.size(), -1);
   {
-    std::map<std::pair<int, int>, std::vector<int>> cutsByPair;
+    // The cut links as (piece, piece, link), sorted: grouped by the pair of pieces in order, each group's links
+    // ascending.
+    std::vector<std::array<int, 3>> cuts;
     for (size_t l = 0; l < graph.links.size(); ++l) {
       if (joinedLink[l]) continue;
-      int pa = pieceOfTriangle[graph.links[l].a], pb = pieceOfTriangle[graph.links[l].b];
-      cutsByPair[{std::min(pa, pb), std::max(pa, pb)}].push_back(static_cast<int>(l));
+      const int pa = pieceOfTriangle[graph.links[l].a], pb = pieceOfTriangle[graph.links[l].b];
+      cuts.push_back({std::min(pa, pb), std::max(pa, pb), static_cast<int>(l)});
     }
+    std::sort(cuts.begin(), cuts.end());
+    std::vector<int> chainOfVertex(positions.size(), -1);  // per vertex: the group's first link at it (−1)
+    std::vector<int> seamOfChain;                          // per link of the group that is a chain's root
     int nextSeam = 0;
-    for (const auto& [pair, links] : cutsByPair) {
-      std::unordered_map<int, int> chainOfVertex;
-      DisjointSets chains(static_cast<int>(links.size()));
-      for (size_t i = 0; i < links.size(); ++i)
-        for (int v : {graph.links[links[i]].u, graph.links[links[i]].v}) {
-          auto found = chainOfVertex.find(v);
-          if (found == chainOfVertex.end())
-            chainOfVertex.emplace(v, static_cast<int>(i));
-          else
-            chains.unite(found->second, static_cast<int>(i));
+    for (size_t first = 0; first < cuts.size();) {
+      size_t end = first;
+      while (end < cuts.size() && cuts[end][0] == cuts[first][0] && cuts[end][1] == cuts[first][1]) ++end;
+      const int count = static_cast<int>(end - first);
+      auto linkAt = [&](int i) -> const Graph::Link& { return graph.links[cuts[first + i][2]]; };
+      DisjointSets chains(count);
+      for (int i = 0; i < count; ++i)
+        for (int v : {linkAt(i).u, linkAt(i).v}) {
+          int& chain = chainOfVertex[v];
+          if (chain < 0) chain = i;
+          else chains.unite(chain, i);
         }
-      std::unordered_map<int, int> seamOfChain;
-      for (size_t i = 0; i < links.size(); ++i) {
-        int root = chains.find(static_cast<int>(i));
-        auto found = seamOfChain.find(root);
-        int seam;
-        if (found == seamOfChain.end()) {
+      seamOfChain.assign(count, -1);
+      for (int i = 0; i < count; ++i) {
+        int& seam = seamOfChain[chains.find(i)];
+        if (seam < 0) {
           seam = nextSeam++;
-          seamOfChain.emplace(root, seam);
           Seam record;
           record.id = seam;
-          record.pieceA = pair.first;
-          record.pieceB = pair.second;
+          record.pieceA = cuts[first][0];
+          record.pieceB = cuts[first][1];
           result.pieces.seams.push_back(record);
-        } else {
-          seam = found->second;
         }
-        seamOfLink[links[i]] = seam;
-        result.pieces.seams[seam].length += graph.links[links[i]].length;
+        seamOfLink[cuts[first + i][2]] = seam;
+        result.pieces.seams[seam].length += linkAt(i).length;
       }
+      for (int i = 0; i < count; ++i) chainOfVertex[linkAt(i).u] = chainOfVertex[linkAt(i).v] = -1;
+      first = end;
     }
   }
   // Piece records, each turned the way it fits its sheet best.
