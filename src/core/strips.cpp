@@ -3349,6 +3349,10 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
           long identity;
         };
         std::vector<Saved> journal;
+        // Joins already tried without success, as (triangle, link, the target's identity then): a try depends
+        // on nothing else (a neighbour of the triangle that joined the target changed its identity), so it is
+        // not made again while the target stays as it was.
+        std::vector<std::array<long, 3>> failedJoins;
         std::vector<int> pending = fragment.triangles;
         std::unordered_map<int, std::array<Vec2, 3>> cornersOf;
         for (size_t i = 0; i < fragment.triangles.size(); ++i) cornersOf[fragment.triangles[i]] = fragment.corners[i];
@@ -3364,6 +3368,8 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
               const int other = link.a == t ? link.b : link.a;
               const int target = workOf[other];
               if (target < 0 || target == f || works[target].triangles.empty()) continue;
+              const std::array<long, 3> tried{t, l, works[target].identity};
+              if (std::find(failedJoins.begin(), failedJoins.end(), tried) != failedJoins.end()) continue;
               // The triangle as a work of its own, at its place in the fragment.
               Work single;
               single.triangles = {t};
@@ -3387,6 +3393,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
               works.pop_back();
               if (!attached) {
                 workOf[t] = f;
+                failedJoins.push_back(tried);
                 continue;
               }
               break;
