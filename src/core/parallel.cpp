@@ -20,6 +20,24 @@ int availableThreads() {
 
 int workerCount(int count, int threads) { return std::max(1, std::min(threads, count)); }
 
+bool startThread(std::thread& thread, std::function<void()> work) {
+#if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
+  (void)thread;
+  (void)work;
+  return false;
+#elif defined(__cpp_exceptions)
+  try {
+    thread = std::thread(std::move(work));
+    return true;
+  } catch (const std::system_error&) {
+    return false;
+  }
+#else
+  thread = std::thread(std::move(work));
+  return true;
+#endif
+}
+
 namespace {
 
 // Starts the helpers of one loop and joins them: the fallback when the pool is in use (a loop inside a loop,
@@ -32,16 +50,10 @@ void runOnNewThreads(int count, int workers, const std::function<void(int, int)>
   std::vector<std::thread> helpers;
   helpers.reserve(workers - 1);
   for (int w = 1; w < workers; ++w) {
-#if defined(__cpp_exceptions)
     // A thread the system will not start (a limit on processes, say) leaves its share to the others.
-    try {
-      helpers.emplace_back(work, w);
-    } catch (const std::system_error&) {
-      break;
-    }
-#else
-    helpers.emplace_back(work, w);
-#endif
+    std::thread helper;
+    if (!startThread(helper, [&work, w]() { work(w); })) break;
+    helpers.push_back(std::move(helper));
   }
   work(0);
   for (std::thread& helper : helpers) helper.join();
@@ -83,15 +95,9 @@ class Pool {
  private:
   explicit Pool(int helpers) {
     for (int h = 0; h < helpers; ++h) {
-#if defined(__cpp_exceptions)
-      try {
-        threads_.emplace_back([this] { serve(); });
-      } catch (const std::system_error&) {
-        break;
-      }
-#else
-      threads_.emplace_back([this] { serve(); });
-#endif
+      std::thread helper;
+      if (!startThread(helper, [this] { serve(); })) break;
+      threads_.push_back(std::move(helper));
     }
     for (std::thread& thread : threads_) thread.detach();
   }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <thread>
 
 namespace sky {
 
@@ -20,5 +21,9 @@ void parallelFor(int count, int threads, const std::function<void(int)>& body);
 // thread), so a body can use scratch space of its worker's own.
 int workerCount(int count, int threads);
 void parallelForWorkers(int count, int threads, const std::function<void(int index, int worker)>& body);
+
+// Starts `work` on a thread of its own in `thread`; false (nothing started, `thread` left as it was) where
+// the system will not start one (a limit on processes, or a wasm build without threads). The caller joins it.
+bool startThread(std::thread& thread, std::function<void()> work);
 
 }  // namespace sky

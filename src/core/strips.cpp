@@ -15,7 +15,6 @@
 #include <numeric>
 #include <optional>
 #include <set>
-#include <system_error>
 #include <thread>
 #include <unordered_map>
 #include <unordered_set>
@@ -2903,24 +2902,7 @@ Attempt buildOnce(const Inputs& in, const FieldSpec& field, const StripParams& p
       if (thread.joinable()) thread.join();
     }
   } joiner{measurer};
-  {
-    bool started = false;
-#if defined(__cpp_exceptions)
-    if (in.threads > 1) {
-      try {
-        measurer = std::thread([&]() { measureAll(measured, 1); });
-        started = true;
-      } catch (const std::system_error&) {
-      }
-    }
-#else
-    if (in.threads > 1) {
-      measurer = std::thread([&]() { measureAll(measured, 1); });
-      started = true;
-    }
-#endif
-    if (!started) measureAll(measured, in.threads);
-  }
+  if (!(in.threads > 1 && startThread(measurer, [&]() { measureAll(measured, 1); }))) measureAll(measured, in.threads);
   const auto assemblyStart = std::chrono::steady_clock::now();
   struct AddTime {
     std::chrono::steady_clock::time_point start;
