@@ -16,12 +16,14 @@
 
 #include "profile_support.h"
 #include "core/layout.h"
+#include "core/memory.h"
 #include "core/pipeline.h"
 #include "core/strips.h"
 
 using skybench::median;
 
 int main(int argc, char** argv) {
+  sky::keepFreedMemory();  // as the CLI runs the stages
   if (argc < 2) {
     std::fprintf(stderr, "usage: pieces_profile MODEL [--runs N] [--threads N]\n");
     return 2;

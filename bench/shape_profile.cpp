@@ -17,6 +17,7 @@
 #include "core/fairing.h"
 #include "core/intake.h"
 #include "core/io/read.h"
+#include "core/memory.h"
 #include "core/prepare.h"
 #include "core/ring.h"
 
@@ -34,6 +35,7 @@ using skybench::median;
 }  // namespace
 
 int main(int argc, char** argv) {
+  sky::keepFreedMemory();  // as the CLI runs the stages
   if (argc < 2) {
     std::fprintf(stderr, "usage: shape_profile MODEL [--up +y] [--runs N] [--cut FRACTION] [--volume-to-area F]\n");
     return 2;

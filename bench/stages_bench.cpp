@@ -21,6 +21,7 @@
 
 #include "core/cut.h"
 #include "core/layout.h"
+#include "core/memory.h"
 #include "core/pipeline.h"
 
 namespace {
@@ -209,6 +210,7 @@ void registerAll() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sky::keepFreedMemory();  // as the CLI runs the stages
   registerAll();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -15,6 +15,7 @@
 #include "core/export/obj.h"
 #include "core/intake.h"
 #include "core/io/read.h"
+#include "core/memory.h"
 #include "core/params.h"
 #include "core/pipeline.h"
 #include "core/samples.h"
@@ -174,6 +175,7 @@ int runDesign(const std::string& input, const std::string& outDir, const sky::De
 }  // namespace
 
 int main(int argc, char** argv) {
+  sky::keepFreedMemory();  // a design runs several stages, each freeing what the next allocates again
   CLI::App app{"skylantern — turn a 3D model into a paper sky lantern that flies (Lin et al. 2014)", "skylantern"};
   app.set_version_flag("--version", std::string("skylantern ") + SKY_VERSION);
   app.require_subcommand(1, 1);
