@@ -3977,13 +3977,17 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
       const double paperGap = (field.levels[k + 1] - field.levels[k]) / std::max(steepest[k], 1e-9);
       return field.levels[k + 1] - field.levels[k] > 1e-6 * span && paperGap > 2 * narrowest;
     };
+    double splitShare = 0;  // the share of the bands that the last round split
     for (int round = 0; round <= params.maxRefinements; ++round) {
+      // The last round: the most there may be, or (from params.broadRefinements on) one after a round that split
+      // more than a quarter of the bands (see StripParams).
+      const bool last = round == params.maxRefinements || (round >= params.broadRefinements && splitShare > 0.25);
       // A band needs measuring only until its fate is known: before the last round, one that can still be split
       // until it must be split; one that cannot, until it is above the tolerance (its parts above it keep the
       // surface's triangles, and it is measured again with every strip built, below).
       std::vector<double> settleAt(measure.size(), 0);
       for (size_t k = 0; k < measure.size(); ++k)
-        settleAt[k] = splittable(k) && round < params.maxRefinements ? 0.9 * tolerance : tolerance;
+        settleAt[k] = splittable(k) && !last ? 0.9 * tolerance : tolerance;
       attempt = buildOnce(inputs, field, params, false, &measure, nullptr, false, &settleAt);
       if (!attempt.ok) return attempt.error;
       if (knownError.size() == measure.size())
@@ -4019,7 +4023,8 @@ Result<StripsResult> developablePieces(const Mesh& inputSurface, const std::vect
         }
         next.push_back(field.levels[k + 1]);
       }
-      if (!split || round == params.maxRefinements) break;
+      if (!split || last) break;
+      splitShare = static_cast<double>(next.size() - field.levels.size()) / static_cast<double>(field.levels.size() - 1);
       // A band next to a split one is measured again too: the surface near its border may now be nearest to
       // the new strips beside it.
       {
