@@ -243,3 +243,27 @@ TEST(PiecesRealMesh, KoalaAboveItsFeet) {
 }
 
 }  // namespace
+
+namespace {
+
+// Bands are halved past the second round only while few of them still miss (StripParams::broadRefinements):
+// on koala most still miss after two halvings, so the parts that miss are lofted in windows instead, with
+// fewer levels than halving every band on, and valid pieces within the tolerance all the same (the piece
+// counts are printed: they differ by a few per cent either way from model to model).
+TEST(PiecesRealMesh, BandsStopHalvingWhereMostStillMiss) {
+  SKY_REQUIRE_TESTDATA();
+  Mesh mesh = readObj(skytest::testdataPath("good/odedstein-meshes/koala.obj"));
+  ASSERT_GT(mesh.triangleCount(), 90000);
+  Lantern lantern = makeLantern(mesh, 'y', 0.4, 0.6);
+  sky::StripParams params;
+  params.mode = sky::StripMode::Bands;
+  sky::StripParams halvingOn = params;
+  halvingOn.broadRefinements = halvingOn.maxRefinements;
+  auto stopped = run(lantern, {}, params, "koala, halving stopped where most bands miss");
+  auto onward = run(lantern, {}, halvingOn, "koala, every band halved on");
+  expectValidPieces(stopped, params);
+  EXPECT_LT(stopped.levels, onward.levels);
+  EXPECT_LE(stopped.hausdorff, params.tolerance);
+}
+
+}  // namespace

@@ -89,10 +89,11 @@ struct StripParams {
   int maxRefinements = 8;     // rounds of band splitting while the measured error is above tolerance
   // From this round on, splitting goes on only while the round before split at most a quarter of the bands.
   // When most bands still miss the tolerance after being halved twice, what misses is relief finer than any
-  // band, and lofting the parts that miss in windows costs fewer pieces than halving every band again; where
-  // few still miss (a crease, a box's edge), they are halved on. On the nine test meshes at 2, 3 and 4 mm this
-  // gave 3,390 pieces in all instead of 3,508 (from −21% to +20% per mesh, within the tolerance everywhere),
-  // and koala at 2 mm 38 levels instead of 56.
+  // band: the parts that miss are lofted in windows instead, which costs about as many pieces as halving every
+  // band again, in far fewer levels (so far less work); where few still miss (a crease, a box's edge), they
+  // are halved on. Designs of the nine test meshes at 2, 3 and 4 mm: 3,390 pieces in all instead of 3,508
+  // (from −21% to +20% per design), within the tolerance everywhere; koala at 2 mm 38 levels instead of 56.
+  // (On the tests' raw koala lantern, 0.6 m tall, 498 pieces instead of 481.)
   int broadRefinements = 2;
   // Bands (height or ring distance) are not split below this width (metres of field: height or distance);
   // where a band part still misses the tolerance it keeps the surface's own triangles, unfolded like a
