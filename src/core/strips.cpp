@@ -1069,44 +1069,38 @@ double partLoftDistance(const std::vector<Vec3>& positions, const std::vector<Tr
     }
   double worst = 0;
   int hint = -1;
-  // The part's vertices (those not on the loft), centroids and edge quarter points (of edges not the loft's).
-  EdgeSet ownEdges(3 * ownLocal.size());
-  {
-    std::vector<char> vertexDone(compact.size(), 0);
-    for (const Triangle& t : ownLocal) {
+  // Samples `triangles` against the other side's tree: each centroid, each vertex once where `vertices` (not
+  // those on the loft), and the points `steps` along each edge once (in `done`) that is not one of `shared`'s.
+  // Returns whether a sample passed the limit.
+  auto sampleAgainst = [&](const std::vector<Triangle>& triangles, const TriangleTree& other, bool vertices,
+                           EdgeSet& done, const EdgeSet& shared, std::initializer_list<double> steps) {
+    std::vector<char> vertexDone(vertices ? compact.size() : 0, 0);
+    for (const Triangle& t : triangles) {
       const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
-      worst = std::max(worst, loftTree.distance((a + b + c) / 3, &hint, hint, limit));
+      worst = std::max(worst, other.distance((a + b + c) / 3, &hint, hint, limit));
       for (int k = 0; k < 3; ++k) {
-        if (!vertexDone[t[k]]) {
+        if (vertices && !vertexDone[t[k]]) {
           vertexDone[t[k]] = 1;
-          if (!onLoft[t[k]]) worst = std::max(worst, loftTree.distance(compact[t[k]], &hint, hint, limit));
+          if (!onLoft[t[k]]) worst = std::max(worst, other.distance(compact[t[k]], &hint, hint, limit));
         }
         const long long key = edgeKey(t[k], t[(k + 1) % 3]);
-        if (!ownEdges.insert(key) || loftEdges.contains(key)) continue;
+        if (!done.insert(key) || shared.contains(key)) continue;
         const Vec3& from = compact[t[k]];
         const Vec3& to = compact[t[(k + 1) % 3]];
-        for (double f : {0.25, 0.5, 0.75}) worst = std::max(worst, loftTree.distance(from + f * (to - from), &hint, hint, limit));
+        for (double f : steps) worst = std::max(worst, other.distance(from + f * (to - from), &hint, hint, limit));
       }
-      if (worst > limit) return worst;
+      if (worst > limit) return true;
     }
-  }
-  // The loft's centroids and edge eighth points (of edges not the part's).
+    return false;
+  };
+  // The part's vertices (those not on the loft), centroids and edge quarter points (of edges not the loft's);
+  // then, when all pass, the loft's centroids and edge eighth points (of edges not the part's).
+  EdgeSet ownEdges(3 * ownLocal.size());
+  if (sampleAgainst(ownLocal, loftTree, true, ownEdges, loftEdges, {0.25, 0.5, 0.75})) return worst;
   const TriangleTree ownTree(compact, ownLocal);
   hint = -1;
   EdgeSet loftDone(3 * loftLocal.size());
-  for (const Triangle& t : loftLocal) {
-    const Vec3 &a = compact[t[0]], &b = compact[t[1]], &c = compact[t[2]];
-    worst = std::max(worst, ownTree.distance((a + b + c) / 3, &hint, hint, limit));
-    for (int k = 0; k < 3; ++k) {
-      const long long key = edgeKey(t[k], t[(k + 1) % 3]);
-      if (!loftDone.insert(key) || ownEdges.contains(key)) continue;
-      const Vec3& from = compact[t[k]];
-      const Vec3& to = compact[t[(k + 1) % 3]];
-      for (double f : {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875})
-        worst = std::max(worst, ownTree.distance(from + f * (to - from), &hint, hint, limit));
-    }
-    if (worst > limit) return worst;
-  }
+  sampleAgainst(loftLocal, ownTree, false, loftDone, ownEdges, {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875});
   return worst;
 }
 
